@@ -1,0 +1,1 @@
+"""Example contact configurations, installed as package data ``mcwcm.configs`` for ``mcwcm demo``."""

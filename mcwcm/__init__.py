@@ -1,0 +1,33 @@
+"""mcwcm: which CoM motions a multi-contact configuration allows, as wrench constraint matrices.
+
+After Nikolic, Borovac, Rakovic and Zigic, "Increased Mobility in Presence of Multiple Contacts".
+"""
+
+from .contact_set import ContactSet
+from .contacts import Contact, point_contact, polygon, pyramid_generators_local, rectangle
+from .exceptions import ConfigError, InvalidContact, InvalidWrench, McwcmError, MissingDependency, SolverError
+from .feasibility import wrench_feasible_lp, wrench_residual_lp
+from .force_cone import ForceCone
+from .wcm import GRAVITY, WCM
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "GRAVITY",
+    "WCM",
+    "ConfigError",
+    "Contact",
+    "ContactSet",
+    "ForceCone",
+    "InvalidContact",
+    "InvalidWrench",
+    "McwcmError",
+    "MissingDependency",
+    "SolverError",
+    "point_contact",
+    "polygon",
+    "pyramid_generators_local",
+    "rectangle",
+    "wrench_feasible_lp",
+    "wrench_residual_lp",
+]

@@ -1,0 +1,150 @@
+"""The ``mcwcm`` command: ``analyze``, ``demo`` and ``bench``.
+
+Bad input prints one line, ``error: <what, naming the field>``, on stderr and exits with status 2;
+no traceback. A solver failure exits with status 3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from importlib import resources
+from pathlib import Path
+
+from .analysis import Analysis, analyze
+from .config import load_configuration
+from .exceptions import ConfigError, InvalidContact, InvalidWrench, McwcmError, MissingDependency, SolverError
+
+EXIT_BAD_INPUT = 2
+EXIT_SOLVER = 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage mistake is one line on stderr and status 2."""
+
+    def error(self, message: str) -> None:
+        sys.stderr.write(f"error: {message} (see '{self.prog} --help')\n")
+        sys.exit(EXIT_BAD_INPUT)
+
+
+def _finite(text: str) -> float:
+    x = float(text)
+    if not math.isfinite(x):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return x
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``mcwcm``."""
+    parser = _Parser(prog="mcwcm", description="Wrench constraint matrices for multi-contact motion.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    a = sub.add_parser("analyze", help="classify a contact configuration and print its WCM")
+    a.add_argument("file", help="configuration file (YAML or JSON)")
+    a.add_argument("--com", nargs=3, type=_finite, metavar=("X", "Y", "Z"), help="point for the WCM (overrides the file's com)")
+    a.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    d = sub.add_parser("demo", help="analyze every example configuration and print one table")
+    d.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
+    b.add_argument("--json", metavar="PATH", help="write the results as JSON")
+    b.add_argument("--plot", metavar="PNG", help="write a log-log plot of time against generators")
+    b.add_argument("--quick", action="store_true", help="fewer repetitions and sizes (a smoke run)")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``mcwcm`` with the given arguments; returns the exit status (0, 2 bad input, 3 solver)."""
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "analyze":
+            return _analyze(args)
+        if args.command == "demo":
+            return _demo(args)
+        from .benchmark import run_cli
+
+        return run_cli(args)
+    except (ConfigError, InvalidContact, InvalidWrench, MissingDependency) as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return EXIT_BAD_INPUT
+    except SolverError as exc:
+        sys.stderr.write(f"error: {exc} (solver {exc.solver}, status {exc.status!r:.80})\n")
+        return EXIT_SOLVER
+    except McwcmError as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return EXIT_SOLVER
+
+
+def _analyze(args) -> int:
+    config = load_configuration(args.file)
+    result = analyze(config, args.com)
+    if args.json:
+        print(json.dumps({"file": args.file, **result.to_json()}))
+    else:
+        print(describe(result, args.file))
+    return 0
+
+
+def describe(result: Analysis, name: str) -> str:
+    """The human-readable report of one analysis."""
+    w, fc = result.wcm, result.wcm.force_cone
+    lines = [f"configuration: {name}", f"contacts: {len(result.contact_set)} ({result.contact_set.n_generators} generators)"]
+    if fc.arbitrary:
+        lines.append(f"arbitrary CoM acceleration: yes (force generators positively span R^3, depth {-fc.margin:.3g})")
+    else:
+        how = "all normals parallel, LP skipped" if fc.lp_skipped else f"decided by {fc.method}"
+        v = "none (the dual cone has no interior)" if fc.v is None else "[" + " ".join(f"{x:.4f}" for x in fc.v) + "]"
+        lines.append(f"arbitrary CoM acceleration: no ({how}; v = {v})")
+    shape = "full-dimensional" if w.n_equalities == 0 else f"{w.dimension}-dimensional ({w.n_equalities} equality pairs)"
+    if w.k == 0:
+        lines.append(f"WCM about {_vec(w.point)}: no rows, every contact wrench is feasible")
+    else:
+        lines.append(f"WCM about {_vec(w.point)}: {w.k} rows, cone {shape}, lineality {w.lineality}")
+    if result.mass is not None:
+        m = result.static_margin
+        lines.append(f"standing still ({result.mass:g} kg): {'feasible' if m >= 0 else 'infeasible'}, margin {m:.4g} N")
+    t = result.timing_ms
+    lines.append(f"timing: force cone {t['force_cone']:.3f} ms, WCM {t['wcm']:.3f} ms, shift {1e3 * t['shift']:.1f} us")
+    return "\n".join(lines)
+
+
+def _vec(v) -> str:
+    return "[" + " ".join(f"{x:.3f}" for x in v) + "]"
+
+
+def example_configurations() -> list[Path]:
+    """The configurations shipped in examples/configs (installed as package data mcwcm.configs)."""
+    root = resources.files("mcwcm.configs")
+    return sorted(Path(str(p)) for p in root.iterdir() if p.name.endswith((".yaml", ".yml", ".json")))
+
+
+def _demo(args) -> int:
+    rows = []
+    for path in example_configurations():
+        result = analyze(load_configuration(path))
+        rows.append((path.name, result))
+    if args.json:
+        print(json.dumps({"configurations": [{"file": n, **r.to_json()} for n, r in rows]}))
+        return 0
+    header = (f"{'configuration':<28} {'contacts':>8} {'gens':>5} {'arbitrary':>9} {'rows':>5} {'dim':>3} "
+              f"{'stand':>6} {'WCM ms':>7} {'shift us':>8}")
+    print(header)
+    print("-" * len(header))
+    for name, r in rows:
+        m = r.static_margin
+        stand = "-" if m is None else ("yes" if m >= 0 else "no")
+        print(
+            f"{name:<28} {len(r.contact_set):>8} {r.contact_set.n_generators:>5} "
+            f"{'yes' if r.wcm.arbitrary_com_acceleration else 'no':>9} {r.wcm.k:>5} {r.wcm.dimension:>3} {stand:>6} "
+            f"{r.timing_ms['wcm']:>7.3f} {1e3 * r.timing_ms['shift']:>8.1f}"
+        )
+    return 0
+
+
+def main_entry() -> None:
+    """The console script: run `main` and exit with its status."""
+    sys.exit(main())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main_entry()

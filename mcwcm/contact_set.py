@@ -1,0 +1,145 @@
+"""A set of point contacts: the generator matrices of eq. 4, the first case, and the WCM."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from .cone import cone_facets
+from .contacts import Contact
+from .exceptions import InvalidContact, InvalidWrench
+from .force_cone import ForceCone, classify_force_cone
+from .linalg import rotation_from_z
+from .lp import paper_lp
+from .validation import real_array, rotation_matrix
+from .wcm import WCM
+
+
+@dataclass(frozen=True, eq=False)
+class ContactSet:
+    """An immutable, non-empty set of point contacts.
+
+    Attributes:
+        contacts: The contacts, in order; generator j belongs to contact `generator_owner[j]`.
+    """
+
+    contacts: tuple[Contact, ...]
+
+    def __init__(self, contacts: Iterable[Contact]) -> None:
+        if isinstance(contacts, Contact):
+            contacts = [contacts]
+        try:
+            items = tuple(contacts)
+        except TypeError:
+            raise InvalidContact(f"contacts must be an iterable of Contact, got {contacts!r}") from None
+        if not items:
+            raise InvalidContact("contacts must hold at least one contact, got none")
+        for i, c in enumerate(items):
+            if not isinstance(c, Contact):
+                raise InvalidContact(f"contacts[{i}] must be a Contact, got {type(c).__name__}")
+        object.__setattr__(self, "contacts", items)
+        U = np.hstack([c.force_generators() for c in items])
+        owner = np.repeat(np.arange(len(items)), [c.sides for c in items])
+        P = np.stack([c.position for c in items], axis=1)[:, owner]
+        normals = np.stack([c.normal for c in items], axis=1)
+        for arr in (U, P, owner, normals):
+            arr.flags.writeable = False
+        object.__setattr__(self, "_U", U)
+        object.__setattr__(self, "_P", P)
+        object.__setattr__(self, "generator_owner", owner)
+        object.__setattr__(self, "_normals", normals)
+        object.__setattr__(self, "_force_cone", None)
+
+    def __len__(self) -> int:
+        return len(self.contacts)
+
+    def __iter__(self) -> Iterator[Contact]:
+        return iter(self.contacts)
+
+    @property
+    def n_generators(self) -> int:
+        """N, the total number of pyramid edges."""
+        return self._U.shape[1]
+
+    def force_generators(self) -> np.ndarray:
+        """The paper's Upsilon: every pyramid edge in the world frame. Shape (3, N), read-only."""
+        return self._U
+
+    def wrench_generators(self, point) -> np.ndarray:
+        """[Upsilon; Gamma] about a point (eq. 4). Shape (6, N), world frame, moments about `point`.
+
+        Args:
+            point: Shape (3,), world frame, metres.
+        """
+        p = np.asarray(point, dtype=float)
+        if p.shape != (3,) or not np.isfinite(p).all():
+            p = real_array(point, (3,), "point", InvalidWrench)
+        r = self._P - p[:, None]
+        U = self._U
+        G = np.empty((6, U.shape[1]))
+        G[:3] = U
+        G[3] = r[1] * U[2] - r[2] * U[1]
+        G[4] = r[2] * U[0] - r[0] * U[2]
+        G[5] = r[0] * U[1] - r[1] * U[0]
+        return G
+
+    def force_cone(self) -> ForceCone:
+        """The first-case classification (computed once per set). See `mcwcm.force_cone`."""
+        if self._force_cone is None:
+            object.__setattr__(self, "_force_cone", classify_force_cone(self._U, self._normals))
+        return self._force_cone
+
+    def allows_arbitrary_com_acceleration(self) -> bool:
+        """True when the force generators positively span R^3, so any CoM acceleration is feasible.
+
+        Decided exactly, with the tolerance `mcwcm.tolerances.FORCE_SPAN_TOL` on the inradius of
+        the unit generators' hull: a configuration only 1e-9 away from losing the property is
+        reported as not having it. The moment is not free for all that: see `wcm`.
+        """
+        return self.force_cone().arbitrary
+
+    def paper_lp(self) -> tuple[np.ndarray, float]:
+        """The paper's LP of eq. 5 on these contacts: (v, s), solved with HiGHS. Not the fast path."""
+        return paper_lp(self._U)
+
+    def wcm(self, point) -> WCM:
+        """The wrench constraint matrix with moments about `point` (normally the CoM).
+
+        Args:
+            point: Shape (3,), world frame, metres.
+
+        Returns:
+            A WCM, exact and minimal: one unit row per facet of the contact wrench cone, plus
+            equality pairs when the cone is lower-dimensional.
+
+        Raises:
+            SolverError: Qhull or HiGHS failed, or the rows failed the generator check.
+        """
+        p = real_array(point, (3,), "point", InvalidWrench)
+        fc = self.force_cone()
+        G = self.wrench_generators(p)
+        y = frame = None
+        if fc.v is not None:
+            y = np.concatenate([fc.v, np.zeros(3)])
+            frame = np.zeros((6, 5))
+            frame[:3, :2] = rotation_from_z(fc.v)[:, :2]  # the paper's R_v frame, eqs. 7-8
+            frame[3:, 2:] = np.eye(3)
+        facets = cone_facets(G, y, frame)
+        W = np.vstack([facets.inequalities, facets.equalities, -facets.equalities])
+        return WCM._trusted(W, p.copy(), facets.equalities.shape[0], facets.lineality, fc)
+
+    def transformed(self, rotation, translation) -> ContactSet:
+        """The same contacts moved rigidly: x -> rotation @ x + translation (world frame).
+
+        Args:
+            rotation: Shape (3, 3), a rotation.
+            translation: Shape (3,), metres.
+        """
+        R = rotation_matrix(rotation, "rotation", InvalidContact)
+        t = real_array(translation, (3,), "translation", InvalidContact)
+        return ContactSet(Contact(R @ c.position + t, R @ c.rotation, c.mu, c.sides, c.name) for c in self.contacts)
+
+    def __repr__(self) -> str:
+        return f"ContactSet({len(self.contacts)} contacts, {self.n_generators} generators)"

@@ -1,0 +1,39 @@
+"""The exceptions of mcwcm: one base class, one subclass per kind of failure."""
+
+
+class McwcmError(Exception):
+    """Base class of every error that mcwcm raises on purpose."""
+
+
+class InvalidContact(McwcmError, ValueError):
+    """A contact, a contact set or a contact-building argument is malformed.
+
+    The message names the field and shows the value, e.g.
+    ``contacts[2].mu must be > 0, got -0.5``.
+    """
+
+
+class InvalidWrench(McwcmError, ValueError):
+    """A wrench, point, mass or acceleration given to a query is malformed."""
+
+
+class ConfigError(McwcmError, ValueError):
+    """A configuration file is missing, unreadable or does not follow the format."""
+
+
+class SolverError(McwcmError, RuntimeError):
+    """A numerical solver (Qhull, an LP) failed or returned an answer that does not check out.
+
+    Attributes:
+        solver: Which solver failed, e.g. ``"qhull"`` or ``"highs"``.
+        status: The solver's own status code or message, for the caller to act on.
+    """
+
+    def __init__(self, message: str, *, solver: str, status: object = None) -> None:
+        super().__init__(message)
+        self.solver = solver
+        self.status = status
+
+
+class MissingDependency(McwcmError, ImportError):
+    """An optional dependency is not installed; the message says how to install it."""

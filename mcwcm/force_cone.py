@@ -1,0 +1,114 @@
+"""The paper's first case: do the force generators positively span R^3?
+
+If they do, every total contact force F, hence every CoM acceleration, is feasible (Theorem 2).
+If they do not, a direction v with v . u_j > 0 for every generator u_j, when one exists, is the
+paper's LP vector (eq. 5, s < 0) and the frame of the second case.
+
+The decision is exact and needs no LP solver:
+
+1. All contact normals parallel (the paper's phase 6): v is the common normal, skip the rest.
+2. A central direction (the mean unit generator) that makes an acute angle with every unit
+   generator certifies "not arbitrary" and is a valid v.
+3. Otherwise the 3-D convex hull (Qhull) of the unit generators together with the origin decides:
+   the origin is deep inside it (inradius > FORCE_SPAN_TOL) exactly when the generators positively
+   span R^3; else the hull's facets through the origin are the facets of the force cone, and the
+   sum of their inward normals is a v when the dual cone has an interior.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from .exceptions import SolverError
+from .tolerances import CENTRAL_DIRECTION_MIN_MARGIN, FORCE_SPAN_TOL, PARALLEL_NORMALS_TOL
+
+
+@dataclass(frozen=True)
+class ForceCone:
+    """How the force generators sit in R^3.
+
+    Attributes:
+        arbitrary: True when the generators positively span R^3 (any CoM acceleration).
+        v: Shape (3,), unit, world frame: a direction with v . u_j > 0 for every generator, or None
+            (when arbitrary, or when the dual cone has no interior: the force cone is a half-space
+            or contains a line).
+        margin: For arbitrary cones, minus the inradius (< 0) of the hull of the unit generators
+            about the origin; otherwise min_j v . u_j / |u_j| (> 0 when v exists, 0 when it does not).
+        method: ``"parallel normals"``, ``"central direction"`` or ``"hull"``: what decided it.
+    """
+
+    arbitrary: bool
+    v: np.ndarray | None
+    margin: float
+    method: str
+
+    @property
+    def lp_skipped(self) -> bool:
+        """True when no LP-like step was needed (the paper's phase 6: all normals parallel)."""
+        return self.method == "parallel normals"
+
+
+def common_normal(normals: np.ndarray) -> np.ndarray | None:
+    """The common direction of unit normals (shape (3, n)) if they are all parallel, else None."""
+    n0 = normals[:, 0]
+    # |n_k - n0| = 2 sin(angle / 2): full resolution near 0, unlike 1 - cos(angle)
+    if float(np.abs(normals - n0[:, None]).max()) <= PARALLEL_NORMALS_TOL:
+        return n0
+    return None
+
+
+def classify_force_cone(U: np.ndarray, normals: np.ndarray | None = None) -> ForceCone:
+    """Classify the cone spanned by force generators.
+
+    Args:
+        U: Shape (3, N), world frame: the force generators (columns of the paper's Upsilon).
+        normals: Shape (3, n): the contacts' unit normals, for the parallel-normals shortcut.
+
+    Returns:
+        A ForceCone.
+
+    Raises:
+        SolverError: Qhull failed on input it should handle (it carries Qhull's message).
+    """
+    Uh = U / np.sqrt((U * U).sum(axis=0))
+    if normals is not None:
+        n = common_normal(normals)
+        if n is not None:
+            return ForceCone(False, n, float(np.min(n @ Uh)), "parallel normals")
+    mean = Uh.sum(axis=1)
+    norm = float(np.sqrt(mean @ mean))
+    central_margin = float(np.min((mean / norm) @ Uh)) if norm > 0 else -1.0
+    if central_margin >= CENTRAL_DIRECTION_MIN_MARGIN:
+        return ForceCone(False, mean / norm, central_margin, "central direction")
+    hull_cone = _classify_by_hull(Uh)
+    if central_margin > hull_cone.margin and not hull_cone.arbitrary:
+        return ForceCone(False, mean / norm, central_margin, "central direction")
+    return hull_cone
+
+
+def _classify_by_hull(Uh: np.ndarray) -> ForceCone:
+    """The exact decision from the 3-D hull of the unit generators and the origin."""
+    points = np.vstack([np.zeros((1, 3)), Uh.T])
+    try:
+        # Qhull's own tolerances suffice here: the points are unit vectors and the origin.
+        hull = ConvexHull(points)
+    except QhullError as exc:  # the unit generators and the origin are coplanar
+        first = str(exc).strip().splitlines()[0]
+        raise SolverError(f"qhull failed on the force generators: {first}", solver="qhull", status=str(exc)) from None
+    normals = hull.equations[:, :3]  # outward unit normals; n . x + b <= 0 inside
+    offsets = -hull.equations[:, 3]  # n . x <= offsets
+    inradius = float(np.min(offsets))
+    if inradius > FORCE_SPAN_TOL:
+        return ForceCone(True, None, -inradius, "hull")
+    through_origin = offsets <= FORCE_SPAN_TOL
+    v = -normals[through_origin].sum(axis=0)
+    norm = float(np.linalg.norm(v))
+    if norm > 0:
+        v = v / norm
+        margin = float(np.min(v @ Uh))
+        if margin > FORCE_SPAN_TOL:
+            return ForceCone(False, v, margin, "hull")
+    return ForceCone(False, None, 0.0, "hull")

@@ -1,0 +1,80 @@
+"""Small linear-algebra helpers: cross-product matrices, ranks and orthonormal bases."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .tolerances import RANK_RTOL
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """The cross-product matrix [v]x, with [v]x @ w == cross(v, w).
+
+    Args:
+        v: Shape (3,).
+
+    Returns:
+        Shape (3, 3).
+    """
+    x, y, z = v
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def span_and_complement(A: np.ndarray, rtol: float = RANK_RTOL) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal bases of the column space of A and of its orthogonal complement.
+
+    Args:
+        A: Shape (d, n).
+        rtol: Singular values at most rtol times the largest count as zero.
+
+    Returns:
+        (span, complement): shapes (d, r) and (d, d - r), where r is the numerical rank.
+    """
+    d = A.shape[0]
+    if A.shape[1] == 0:
+        return np.zeros((d, 0)), np.eye(d)
+    U, s, _ = np.linalg.svd(A, full_matrices=True)
+    r = int(np.sum(s > rtol * s[0])) if s[0] > 0 else 0
+    return U[:, :r], U[:, r:]
+
+
+def complement_of_direction(y: np.ndarray) -> np.ndarray:
+    """An orthonormal basis of the hyperplane orthogonal to a unit vector y.
+
+    Uses a Householder reflection, so the basis is exact to rounding in any dimension.
+
+    Args:
+        y: Shape (d,), unit norm.
+
+    Returns:
+        Shape (d, d - 1); its columns are orthonormal and orthogonal to y.
+    """
+    d = y.shape[0]
+    e = np.zeros(d)
+    i = int(np.argmax(np.abs(y)))
+    e[i] = 1.0
+    w = y - np.sign(y[i]) * e
+    nw = np.linalg.norm(w)
+    H = np.eye(d) if nw == 0 else np.eye(d) - 2.0 * np.outer(w, w) / (nw * nw)
+    # H maps e_i to +-y, so the other columns of H span y's complement.
+    return np.delete(H, i, axis=1)
+
+
+def rotation_from_z(normal: np.ndarray) -> np.ndarray:
+    """The smallest rotation that takes the world z axis onto a unit normal.
+
+    Its third column is the normal; for normal = +z it is the identity and for -z a half turn
+    about the x axis. Rodrigues' formula about z x n.
+
+    Args:
+        normal: Shape (3,), unit norm.
+
+    Returns:
+        Shape (3, 3), orthonormal with det +1.
+    """
+    n = np.asarray(normal, dtype=float)
+    c = n[2]
+    if c < -1.0 + 1e-12:
+        return np.diag([1.0, -1.0, -1.0])
+    K = skew(np.array([-n[1], n[0], 0.0]))  # [z x n]x
+    return np.eye(3) + K + K @ K / (1.0 + c)

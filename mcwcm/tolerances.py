@@ -1,0 +1,53 @@
+"""Named numerical tolerances, each with the reason for its value.
+
+All generators are handled with unit-norm force parts, so the absolute tolerances below
+compare quantities of order one.
+"""
+
+#: Largest deviation of R^T R from the identity (and of det R from 1) accepted for a contact
+#: rotation. Rotations typed into configuration files with 6-7 digits are orthonormal to about
+#: 1e-7; anything further off is a mistake, not rounding.
+ROTATION_TOL = 1e-6
+
+#: A normal vector shorter than this is treated as zero (it cannot be normalised reliably).
+MIN_NORMAL_NORM = 1e-9
+
+#: Two unit contact normals are parallel when |n1 - n2| (about the angle between them, in rad) is
+#: below this: rounding of a normalised normal is about 1e-16, a real tilt of 1e-9 rad is nothing
+#: a robot's surfaces can tell apart.
+PARALLEL_NORMALS_TOL = 1e-9
+
+#: The force generators positively span R^3 ("arbitrary CoM acceleration") when the convex hull
+#: of the *unit* force generators contains the ball of this radius about the origin: every unit
+#: force direction d has a generator u with d.u <= -FORCE_SPAN_TOL. The value sits well above the
+#: rounding of a 3-D hull of unit vectors (about 1e-15) and well below any physical friction
+#: margin (a 1e-6 change of mu moves the inradius by about 1e-6).
+FORCE_SPAN_TOL = 1e-9
+
+#: A central direction v is used for the paper's second case without the exact 3-D hull when
+#: every unit force generator makes an angle of less than acos(0.2) (about 78 degrees) with it.
+#: Below that the normalised 5-D points spread over a factor > 5 and a better-centred v from the
+#: hull is worth its cost.
+CENTRAL_DIRECTION_MIN_MARGIN = 0.2
+
+#: Relative singular-value threshold for the rank of a generator matrix. Exactly degenerate
+#: geometry (contacts on a line, parallel planes) gives singular values of 1e-16 relative;
+#: genuine directions in a robot's contact set are above 1e-6 relative.
+RANK_RTOL = 1e-10
+
+#: Two unit WCM rows closer than this (Euclidean) are one facet. Qhull's triangulated pieces of a
+#: facet carry the same hyperplane up to about 1e-13; distinct facets of the cones met here
+#: differ by far more than 1e-8.
+ROW_MERGE_TOL = 1e-8
+
+#: Every generator must satisfy every computed row up to this (rows are unit, generators are
+#: scaled to unit force part): the post-condition that catches a wrong facet before it is used.
+GENERATOR_CHECK_TOL = 1e-7
+
+#: Support threshold of the max-support LP: a generator belongs to the lineality space when the
+#: LP's t_j (which is 0 or 1 at the optimum) is below this.
+LINEALITY_SUPPORT_THRESHOLD = 0.5
+
+#: Residual (1-norm, relative to 1 + |w|) below which the ground-truth LP calls a wrench feasible.
+#: HiGHS's primal feasibility tolerance is 1e-7 on scaled rows.
+LP_FEASIBILITY_TOL = 1e-7
