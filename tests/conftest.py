@@ -1,19 +1,31 @@
-"""Shared helpers: random contact configurations, ground-truth wrenches, cdd, assert_close."""
+"""Shared helpers: random contact configurations, ground-truth checks, cdd, assert_close.
+
+The ground truth never uses mcwcm's own cone code: feasibility is an LP on the generators
+(`mcwcm.wrench_feasible_lp`, or scipy's linprog directly), facets are certified by the generators
+they touch, and cdd is an independent implementation.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.optimize import linprog
 
 import mcwcm
 from mcwcm.linalg import rotation_from_z
 
-#: Wrenches whose WCM margin is within this fraction of their norm are too close to the boundary
-#: for a floating-point comparison with the LP (whose own tolerance is 1e-7); they are excluded.
+#: Wrenches (of unit norm) whose WCM margin is within this of zero are too close to the boundary
+#: for a floating-point comparison with the LP (HiGHS's feasibility tolerance is 1e-7); they are
+#: left out of the comparison.
 BOUNDARY_BAND = 1e-6
 
 #: Near-boundary test wrenches sit this far (relative to their norm) on either side of a facet.
 NEAR_BOUNDARY_OFFSET = 1e-4
+
+#: A generator is on a facet when |row . g| is below this (unit rows, unit generators).
+ON_FACET_TOL = 1e-9
+
+FAMILIES = ("vertical", "around", "parallel", "mixed", "surfaces", "duplicates")
 
 
 def assert_close(actual, expected, atol=1e-9, rtol=1e-9, what="value"):
@@ -31,16 +43,36 @@ def random_unit(rng, n=None):
 
 
 def random_rotation(rng):
+    """A uniformly spread random rotation (a random z axis, then a random spin about it)."""
     R = rotation_from_z(random_unit(rng))
     a = rng.uniform(0, 2 * np.pi)
     spin = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
     return R @ spin
 
 
+def _mu(rng):
+    return float(np.exp(rng.uniform(np.log(0.05), np.log(1.5))))
+
+
 def random_contact_set(rng, n_contacts, family):
-    """Random contacts of one family: 'vertical' (normals near +z), 'around' (any normal),
-    'parallel' (one shared normal), 'mixed' (some near +z, some anywhere)."""
+    """Random contacts of one family (1-32 contacts, 3-16 sides, mu 0.05-1.5):
+
+    'vertical' normals near +z; 'around' any normal; 'parallel' one shared normal; 'mixed' some
+    near +z, some anywhere; 'surfaces' rectangles (4 coplanar corners each, n_contacts // 4 + 1 of
+    them); 'duplicates' a few contacts, each repeated exactly.
+    """
     common = random_unit(rng)
+    if family == "surfaces":
+        contacts = []
+        for i in range(max(1, n_contacts // 4)):
+            n = np.array([0, 0, 1.0]) + rng.normal(scale=0.5, size=3) if rng.random() < 0.7 else random_unit(rng)
+            R = rotation_from_z(n / np.linalg.norm(n))
+            contacts += mcwcm.rectangle(rng.uniform(-1, 1, 3), R, rng.uniform(0.02, 0.3), rng.uniform(0.02, 0.2),
+                                        _mu(rng), int(rng.integers(3, 9)), name=f"s{i}")
+        return mcwcm.ContactSet(contacts)
+    if family == "duplicates":
+        base = random_contact_set(rng, max(1, n_contacts // 3), "mixed").contacts
+        return mcwcm.ContactSet([base[i % len(base)] for i in range(max(2, n_contacts))])
     contacts = []
     for i in range(n_contacts):
         if family == "vertical":
@@ -51,52 +83,132 @@ def random_contact_set(rng, n_contacts, family):
             n = common
         else:
             n = random_unit(rng) if rng.random() < 0.3 else np.array([0, 0, 1.0]) + rng.normal(scale=0.3, size=3)
-        mu = float(np.exp(rng.uniform(np.log(0.05), np.log(1.5))))
-        sides = int(rng.integers(3, 17))
-        contacts.append(mcwcm.point_contact(rng.uniform(-1, 1, 3), n, mu, sides, name=f"c{i}"))
+        contacts.append(mcwcm.point_contact(rng.uniform(-1, 1, 3), n, _mu(rng), int(rng.integers(3, 17)), name=f"c{i}"))
     return mcwcm.ContactSet(contacts)
 
 
-def test_wrenches(rng, G, wcm):
-    """Wrenches inside, outside and on both sides of facets, each of unit norm."""
+def random_contact_count(rng):
+    """1-32 contacts, weighted towards the small sets where degeneracies live."""
+    return int(rng.choice([1, 2, 3, 4, 5, 6, 8, 10, 12, 16, 24, 32],
+                          p=[.12, .12, .1, .1, .08, .08, .1, .07, .08, .06, .05, .04]))
+
+
+def sample_wrenches(rng, G, wcm):
+    """Unit wrenches inside, outside and on both sides of facets of cone(G).
+
+    Returns:
+        A list of (kind, wrench) with kind in {'inside', 'random', 'span', 'near-in', 'near-out'}.
+    """
     N = G.shape[1]
-    out = []
-    for _ in range(3):
-        out.append(G @ rng.exponential(size=N))  # relative interior
-    for _ in range(3):
-        out.append(rng.normal(size=6))  # mostly outside
+    out = [("inside", G @ rng.exponential(size=N)) for _ in range(3)]
+    out += [("random", rng.normal(size=6)) for _ in range(3)]
     if N > 1:
-        beta = rng.normal(size=N)
-        out.append(G @ beta)  # in the span, often outside
+        out.append(("span", G @ rng.normal(size=N)))
     ineq = wcm.W[: wcm.k - 2 * wcm.n_equalities]
     Gs = G / np.linalg.norm(G, axis=0)
     for _ in range(3):
         if not len(ineq):
             break
         r = ineq[rng.integers(len(ineq))]
-        on = np.abs(r @ Gs) < 1e-9
+        on = np.abs(r @ Gs) < ON_FACET_TOL
         if not on.any():
             continue
         xf = Gs[:, on] @ rng.uniform(0.5, 1.5, size=on.sum())
         xf /= np.linalg.norm(xf)
-        out.append(xf + NEAR_BOUNDARY_OFFSET * r)
-        out.append(xf - NEAR_BOUNDARY_OFFSET * r)
-    return [w / np.linalg.norm(w) for w in out if np.linalg.norm(w) > 0]
+        out.append(("near-in", xf + NEAR_BOUNDARY_OFFSET * r))
+        out.append(("near-out", xf - NEAR_BOUNDARY_OFFSET * r))
+    return [(kind, w / np.linalg.norm(w)) for kind, w in out if np.linalg.norm(w) > 0]
+
+
+def compare_with_lp(cs, wcm, point, wrenches):
+    """Compare WCM membership with the LP on each wrench outside the boundary band.
+
+    Returns:
+        (disagreements, checked): a list of (kind, margin, lp) and the number compared.
+    """
+    bad, checked = [], 0
+    for kind, w in wrenches:
+        m = wcm.margin(w)
+        if abs(m) < BOUNDARY_BAND:
+            continue
+        lp = mcwcm.wrench_feasible_lp(cs, w, point)
+        checked += 1
+        if lp != (m >= 0):
+            bad.append((kind, m, lp))
+    return bad, checked
+
+
+def positively_spans(U):
+    """Independent check that the columns of U (3, N) positively span R^3: +-e_i are all in cone(U)."""
+    for i in range(3):
+        for sign in (1.0, -1.0):
+            e = np.zeros(3)
+            e[i] = sign
+            res = linprog(np.zeros(U.shape[1]), A_eq=U, b_eq=e, bounds=(0, None), method="highs")
+            if res.status != 0:
+                return False
+    return True
+
+
+def certify_facet(row, Gs, dim=6):
+    """True when row . g >= 0 for all unit generators and the generators on it span dim - 1."""
+    values = row @ Gs
+    if values.min() < -ON_FACET_TOL:
+        return False
+    on = np.abs(values) < ON_FACET_TOL
+    return on.sum() >= dim - 1 and np.linalg.matrix_rank(Gs[:, on], tol=1e-9) == dim - 1
 
 
 def cdd_inequalities(G):
-    """cdd's H-representation of cone(G): (unit inequality rows, unit equality rows), each r . x >= 0 / = 0."""
+    """cdd's H-representation of cone(G) as (unit inequality rows, unit equality rows), each
+    r . x >= 0 or = 0; None when cdd's floating-point mode reports a numerical inconsistency."""
     cdd = pytest.importorskip("cdd")
     mat = cdd.matrix_from_array(np.hstack([np.zeros((G.shape[1], 1)), G.T]), rep_type=cdd.RepType.GENERATOR)
     try:
         H = cdd.copy_inequalities(cdd.polyhedron_from_matrix(mat))
-    except RuntimeError:  # cdd's floating-point mode reports numerical inconsistency
+    except RuntimeError:
         return None
     A = np.array(H.array, dtype=float).reshape(-1, G.shape[0] + 1)[:, 1:]
     lin = np.zeros(len(A), dtype=bool)
     lin[list(H.lin_set)] = True
     A = A / np.linalg.norm(A, axis=1, keepdims=True) if len(A) else A
     return A[~lin], A[lin]
+
+
+def rows_match(A, B, tol=1e-6):
+    """Every row of A is within tol of some row of B."""
+    if len(A) == 0:
+        return True
+    if len(B) == 0:
+        return False
+    D = np.linalg.norm(A[:, None, :] - B[None, :, :], axis=2)
+    return bool(np.all(D.min(axis=1) <= tol))
+
+
+def equality_projector(wcm):
+    """The orthogonal projector onto the span of a WCM's equality rows (6 x 6)."""
+    e = wcm.W[wcm.k - 2 * wcm.n_equalities :]
+    if not len(e):
+        return np.zeros((6, 6))
+    U, s, _ = np.linalg.svd(e.T, full_matrices=False)
+    B = U[:, : wcm.n_equalities]
+    return B @ B.T
+
+
+def same_cone(a, b, tol=1e-6):
+    """Two WCMs describe the same cone: same equality subspace, same inequality rows (as sets,
+    after projecting out the equality subspace, where rows are only defined up to equalities)."""
+    assert a.n_equalities == b.n_equalities, (a, b)
+    Pa, Pb = equality_projector(a), equality_projector(b)
+    assert_close(Pa, Pb, atol=1e-8, what="equality projector")
+    ia = a.W[: a.k - 2 * a.n_equalities] @ (np.eye(6) - Pa)
+    ib = b.W[: b.k - 2 * b.n_equalities] @ (np.eye(6) - Pb)
+    if len(ia):
+        ia = ia / np.linalg.norm(ia, axis=1, keepdims=True)
+    if len(ib):
+        ib = ib / np.linalg.norm(ib, axis=1, keepdims=True)
+    assert len(ia) == len(ib), (len(ia), len(ib))
+    assert rows_match(ia, ib, tol) and rows_match(ib, ia, tol)
 
 
 @pytest.fixture
