@@ -164,9 +164,13 @@ def _check_convex(V: np.ndarray, field_name: str) -> None:
     scale = float(np.max(np.linalg.norm(edges, axis=1)))
     if scale == 0.0:
         raise InvalidContact(f"{field_name} must span a non-zero area, got all vertices equal")
-    turns = edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1] - edges[:, 1] * np.roll(edges, -1, axis=0)[:, 0]
-    area2 = float(np.sum(V[:, 0] * np.roll(V, -1, axis=0)[:, 1] - V[:, 1] * np.roll(V, -1, axis=0)[:, 0]))
-    if abs(area2) <= 1e-12 * scale * scale:
-        raise InvalidContact(f"{field_name} must span a non-zero area, got collinear vertices")
-    if np.any(np.sign(area2) * turns < -1e-12 * scale * scale):
+    nxt = np.roll(edges, -1, axis=0)
+    turns = edges[:, 0] * nxt[:, 1] - edges[:, 1] * nxt[:, 0]
+    tol = 1e-12 * scale * scale
+    if np.any(turns > tol) and np.any(turns < -tol):
         raise InvalidContact(f"{field_name} must be a convex polygon in order, got a reflex or crossing vertex")
+    area2 = float(np.sum(V[:, 0] * np.roll(V, -1, axis=0)[:, 1] - V[:, 1] * np.roll(V, -1, axis=0)[:, 0]))
+    if abs(area2) <= tol:
+        raise InvalidContact(f"{field_name} must span a non-zero area, got collinear vertices")
+    if abs(float(np.sum(np.arctan2(turns, np.einsum("ij,ij->i", edges, nxt))))) > 2 * np.pi + 1e-9:
+        raise InvalidContact(f"{field_name} must be a simple convex polygon, got one that winds more than once")

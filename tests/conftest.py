@@ -190,7 +190,7 @@ def equality_projector(wcm):
     e = wcm.W[wcm.k - 2 * wcm.n_equalities :]
     if not len(e):
         return np.zeros((6, 6))
-    U, s, _ = np.linalg.svd(e.T, full_matrices=False)
+    U = np.linalg.svd(e.T, full_matrices=False)[0]
     B = U[:, : wcm.n_equalities]
     return B @ B.T
 

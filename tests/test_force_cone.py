@@ -48,7 +48,7 @@ def _walls(mu, tilt=0.0, per_wall=2, rng=None, width=0.6, sides=4):
 def test_vertical_chimney_allows_any_acceleration_for_any_friction(mu):
     cs = _walls(mu)
     assert cs.allows_arbitrary_com_acceleration() and positively_spans(cs.force_generators())
-    v, s = cs.paper_lp()
+    _, s = cs.paper_lp()
     assert s == pytest.approx(0.0, abs=1e-7)  # the paper's LP agrees: no dual vector but 0
 
 

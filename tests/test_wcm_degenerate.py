@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.optimize import linprog
 from conftest import cdd_inequalities, compare_with_lp, rows_match, sample_wrenches
+from scipy.optimize import linprog
 
 import mcwcm
 from mcwcm.cone import cone_facets
@@ -44,7 +44,7 @@ def test_two_point_contacts_span_five_dimensions(rng):
 def test_contacts_on_a_line_lose_the_moment_about_it(rng):
     line = np.array([1.0, 2.0, 0.5]) / np.linalg.norm([1.0, 2.0, 0.5])
     contacts = [mcwcm.point_contact(0.3 * t * line, n, 0.8, sides=6)
-                for t, n in zip((-1, 0, 1, 2), ([0, 0, 1], [0.2, 0, 1], [0, -0.3, 1], [0.1, 0.1, 1]))]
+                for t, n in zip((-1, 0, 1, 2), ([0, 0, 1], [0.2, 0, 1], [0, -0.3, 1], [0.1, 0.1, 1]), strict=True)]
     cs = mcwcm.ContactSet(contacts)
     wcm = check_against_lp(cs, [0.2, -0.1, 1.0], rng)
     assert wcm.dimension == 5 and wcm.n_equalities == 1

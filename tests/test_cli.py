@@ -1,0 +1,114 @@
+"""The ``mcwcm`` command, run as a user would (subprocesses) and in-process for error paths."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import mcwcm
+from mcwcm import cli
+from mcwcm.cli import example_configurations
+
+EXAMPLES = {p.name: p for p in example_configurations()}
+
+
+def run(*args, timeout=120):
+    return subprocess.run([sys.executable, "-m", "mcwcm", *map(str, args)], capture_output=True, text=True, timeout=timeout)
+
+
+def test_analyze_text():
+    res = run("analyze", EXAMPLES["flat_ground.yaml"])
+    assert res.returncode == 0, res.stderr
+    assert "arbitrary CoM acceleration: no (all normals parallel, LP skipped" in res.stdout
+    assert "16 rows" in res.stdout and "standing still (90 kg): feasible" in res.stdout
+
+
+def test_analyze_json_has_the_fields_of_design_md():
+    res = run("analyze", EXAMPLES["incline_45.yaml"], "--json", "--com", 0.1, 0, 0.8)
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["arbitrary_com_acceleration"] is False and out["point"] == [0.1, 0.0, 0.8]
+    assert len(out["W"]) == out["rows"] > 0 and all(len(r) == 6 for r in out["W"])
+    assert set(out["timing_ms"]) == {"force_cone", "wcm", "shift"} and out["static_margin"] > 0
+    # the printed W is the library's W
+    cfg = mcwcm.config.load_configuration(EXAMPLES["incline_45.yaml"])
+    assert len(cfg.contact_set.wcm([0.1, 0, 0.8]).W) == out["rows"]
+
+
+def test_analyze_chimney_json():
+    out = json.loads(run("analyze", EXAMPLES["chimney.yaml"], "--json").stdout)
+    assert out["arbitrary_com_acceleration"] is True and out["W"] == [] and out["dimension"] == 6
+
+
+def test_demo_prints_one_table():
+    res = run("demo")
+    assert res.returncode == 0, res.stderr
+    for name in EXAMPLES:
+        assert name in res.stdout
+    assert res.stdout.splitlines()[0].startswith("configuration")
+    js = json.loads(run("demo", "--json").stdout)
+    assert len(js["configurations"]) == len(EXAMPLES)
+
+
+BAD_FILE = """contacts:
+  - {position: [0, 0, 0], normal: [0, 0, 1], mu: 0.8}
+  - {position: [0, 1, 0], normal: [0, 0, 1], mu: -0.5}
+"""
+
+
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["analyze", "{bad}"], "error: contacts[1].mu must be > 0, got -0.5"),
+        (["analyze", "{missing}"], "no such file"),
+        (["analyze", "{malformed}"], "not valid YAML"),
+        (["analyze", "{flat}", "--com", "1", "nan", "0"], "error: argument --com: must be a finite number, got 'nan'"),
+        (["analyze", "{flat}", "--com", "1", "2"], "error: argument --com: expected 3 arguments"),
+        (["analyze"], "error: the following arguments are required: file"),
+        (["frobnicate"], "error: argument command: invalid choice"),
+        ([], "error: the following arguments are required: command"),
+    ],
+)
+def test_bad_input_is_one_line_and_status_2(args, message, tmp_path):
+    (tmp_path / "bad.yaml").write_text(BAD_FILE)
+    (tmp_path / "malformed.yaml").write_text("contacts: [\n")
+    paths = {"bad": tmp_path / "bad.yaml", "missing": tmp_path / "missing.yaml", "malformed": tmp_path / "malformed.yaml",
+             "flat": EXAMPLES["flat_ground.yaml"]}
+    res = run(*[a.format(**paths) for a in args])
+    assert res.returncode == 2
+    assert res.stdout == ""
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], res.stderr
+    assert "Traceback" not in res.stderr
+
+
+def test_solver_failure_is_status_3_with_its_status(monkeypatch, capsys):
+    def failing(self, point):
+        raise mcwcm.SolverError("qhull failed on 48 points in 5-D: QH6154 flat", solver="qhull", status="QH6154")
+
+    monkeypatch.setattr(mcwcm.ContactSet, "wcm", failing)
+    assert cli.main(["analyze", str(EXAMPLES["flat_ground.yaml"])]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "solver qhull" in err[0] and "QH6154" in err[0]
+
+
+def test_bench_quick_writes_json_and_plot(tmp_path):
+    pytest.importorskip("cdd")
+    pytest.importorskip("matplotlib")
+    res = run("bench", "--quick", "--json", tmp_path / "b.json", "--plot", tmp_path / "b.png", timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "| 12 x 4 |" in res.stdout
+    data = json.loads((tmp_path / "b.json").read_text())
+    assert {r["contacts"] for r in data["sizes"]} == {4, 12, 32}
+    for r in data["sizes"]:
+        assert r["rows"] == r["cdd_rows"] and r["wcm_ms"]["median"] > 0 and r["wcm_ms"]["runs"] >= 5
+    assert (tmp_path / "b.png").stat().st_size > 10_000
+
+
+def test_benchmark_script_runs_the_same_code():
+    import runpy
+
+    assert "main" in runpy.run_path("benchmarks/wcm.py", run_name="not_main")
