@@ -158,6 +158,38 @@ def bench_shift_rows(runs: int, seed: int) -> list[dict]:
     return [_shift_row(k, rng, runs) for k in SHIFT_ROWS]
 
 
+def chimney_configuration(rng: np.random.Generator, n: int, mu: float = 0.8) -> list:
+    """N contacts split over two vertical walls y = +-0.6 (normals into the gap), 4-sided pyramids.
+
+    The paper's climbing scenario, where every CoM acceleration is feasible (its first case).
+    """
+    contacts = []
+    for i in range(n):
+        side = 1.0 if i % 2 == 0 else -1.0
+        position = [rng.uniform(-0.2, 0.2), side * 0.6, rng.uniform(0.0, 1.6)]
+        contacts.append(point_contact(position, [0.0, -side, 0.0], mu, 4, name=f"c{i}"))
+    return contacts
+
+
+def bench_first_case(runs: int, seed: int) -> list[dict]:
+    """The first-case decision on chimney stances against the paper's LP through linprog.
+
+    4, 8 and 12 contacts, as the paper's LP timings; here the exact 3-D hull decides.
+    """
+    rng = np.random.default_rng(seed)
+    return [_first_case_row(ContactSet(chimney_configuration(rng, n)), runs) for n in (4, 8, 12)]
+
+
+def _first_case_row(cs: ContactSet, runs: int) -> dict:
+    U, normals = cs.force_generators(), np.stack([c.normal for c in cs.contacts], axis=1)
+    if not classify_force_cone(U, normals).arbitrary:
+        raise RuntimeError("a chimney stance of the benchmark is not in the paper's first case")
+    ours = Stat.of(time_call(lambda: classify_force_cone(U, normals), runs), 1e-3)
+    linprog = Stat.of(time_call(lambda: paper_lp(U), max(5, runs // 4)), 1e-3)
+    return {"contacts": len(cs), "generators": U.shape[1], "lp_ms": asdict(ours), "lp_linprog_ms": asdict(linprog),
+            "linprog_over_lp": linprog.median / ours.median}
+
+
 def machine() -> dict:
     """What the numbers were measured on."""
     import scipy
@@ -192,6 +224,7 @@ def run(quick: bool = False, seed: int = 2026, progress=print) -> dict:
         "quick": quick,
         "sizes": results,
         "shift_by_rows": bench_shift_rows(200 if quick else 2000, seed),
+        "first_case": bench_first_case(20 if quick else 200, seed),
     }
 
 
@@ -208,6 +241,13 @@ def table(result: dict) -> str:
             f"| {r['wcm_ms']['median']:.3f} | {r['shift_us']['median']:.1f} | {r['contains_us']['median']:.1f} "
             f"| {r['cdd_ms']['median']:.1f} | {r['cdd_over_wcm']:.0f}x | {rows} / {cdd_rows} |"
         )
+    lines.append("")
+    lines.append("| chimney stance (first case) | LP ours [ms] | LP linprog [ms] | linprog / ours | paper's LP [ms] |")
+    lines.append("|---|---|---|---|---|")
+    paper = {4: 0.2, 8: 0.35, 12: 0.55}
+    for r in result["first_case"]:
+        lines.append(f"| {r['contacts']} contacts, {r['generators']} generators | {r['lp_ms']['median']:.3f} "
+                     f"| {r['lp_linprog_ms']['median']:.2f} | {r['linprog_over_lp']:.0f}x | {paper[r['contacts']]} |")
     lines.append("")
     lines.append("| rows | shift [us] | contains [us] |")
     lines.append("|---|---|---|")
