@@ -29,7 +29,7 @@ from .exceptions import SolverError
 from .hull import hull_facets, merge_rows
 from .linalg import complement_of_direction, span_and_complement
 from .lp import max_support_direction
-from .tolerances import GENERATOR_CHECK_TOL, RANK_RTOL
+from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, RANK_RTOL
 
 
 @dataclass(frozen=True)
@@ -71,6 +71,11 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
     scale = np.linalg.norm(G, axis=0)
     Gs = G / scale  # unit generators: the same cone, and order-one numbers for every tolerance
     y_ok = y is not None and float(np.min(y @ Gs)) > 0.0
+    if y_ok and _clearly_full_rank(Gs):
+        A = _pointed_facets(Gs, y, frame)
+        result = ConeFacets(A, np.zeros((0, d)), d, 0, used_lp=False)
+        _check_generators(result, Gs)
+        return result
     span, complement = span_and_complement(Gs, RANK_RTOL)
     r = span.shape[1]
     if r == d and y_ok:
@@ -94,6 +99,17 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
         result = ConeFacets(A, complement.T.copy(), r, lineality, used_lp=not y_ok)
     _check_generators(result, Gs)
     return result
+
+
+def _clearly_full_rank(Gs: np.ndarray) -> bool:
+    """True when Gs (unit columns) has full row rank by a wide margin.
+
+    That is, the smallest eigenvalue of Gs Gs^T is above CLEAR_RANK_RTOL times the largest
+    (singular values within 1e-4). Cheaper than an SVD; anything closer goes through the SVD with
+    RANK_RTOL.
+    """
+    eig = np.linalg.eigvalsh(Gs @ Gs.T)
+    return bool(eig[0] > CLEAR_RANK_RTOL * eig[-1])
 
 
 def _pointed_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> np.ndarray:

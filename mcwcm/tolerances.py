@@ -35,6 +35,11 @@ CENTRAL_DIRECTION_MIN_MARGIN = 0.2
 #: genuine directions in a robot's contact set are above 1e-6 relative.
 RANK_RTOL = 1e-10
 
+#: A generator matrix is full rank without an SVD when the eigenvalues of its Gram matrix are
+#: within this ratio (singular values within 1e-4): far from RANK_RTOL, so rounding in the Gram
+#: matrix (about 1e-16 relative) cannot change the answer.
+CLEAR_RANK_RTOL = 1e-8
+
 #: Two unit WCM rows closer than this (Euclidean) are one facet. Qhull's triangulated pieces of a
 #: facet carry the same hyperplane up to about 1e-13; distinct facets of the cones met here
 #: differ by far more than 1e-8.
