@@ -13,7 +13,9 @@ Case by case (PAPER.md, section 3):
   of their (d-1)-dimensional hull are the facets of C.
 * Lower-dimensional cones (one contact, contacts on a line): the hull is taken in the cone's own
   linear span, and the span's complement gives the equality rows.
-* No y known, or cones that contain a line: one LP (max-support, Goldman-Tucker) splits the
+* The whole span (a chimney: every wrench feasible): certified without an LP by a strictly
+  positive combination of the generators that sums to zero.
+* Otherwise, no y known, or cones that contain a line: one LP (max-support, Goldman-Tucker) splits the
   generators into those in the lineality space L of C and the others, and gives a y that is
   positive on the others. C = L + (pointed cone in the complement of L), whose hull gives the
   inequality rows; C = R^d gives none.
@@ -29,7 +31,7 @@ from .exceptions import SolverError
 from .hull import hull_facets, merge_rows
 from .linalg import complement_of_direction, span_and_complement
 from .lp import max_support_direction
-from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, RANK_RTOL
+from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, POSITIVE_DEPENDENCY_MIN, RANK_RTOL
 
 
 @dataclass(frozen=True)
@@ -72,21 +74,23 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
     Gs = G / scale  # unit generators: the same cone, and order-one numbers for every tolerance
     y_ok = y is not None and float(np.min(y @ Gs)) > 0.0
     if y_ok and _clearly_full_rank(Gs):
-        A = _pointed_facets(Gs, y, frame)
-        result = ConeFacets(A, np.zeros((0, d)), d, 0, used_lp=False)
-        _check_generators(result, Gs)
-        return result
-    span, complement = span_and_complement(Gs, RANK_RTOL)
-    r = span.shape[1]
+        span, complement = None, np.zeros((d, 0))
+    else:
+        span, complement = span_and_complement(Gs, RANK_RTOL)
+    r = d if span is None else span.shape[1]
     if r == d and y_ok:
         A = _pointed_facets(Gs, y, frame)
         result = ConeFacets(A, np.zeros((0, d)), d, 0, used_lp=False)
     else:
         H = span.T @ Gs  # coordinates in the span, shape (r, N)
+        used_lp = False
         if y_ok:
             yr, inside_lineality = span.T @ y, np.zeros(N, dtype=bool)
+        elif _strictly_positive_dependency(H):
+            yr, inside_lineality = None, np.ones(N, dtype=bool)  # the cone is its whole span
         else:
             yr, inside_lineality = max_support_direction(H)
+            used_lp = True
         lin_basis, lin_complement = span_and_complement(H[:, inside_lineality], RANK_RTOL)
         lineality = lin_basis.shape[1] if inside_lineality.any() else 0
         if lineality == r:
@@ -96,9 +100,21 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
             Hp = Q.T @ H[:, ~inside_lineality]
             A = _pointed_facets(Hp, Q.T @ yr, None) @ Q.T @ span.T
             A = merge_rows(A / np.linalg.norm(A, axis=1, keepdims=True))
-        result = ConeFacets(A, complement.T.copy(), r, lineality, used_lp=not y_ok)
+        result = ConeFacets(A, complement.T.copy(), r, lineality, used_lp=used_lp)
     _check_generators(result, Gs)
     return result
+
+
+def _strictly_positive_dependency(H: np.ndarray) -> bool:
+    """True when a strictly positive alpha has H alpha = 0, so the cone of H is its whole span.
+
+    Tries the all-ones vector projected onto the null space of H (shape (r, N), full row rank):
+    an exact certificate when every entry stays above POSITIVE_DEPENDENCY_MIN. Symmetric stances
+    such as a chimney pass; where it fails, the max-support LP decides.
+    """
+    ones = np.ones(H.shape[1])
+    alpha = ones - H.T @ np.linalg.solve(H @ H.T, H @ ones)
+    return bool(alpha.min() > POSITIVE_DEPENDENCY_MIN and np.abs(H @ alpha).max() < GENERATOR_CHECK_TOL)
 
 
 def _clearly_full_rank(Gs: np.ndarray) -> bool:

@@ -49,6 +49,11 @@ ROW_MERGE_TOL = 1e-8
 #: scaled to unit force part): the post-condition that catches a wrong facet before it is used.
 GENERATOR_CHECK_TOL = 1e-7
 
+#: A strictly positive dependency certifies that a cone is its whole span when the all-ones vector,
+#: projected onto the null space of the unit generators, stays above this in every entry. The
+#: entries start at 1 and move by O(1); rounding moves them by about 1e-15.
+POSITIVE_DEPENDENCY_MIN = 1e-6
+
 #: Support threshold of the max-support LP: a generator belongs to the lineality space when the
 #: LP's t_j (which is 0 or 1 at the optimum) is below this.
 LINEALITY_SUPPORT_THRESHOLD = 0.5

@@ -195,3 +195,19 @@ def test_single_contact_any_number_of_sides(sides, rng):
     cs = mcwcm.ContactSet([mcwcm.point_contact([0, 0, 0], [0.3, -0.2, 1], 1.2, sides)])
     wcm = check_against_lp(cs, [0.1, 0.2, 0.9], rng, trials=3)
     assert wcm.k == sides + 6
+
+
+def test_whole_space_by_certificate_and_by_lp_agree(monkeypatch):
+    import mcwcm.cone as cone
+
+    G = _chimney().wrench_generators([0, 0, 0.9])
+    by_certificate = cone_facets(G)
+    assert not by_certificate.used_lp and by_certificate.lineality == 6 and len(by_certificate.inequalities) == 0
+    monkeypatch.setattr(cone, "_strictly_positive_dependency", lambda H: False)
+    by_lp = cone_facets(G)
+    assert by_lp.used_lp and by_lp.lineality == 6 and len(by_lp.inequalities) == 0
+    # a subspace (two opposite point contacts: 5-D) takes the same two routes to the same answer
+    two = mcwcm.ContactSet([mcwcm.point_contact([0.0, 0.5, 1.0], [0, -1, 0], 0.8), mcwcm.point_contact([0.0, -0.5, 1.0], [0, 1, 0], 0.8)])
+    assert cone_facets(two.wrench_generators([0, 0, 0.7])).lineality == 5
+    monkeypatch.undo()
+    assert cone_facets(two.wrench_generators([0, 0, 0.7])).lineality == 5
