@@ -29,9 +29,9 @@ import numpy as np
 
 from .exceptions import SolverError
 from .hull import hull_facets, merge_rows
-from .linalg import complement_of_direction, span_and_complement
+from .linalg import complement_of_direction, positive_null_combination, span_and_complement
 from .lp import max_support_direction
-from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, POSITIVE_DEPENDENCY_MIN, RANK_RTOL
+from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, RANK_RTOL
 
 
 @dataclass(frozen=True)
@@ -108,13 +108,10 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
 def _strictly_positive_dependency(H: np.ndarray) -> bool:
     """True when a strictly positive alpha has H alpha = 0, so the cone of H is its whole span.
 
-    Tries the all-ones vector projected onto the null space of H (shape (r, N), full row rank):
-    an exact certificate when every entry stays above POSITIVE_DEPENDENCY_MIN. Symmetric stances
-    such as a chimney pass; where it fails, the max-support LP decides.
+    An exact certificate (`positive_null_combination`); symmetric stances such as a chimney pass,
+    and where it finds nothing the max-support LP decides.
     """
-    ones = np.ones(H.shape[1])
-    alpha = ones - H.T @ np.linalg.solve(H @ H.T, H @ ones)
-    return bool(alpha.min() > POSITIVE_DEPENDENCY_MIN and np.abs(H @ alpha).max() < GENERATOR_CHECK_TOL)
+    return positive_null_combination(H) is not None
 
 
 def _clearly_full_rank(Gs: np.ndarray) -> bool:

@@ -9,7 +9,10 @@ The decision is exact and needs no LP solver:
 1. All contact normals parallel (the paper's phase 6): v is the common normal, skip the rest.
 2. A central direction (the mean unit generator) that makes an acute angle with every unit
    generator certifies "not arbitrary" and is a valid v.
-3. Otherwise the 3-D convex hull (Qhull) of the unit generators together with the origin decides:
+3. A strictly positive combination of the unit generators that sums to zero (the all-ones vector
+   projected onto their null space) certifies "arbitrary" when the depth it proves,
+   min(alpha) sigma_min / (2 sum(alpha)), exceeds FORCE_SPAN_TOL (see `_positive_combination_depth`).
+4. Otherwise the 3-D convex hull (Qhull) of the unit generators together with the origin decides:
    the origin is deep inside it (inradius > FORCE_SPAN_TOL) exactly when the generators positively
    span R^3; else the hull's facets through the origin are the facets of the force cone, and the
    sum of their inward normals is a v when the dual cone has an interior.
@@ -23,6 +26,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from .exceptions import SolverError
+from .linalg import positive_null_combination
 from .tolerances import CENTRAL_DIRECTION_MIN_MARGIN, FORCE_SPAN_TOL, PARALLEL_NORMALS_TOL
 
 
@@ -37,7 +41,9 @@ class ForceCone:
             or contains a line).
         margin: For arbitrary cones, minus the inradius (< 0) of the hull of the unit generators
             about the origin; otherwise min_j v . u_j / |u_j| (> 0 when v exists, 0 when it does not).
-        method: ``"parallel normals"``, ``"central direction"`` or ``"hull"``: what decided it.
+        method: ``"parallel normals"``, ``"central direction"``, ``"positive combination"`` or
+            ``"hull"``: what decided it. With ``"positive combination"`` the margin is minus a
+            lower bound of the inradius.
     """
 
     arbitrary: bool
@@ -83,10 +89,31 @@ def classify_force_cone(U: np.ndarray, normals: np.ndarray | None = None) -> For
     central_margin = float(np.min((mean / norm) @ Uh)) if norm > 0 else -1.0
     if central_margin >= CENTRAL_DIRECTION_MIN_MARGIN:
         return ForceCone(False, mean / norm, central_margin, "central direction")
+    depth = _positive_combination_depth(Uh)
+    if depth > FORCE_SPAN_TOL:
+        return ForceCone(True, None, -depth, "positive combination")
     hull_cone = _classify_by_hull(Uh)
     if central_margin > hull_cone.margin and not hull_cone.arbitrary:
         return ForceCone(False, mean / norm, central_margin, "central direction")
     return hull_cone
+
+
+def _positive_combination_depth(Uh: np.ndarray) -> float:
+    """A lower bound of the inradius of conv(unit generators) about the origin, or 0.
+
+    alpha from `positive_null_combination` satisfies Uh alpha = 0, alpha > 0. Then for any unit d,
+    sum_j alpha_j (d . u_j) = 0, so the negative terms balance the positive ones, whose sum is at
+    least min(alpha) |Uh^T d|_1 / 2 >= min(alpha) sigma_min(Uh) / 2; hence some generator has
+    d . u_j <= -min(alpha) sigma_min / (2 sum(alpha)): that is the bound returned.
+
+    Args:
+        Uh: Shape (3, N), unit generators of rank 3.
+    """
+    alpha = positive_null_combination(Uh)
+    if alpha is None:
+        return 0.0
+    sigma_min = float(np.sqrt(max(np.linalg.eigvalsh(Uh @ Uh.T)[0], 0.0)))
+    return float(alpha.min()) * sigma_min / (2.0 * float(alpha.sum()))
 
 
 def _classify_by_hull(Uh: np.ndarray) -> ForceCone:

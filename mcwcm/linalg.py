@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .tolerances import RANK_RTOL
+from .tolerances import POSITIVE_DEPENDENCY_MIN, RANK_RTOL
 
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -36,6 +36,30 @@ def span_and_complement(A: np.ndarray, rtol: float = RANK_RTOL) -> tuple[np.ndar
     U, s, _ = np.linalg.svd(A, full_matrices=True)
     r = int(np.sum(s > rtol * s[0])) if s[0] > 0 else 0
     return U[:, :r], U[:, r:]
+
+
+def positive_null_combination(A: np.ndarray) -> np.ndarray | None:
+    """A strictly positive alpha with A alpha = 0, if the cheapest candidate is one; else None.
+
+    The candidate is the all-ones vector projected onto the null space of A (full row rank),
+    alpha = 1 - A^T (A A^T)^-1 A 1. It counts only when every entry stays above
+    POSITIVE_DEPENDENCY_MIN: with a trivial null space alpha is rounding noise (about 1e-16), which
+    must not pass for a dependency.
+
+    Args:
+        A: Shape (r, N), full row rank r, columns of order one.
+
+    Returns:
+        Shape (N,), or None.
+    """
+    ones = np.ones(A.shape[1])
+    try:
+        alpha = ones - A.T @ np.linalg.solve(A @ A.T, A @ ones)
+    except np.linalg.LinAlgError:  # A is not of full row rank: no certificate from here
+        return None
+    if alpha.min() > POSITIVE_DEPENDENCY_MIN and np.abs(A @ alpha).max() < POSITIVE_DEPENDENCY_MIN * 1e-3:
+        return alpha
+    return None
 
 
 def complement_of_direction(y: np.ndarray) -> np.ndarray:

@@ -129,3 +129,21 @@ def test_single_contact_is_never_arbitrary(rng):
     for _ in range(20):
         cs = mcwcm.ContactSet([mcwcm.point_contact(rng.normal(size=3), rng.normal(size=3), rng.uniform(0.05, 3), int(rng.integers(3, 12)))])
         assert not cs.allows_arbitrary_com_acceleration() and cs.force_cone().v is not None
+
+
+def test_positive_combination_depth_is_a_lower_bound_of_the_hull_inradius():
+    from mcwcm.force_cone import _classify_by_hull, _positive_combination_depth
+
+    rng = np.random.default_rng(13)
+    certified = 0
+    for i in range(300):
+        cs = random_contact_set(rng, random_contact_count(rng), ("around", "mixed")[i % 2])
+        U = cs.force_generators()
+        Uh = U / np.linalg.norm(U, axis=0)
+        bound, exact = _positive_combination_depth(Uh), _classify_by_hull(Uh)
+        if bound > 0:
+            certified += 1
+            assert exact.arbitrary and bound <= -exact.margin + 1e-12
+        if exact.arbitrary and bound > mcwcm.tolerances.FORCE_SPAN_TOL:
+            assert cs.force_cone().method == "positive combination"
+    assert certified > 30
