@@ -109,10 +109,10 @@ def _positive_combination_depth(Uh: np.ndarray) -> float:
     Args:
         Uh: Shape (3, N), unit generators of rank 3.
     """
-    alpha = positive_null_combination(Uh)
-    if alpha is None:
+    found = positive_null_combination(Uh)
+    if found is None:
         return 0.0
-    sigma_min = float(np.sqrt(max(np.linalg.eigvalsh(Uh @ Uh.T)[0], 0.0)))
+    alpha, sigma_min = found
     return float(alpha.min()) * sigma_min / (2.0 * float(alpha.sum()))
 
 

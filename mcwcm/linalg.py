@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .tolerances import POSITIVE_DEPENDENCY_MIN, RANK_RTOL
+from .tolerances import CLEAR_RANK_RTOL, POSITIVE_DEPENDENCY_MIN, RANK_RTOL
 
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -38,27 +38,28 @@ def span_and_complement(A: np.ndarray, rtol: float = RANK_RTOL) -> tuple[np.ndar
     return U[:, :r], U[:, r:]
 
 
-def positive_null_combination(A: np.ndarray) -> np.ndarray | None:
+def positive_null_combination(A: np.ndarray) -> tuple[np.ndarray, float] | None:
     """A strictly positive alpha with A alpha = 0, if the cheapest candidate is one; else None.
 
-    The candidate is the all-ones vector projected onto the null space of A (full row rank),
-    alpha = 1 - A^T (A A^T)^-1 A 1. It counts only when every entry stays above
-    POSITIVE_DEPENDENCY_MIN: with a trivial null space alpha is rounding noise (about 1e-16), which
-    must not pass for a dependency.
+    The candidate is the all-ones vector projected onto the null space of A,
+    alpha = 1 - A^T (A A^T)^-1 A 1 (one eigendecomposition of A A^T, which also gives sigma_min).
+    It counts only when every entry stays above POSITIVE_DEPENDENCY_MIN: with a trivial null space
+    alpha is rounding noise (about 1e-16), which must not pass for a dependency.
 
     Args:
-        A: Shape (r, N), full row rank r, columns of order one.
+        A: Shape (r, N), columns of order one.
 
     Returns:
-        Shape (N,), or None.
+        (alpha, sigma_min): shape (N,) and the smallest singular value of A; or None (also when
+        A is not clearly of full row rank, see CLEAR_RANK_RTOL).
     """
-    ones = np.ones(A.shape[1])
-    try:
-        alpha = ones - A.T @ np.linalg.solve(A @ A.T, A @ ones)
-    except np.linalg.LinAlgError:  # A is not of full row rank: no certificate from here
+    eig, V = np.linalg.eigh(A @ A.T)
+    if eig[0] <= CLEAR_RANK_RTOL * eig[-1]:  # not clearly full rank: leave it to the exact methods
         return None
+    ones = np.ones(A.shape[1])
+    alpha = ones - A.T @ (V @ ((V.T @ (A @ ones)) / eig))
     if alpha.min() > POSITIVE_DEPENDENCY_MIN and np.abs(A @ alpha).max() < POSITIVE_DEPENDENCY_MIN * 1e-3:
-        return alpha
+        return alpha, float(np.sqrt(eig[0]))
     return None
 
 
