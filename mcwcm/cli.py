@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from importlib import resources
 from pathlib import Path
@@ -142,8 +143,19 @@ def _demo(args) -> int:
 
 
 def main_entry() -> None:
-    """The console script: run `main` and exit with its status."""
-    sys.exit(main())
+    """The console script: run `main` and exit with its status.
+
+    A reader that closes the pipe early (``mcwcm analyze f.yaml --json | head``) ends the command
+    quietly with status 141, as a shell tool would, instead of a traceback.
+    """
+    try:
+        status = main()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        sys.exit(141)
+    sys.exit(status)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import mcwcm
@@ -112,3 +113,17 @@ def test_benchmark_script_runs_the_same_code():
     import runpy
 
     assert "main" in runpy.run_path("benchmarks/wcm.py", run_name="not_main")
+
+
+def test_a_closed_pipe_ends_quietly(tmp_path):
+    # a W of well over the 64 kB a pipe buffers, so that the writer meets the closed pipe
+    rng = np.random.default_rng(0)
+    contacts = [{"position": rng.uniform(-1, 1, 3).tolist(), "normal": [float(rng.normal(scale=0.3)), 0.0, 1.0], "mu": 0.8, "sides": 12}
+                for _ in range(10)]
+    (tmp_path / "big.json").write_text(json.dumps({"contacts": contacts}))
+    proc = subprocess.Popen([sys.executable, "-m", "mcwcm", "analyze", str(tmp_path / "big.json"), "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout.read(10) == b'{"file": "'
+    proc.stdout.close()
+    proc.wait(timeout=120)
+    assert proc.returncode == 141 and "Traceback" not in proc.stderr.read().decode()
