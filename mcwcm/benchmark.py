@@ -239,7 +239,7 @@ def table(result: dict) -> str:
         lines.append(
             f"| {r['contacts']} x {r['sides']} | {r['lp_ms']['median']:.3f} | {r['lp_linprog_ms']['median']:.2f} "
             f"| {r['wcm_ms']['median']:.3f} | {r['shift_us']['median']:.1f} | {r['contains_us']['median']:.1f} "
-            f"| {r['cdd_ms']['median']:.1f} | {r['cdd_over_wcm']:.0f}x | {rows} / {cdd_rows} |"
+            f"| {r['cdd_ms']['median']:.1f} | {r['cdd_over_wcm']:.1f}x | {rows} / {cdd_rows} |"
         )
     lines.append("")
     lines.append("| chimney stance (first case) | LP ours [ms] | LP linprog [ms] | linprog / ours | paper's LP [ms] |")
