@@ -70,8 +70,7 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
         SolverError: a solver failed, or the rows fail the check that every generator satisfies them.
     """
     d, N = G.shape
-    scale = np.linalg.norm(G, axis=0)
-    Gs = G / scale  # unit generators: the same cone, and order-one numbers for every tolerance
+    Gs = G / np.sqrt((G * G).sum(axis=0))  # unit generators: the same cone, and order-one numbers for every tolerance
     y_ok = y is not None and float(np.min(y @ Gs)) > 0.0
     if y_ok and _clearly_full_rank(Gs):
         span, complement = None, np.zeros((d, 0))
@@ -142,7 +141,8 @@ def _pointed_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> n
     points = (B.T @ (H / (y_hat @ H))).T
     a, c = hull_facets(points)
     rows = -(a @ B.T + c[:, None] * y_hat)
-    return rows / np.linalg.norm(rows, axis=1, keepdims=True)
+    # a is unit and B a is orthogonal to y_hat, so |row| = sqrt(1 + c^2)
+    return rows / np.sqrt(1.0 + c * c)[:, None]
 
 
 def _check_generators(result: ConeFacets, Gs: np.ndarray) -> None:

@@ -127,7 +127,9 @@ class ContactSet:
             frame[:3, :2] = rotation_from_z(fc.v)[:, :2]  # the paper's R_v frame, eqs. 7-8
             frame[3:, 2:] = np.eye(3)
         facets = cone_facets(G, y, frame)
-        W = np.vstack([facets.inequalities, facets.equalities, -facets.equalities])
+        W = facets.inequalities
+        if facets.equalities.shape[0]:
+            W = np.vstack([W, facets.equalities, -facets.equalities])
         return WCM._trusted(W, p.copy(), facets.equalities.shape[0], facets.lineality, fc)
 
     def transformed(self, rotation, translation) -> ContactSet:

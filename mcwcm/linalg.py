@@ -97,9 +97,9 @@ def rotation_from_z(normal: np.ndarray) -> np.ndarray:
     Returns:
         Shape (3, 3), orthonormal with det +1.
     """
-    n = np.asarray(normal, dtype=float)
-    c = n[2]
+    x, y, c = (float(a) for a in normal)
     if c < -1.0 + 1e-12:
         return np.diag([1.0, -1.0, -1.0])
-    K = skew(np.array([-n[1], n[0], 0.0]))  # [z x n]x
-    return np.eye(3) + K + K @ K / (1.0 + c)
+    # I + K + K^2 / (1 + c) with K = [z x n]x, written out
+    h = 1.0 / (1.0 + c)
+    return np.array([[1.0 - x * x * h, -x * y * h, x], [-x * y * h, 1.0 - y * y * h, y], [-x, -y, c]])
