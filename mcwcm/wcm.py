@@ -35,6 +35,8 @@ class WCM:
         W: Shape (k, 6), unit rows, read-only. Acts on the total contact wrench [F; M] on the robot,
             world frame, F in N and M in N m about `point`. k = 0 means every wrench is feasible.
             The last 2 * n_equalities rows are pairs (e, -e): the cone lies in the subspace e . x = 0.
+            The order of the inequality rows is Qhull's and carries no meaning (compare WCMs as
+            sets of rows).
         point: Shape (3,), world frame, metres: the point the moments are taken about (the CoM).
         n_equalities: Number of equality pairs at the end of W (0 when the cone is full-dimensional).
         lineality: Dimension of the largest subspace of wrenches inside the cone.

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from conftest import FAMILIES, assert_close, random_contact_count, random_contact_set, random_rotation, rows_match, same_cone
+from conftest import FAMILIES, random_contact_count, random_contact_set, random_rotation, rows_match, same_cone
 
 import mcwcm
 
@@ -26,7 +26,7 @@ def test_rigid_motion_maps_the_wcm(rng):
 def test_translation_of_contacts_and_point_changes_nothing(rng):
     cs = random_contact_set(rng, 10, "surfaces")
     point, t = np.array([0.0, 0.0, 0.9]), np.array([3.0, -2.0, 0.5])
-    assert_close(cs.transformed(np.eye(3), t).wcm(point + t).W, cs.wcm(point).W, atol=1e-10)
+    same_cone(cs.transformed(np.eye(3), t).wcm(point + t), cs.wcm(point), tol=1e-9)
 
 
 def test_rotating_about_the_normal_of_flat_ground(rng):
