@@ -35,7 +35,7 @@ import numpy as np
 import yaml
 
 from .contact_set import ContactSet
-from .contacts import Contact, point_contact, polygon, rectangle
+from .contacts import Contact, polygon, rectangle
 from .exceptions import ConfigError, InvalidContact
 from .linalg import rotation_from_z
 from .tolerances import MIN_NORMAL_NORM
@@ -182,4 +182,4 @@ def _contacts_of_entry(entry: object, f: str) -> list[Contact]:
         raise ConfigError(str(exc)) from None
 
 
-__all__ = ["Configuration", "configuration_from_document", "load_configuration", "parse_configuration", "point_contact"]
+__all__ = ["Configuration", "configuration_from_document", "load_configuration", "parse_configuration"]
