@@ -122,7 +122,7 @@ def _bench_configuration(contacts: list, rng: np.random.Generator, runs: int) ->
     """Every column's durations on one configuration, and the row counts (ours, cdd's)."""
     point = np.zeros(3)
     cs = ContactSet(contacts)
-    U, normals = cs.force_generators(), np.stack([c.normal for c in contacts], axis=1)
+    U, normals = cs.force_generators(), cs.normals
     wcm = cs.wcm(point)
     delta = rng.normal(scale=0.05, size=3)
     wrench = WCM.centroidal_wrench(90.0, rng.normal(size=3))
@@ -181,7 +181,7 @@ def bench_first_case(runs: int, seed: int) -> list[dict]:
 
 
 def _first_case_row(cs: ContactSet, runs: int) -> dict:
-    U, normals = cs.force_generators(), np.stack([c.normal for c in cs.contacts], axis=1)
+    U, normals = cs.force_generators(), cs.normals
     if not classify_force_cone(U, normals).arbitrary:
         raise RuntimeError("a chimney stance of the benchmark is not in the paper's first case")
     ours = Stat.of(time_call(lambda: classify_force_cone(U, normals), runs), 1e-3)

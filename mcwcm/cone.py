@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .exceptions import SolverError
-from .hull import hull_facets, merge_rows
+from .hull import hull_facets
 from .linalg import complement_of_direction, positive_null_combination, span_and_complement
 from .lp import max_support_direction
 from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, RANK_RTOL
@@ -85,7 +85,7 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
         used_lp = False
         if y_ok:
             yr, inside_lineality = span.T @ y, np.zeros(N, dtype=bool)
-        elif _strictly_positive_dependency(H):
+        elif positive_null_combination(H) is not None:  # a strictly positive dependency:
             yr, inside_lineality = None, np.ones(N, dtype=bool)  # the cone is its whole span
         else:
             yr, inside_lineality = max_support_direction(H)
@@ -97,20 +97,10 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
         else:
             Q = lin_complement if lineality else np.eye(r)  # (r, r - l)
             Hp = Q.T @ H[:, ~inside_lineality]
-            A = _pointed_facets(Hp, Q.T @ yr, None) @ Q.T @ span.T
-            A = merge_rows(A / np.linalg.norm(A, axis=1, keepdims=True))
+            A = _pointed_facets(Hp, Q.T @ yr, None) @ Q.T @ span.T  # orthonormal maps: rows stay unit
         result = ConeFacets(A, complement.T.copy(), r, lineality, used_lp=used_lp)
     _check_generators(result, Gs)
     return result
-
-
-def _strictly_positive_dependency(H: np.ndarray) -> bool:
-    """True when a strictly positive alpha has H alpha = 0, so the cone of H is its whole span.
-
-    An exact certificate (`positive_null_combination`); symmetric stances such as a chimney pass,
-    and where it finds nothing the max-support LP decides.
-    """
-    return positive_null_combination(H) is not None
 
 
 def _clearly_full_rank(Gs: np.ndarray) -> bool:

@@ -63,6 +63,11 @@ class ContactSet:
         """N, the total number of pyramid edges."""
         return self._U.shape[1]
 
+    @property
+    def normals(self) -> np.ndarray:
+        """The contacts' unit normals, one column per contact. Shape (3, n), world frame, read-only."""
+        return self._normals
+
     def force_generators(self) -> np.ndarray:
         """The paper's Upsilon: every pyramid edge in the world frame. Shape (3, N), read-only."""
         return self._U

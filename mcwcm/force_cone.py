@@ -23,9 +23,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from .exceptions import SolverError
+from .hull import hull_facets
 from .linalg import positive_null_combination
 from .tolerances import CENTRAL_DIRECTION_MIN_MARGIN, FORCE_SPAN_TOL, PARALLEL_NORMALS_TOL
 
@@ -120,13 +120,10 @@ def _classify_by_hull(Uh: np.ndarray) -> ForceCone:
     """The exact decision from the 3-D hull of the unit generators and the origin."""
     points = np.vstack([np.zeros((1, 3)), Uh.T])
     try:
-        # Qhull's own tolerances suffice here: the points are unit vectors and the origin.
-        hull = ConvexHull(points)
-    except QhullError as exc:  # the unit generators and the origin are coplanar
-        first = str(exc).strip().splitlines()[0]
-        raise SolverError(f"qhull failed on the force generators: {first}", solver="qhull", status=str(exc)) from None
-    normals = hull.equations[:, :3]  # outward unit normals; n . x + b <= 0 inside
-    offsets = -hull.equations[:, 3]  # n . x <= offsets
+        normals, c = hull_facets(points)  # outward unit normals: n . x + c <= 0 inside
+    except SolverError as exc:  # the unit generators and the origin are coplanar
+        raise SolverError(f"on the force generators: {exc}", solver=exc.solver, status=exc.status) from None
+    offsets = -c  # n . x <= offsets
     inradius = float(np.min(offsets))
     if inradius > FORCE_SPAN_TOL:
         return ForceCone(True, None, -inradius, "hull")

@@ -19,9 +19,8 @@ def hull_facets(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     Qhull is asked for its merged, non-simplicial facets directly (scipy's low-level interface, the
     options ConvexHull uses but without triangulation): one row per facet. Where that interface is
-    missing or changed,
-    the public ConvexHull is used, whose triangulated pieces of one facet ('Qt', always on) carry
-    one hyperplane and are merged here. The input is never joggled.
+    missing or changed, the public ConvexHull is used, whose triangulated pieces of one facet ('Qt',
+    always on) carry one hyperplane and are merged here. The input is never joggled.
 
     Args:
         points: Shape (n, e), e >= 1; the points must affinely span R^e.

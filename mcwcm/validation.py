@@ -35,6 +35,21 @@ def real_array(value: object, shape: tuple[int, ...], field: str, error: type[Mc
     return arr
 
 
+def cheap_array(value: object, shape: tuple[int, ...], field: str, error: type[McwcmError]) -> np.ndarray:
+    """A float array of the given shape without a copy or a finiteness check (for hot paths).
+
+    Anything that is not numbers of that shape gets `real_array`'s message; checking finiteness is
+    the caller's part, where it can be done more cheaply (e.g. on a result).
+    """
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or arr.shape != shape:
+        return real_array(value, shape, field, error)
+    return arr
+
+
 def real_number(value: object, field: str, error: type[McwcmError]) -> float:
     """A finite float (booleans and strings are refused)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):

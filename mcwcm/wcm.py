@@ -9,22 +9,11 @@ import numpy as np
 
 from .exceptions import InvalidWrench
 from .force_cone import ForceCone
-from .validation import positive_number, real_array
+from .validation import cheap_array, positive_number, real_array
 
 GRAVITY = (0.0, 0.0, -9.81)
 _INF = float("inf")
 _IDENTITY6 = np.eye(6)
-
-
-def _vector(value, shape: tuple[int, ...], field: str) -> np.ndarray:
-    """A float array of the given shape, cheaply (finiteness is the caller's check)."""
-    try:
-        v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        v = None
-    if v is None or v.shape != shape:
-        return real_array(value, shape, field, InvalidWrench)
-    return v
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,7 +82,7 @@ class WCM:
         Args:
             delta: Shape (3,), world frame, metres.
         """
-        d = _vector(delta, (3,), "delta")
+        d = cheap_array(delta, (3,), "delta", InvalidWrench)
         x, y, z = d.tolist()
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             real_array(delta, (3,), "delta", InvalidWrench)  # raises, naming the field
@@ -142,7 +131,7 @@ class WCM:
         Raises:
             InvalidWrench: the wrench is not 6 finite numbers.
         """
-        w = _vector(wrench, (6,), "wrench")
+        w = cheap_array(wrench, (6,), "wrench", InvalidWrench)
         if self.W.shape[0]:
             m = float((self.W @ w).min())
             if -_INF < m < _INF:  # W is finite, so a non-finite wrench always shows up here
