@@ -13,7 +13,7 @@ from .exceptions import InvalidContact, InvalidWrench
 from .force_cone import ForceCone, classify_force_cone
 from .linalg import rotation_from_z
 from .lp import paper_lp
-from .validation import real_array, rotation_matrix
+from .validation import cheap_array, real_array, rotation_matrix
 from .wcm import WCM
 
 
@@ -78,9 +78,9 @@ class ContactSet:
         Args:
             point: Shape (3,), world frame, metres.
         """
-        p = np.asarray(point, dtype=float)
-        if p.shape != (3,) or not np.isfinite(p).all():
-            p = real_array(point, (3,), "point", InvalidWrench)
+        p = cheap_array(point, (3,), "point", InvalidWrench)
+        if not np.isfinite(p).all():
+            p = real_array(point, (3,), "point", InvalidWrench)  # raises, naming the field
         r = self._P - p[:, None]
         U = self._U
         G = np.empty((6, U.shape[1]))

@@ -154,3 +154,10 @@ def test_transformed_rejects_a_bad_rotation(rng):
         cs.transformed(np.diag([1.0, 1.0, -1.0]), np.zeros(3))
     with pytest.raises(mcwcm.InvalidContact, match="translation"):
         cs.transformed(np.eye(3), [0, 0, np.nan])
+
+
+@pytest.mark.parametrize("bad", ["abc", [0, "x", 0], [[0, 0, 0]], None])
+def test_bad_point_for_wrench_generators_names_the_field(bad):
+    cs = mcwcm.ContactSet([mcwcm.point_contact([0, 0, 0], [0, 0, 1], 0.5)])
+    with pytest.raises(mcwcm.InvalidWrench, match="point"):
+        cs.wrench_generators(bad)
