@@ -5,7 +5,16 @@ After Nikolic, Borovac, Rakovic and Zigic, "Increased Mobility in Presence of Mu
 
 from .contact_set import ContactSet
 from .contacts import Contact, point_contact, polygon, pyramid_generators_local, rectangle
-from .exceptions import ConfigError, InvalidContact, InvalidWrench, McwcmError, MissingDependency, SolverError
+from .exceptions import (
+    ConfigError,
+    InvalidContact,
+    InvalidWrench,
+    McwcmError,
+    MissingDependency,
+    SolverError,
+    UnknownName,
+    UnreachableStance,
+)
 from .feasibility import wrench_feasible_lp, wrench_residual_lp
 from .force_cone import ForceCone
 from .wcm import GRAVITY, WCM
@@ -24,6 +33,8 @@ __all__ = [
     "McwcmError",
     "MissingDependency",
     "SolverError",
+    "UnknownName",
+    "UnreachableStance",
     "point_contact",
     "polygon",
     "pyramid_generators_local",

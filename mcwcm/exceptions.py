@@ -37,3 +37,32 @@ class SolverError(McwcmError, RuntimeError):
 
 class MissingDependency(McwcmError, ImportError):
     """An optional dependency is not installed; the message says how to install it."""
+
+
+class UnknownName(McwcmError, KeyError):
+    """A frame, robot surface, scene surface, scenario or phase name that does not exist.
+
+    The message lists the names that do exist.
+    """
+
+    def __str__(self) -> str:
+        # KeyError quotes its argument; a name error reads better as a plain sentence
+        return str(self.args[0]) if self.args else ""
+
+
+class UnreachableStance(McwcmError, RuntimeError):
+    """Inverse kinematics found no configuration that puts the robot on the requested contacts.
+
+    Attributes:
+        position_residual: Largest contact position error at the best configuration found, metres.
+        rotation_residual: Largest contact orientation error there, radians.
+        penetration: Deepest penetration of the robot into the scene there, metres (0 if none).
+        q: The best configuration found (for inspection), or None.
+    """
+
+    def __init__(self, message: str, *, position_residual: float, rotation_residual: float, penetration: float = 0.0, q=None) -> None:
+        super().__init__(message)
+        self.q = q
+        self.position_residual = position_residual
+        self.rotation_residual = rotation_residual
+        self.penetration = penetration
