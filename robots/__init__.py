@@ -1,0 +1,31 @@
+"""The robot layer: Talos from Pinocchio, its contact surfaces, scenes, stances (IK), scenarios.
+
+Installed as `mcwcm.robots`. Pinocchio is imported when a robot is loaded, not before.
+"""
+
+from .placement import Placement, Target
+from .robot import Robot
+from .scenario import Phase, PhaseResult, analyse, solve_phases
+from .scene import Block, Scene, SceneSurface, chimney_scene, wall_top_scene
+from .stance import Stance, solve_stance
+from .surfaces import RobotSurface
+from .talos import load_talos
+
+__all__ = [
+    "Block",
+    "Phase",
+    "PhaseResult",
+    "Placement",
+    "Robot",
+    "RobotSurface",
+    "Scene",
+    "SceneSurface",
+    "Stance",
+    "Target",
+    "analyse",
+    "chimney_scene",
+    "load_talos",
+    "solve_phases",
+    "solve_stance",
+    "wall_top_scene",
+]
