@@ -1,0 +1,73 @@
+"""Stances by inverse kinematics: residuals, joint limits, clearance, and clear failures."""
+
+import numpy as np
+import pytest
+from mcwcm.robots import load_talos
+from mcwcm.robots.placement import Placement
+from mcwcm.robots.scene import wall_top_scene
+from mcwcm.robots.stance import PENETRATION_TOL, solve_stance
+
+from mcwcm import InvalidContact, UnknownName, UnreachableStance
+
+FORWARD = (1.0, 0.0, 0.0)
+
+
+@pytest.fixture(scope="module")
+def talos():
+    return load_talos()
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return wall_top_scene(wall_x=0.55)
+
+
+def _within_limits(robot, q):
+    lo, hi = robot.model.lowerPositionLimit[7:], robot.model.upperPositionLimit[7:]
+    return bool(np.all(q[7:] >= lo) and np.all(q[7:] <= hi))
+
+
+def test_standing_stance_meets_its_placements(talos, scene):
+    placements = [Placement("left_sole", "ground", (0.0, 0.1), FORWARD), Placement("right_sole", "incline", (0.0, -0.12), FORWARD)]
+    st = solve_stance(talos, scene, placements)
+    assert st.position_residual < 1e-6 and st.rotation_residual < 1e-6 and st.penetration < PENETRATION_TOL
+    assert _within_limits(talos, st.q)
+    R, p = talos.frame_placement(st.q, "right_sole")
+    incline = scene.surface("incline")
+    assert np.linalg.norm(p - incline.point(0.0, -0.12)) < 1e-6
+    assert np.linalg.norm(-R[:, 2] - incline.normal) < 1e-6  # sole pressed flat on the incline
+    corners = talos.surface_corners(st.q, "right_sole")
+    assert np.all(np.abs((corners - incline.center) @ incline.normal) < 1e-6)
+    cs = st.contact_set()
+    assert len(cs) == 8
+    assert all(np.allclose(c.normal, incline.normal) for c in cs.contacts[4:])
+
+
+def test_out_of_reach_is_an_unreachable_stance(talos, scene):
+    far = [Placement("left_sole", "ground", (0.0, 0.1), FORWARD), Placement("left_hand", "wall.top", (-0.17, 2.5))]
+    with pytest.raises(UnreachableStance, match="no stance puts") as info:
+        solve_stance(talos, scene, far, max_iterations=60)
+    assert info.value.position_residual > 0.5
+    assert info.value.q.shape == (39,)
+
+
+def test_feet_too_far_apart_is_unreachable(talos, scene):
+    """A scene with no reachable stance for the request: soles 2 m apart."""
+    wide = [Placement("left_sole", "ground", (0.0, 1.0), FORWARD), Placement("right_sole", "ground", (0.0, -1.0), FORWARD)]
+    with pytest.raises(UnreachableStance):
+        solve_stance(talos, scene, wide, max_iterations=80)
+
+
+def test_bad_requests(talos, scene):
+    with pytest.raises(UnknownName, match="no surface 'left_paw'"):
+        solve_stance(talos, scene, [Placement("left_paw", "ground")])
+    with pytest.raises(UnknownName, match="no surface 'roof'"):
+        solve_stance(talos, scene, [Placement("left_sole", "roof")])
+    with pytest.raises(InvalidContact, match="at least one"):
+        solve_stance(talos, scene, [])
+    with pytest.raises(InvalidContact, match="each robot surface once"):
+        solve_stance(talos, scene, [Placement("left_sole", "ground"), Placement("left_sole", "ground", (0.5, 0.0))])
+    with pytest.raises(InvalidContact, match=r"\.at must lie within"):
+        solve_stance(talos, scene, [Placement("left_sole", "wall.top", (0.0, 5.0))])
+    with pytest.raises(InvalidContact, match="heading must not be along the surface normal"):
+        solve_stance(talos, scene, [Placement("left_sole", "ground", heading=(0, 0, 1))])
