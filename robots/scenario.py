@@ -1,0 +1,140 @@
+"""Running a scenario: stances phase by phase, and each phase's WCM with its timings.
+
+A scenario is a scene and a list of phases; a phase lists the placements that hold in it.
+Phases are solved in order, each starting from the previous stance. A placement that carries on
+into the next phase (same surface, same spot) keeps the heading it was given in the phase where
+it was made, so a hand that stays put does not turn under inverse kinematics.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from mcwcm.benchmark import cdd_span_to_face, time_call
+from mcwcm.contact_set import ContactSet
+from mcwcm.exceptions import MissingDependency
+from mcwcm.force_cone import classify_force_cone
+from mcwcm.lp import paper_lp
+
+from .placement import Placement
+from .robot import Robot
+from .scene import Scene
+from .stance import Stance, solve_stance
+
+#: Each timed step runs this many times; the tables give the median.
+TIMING_RUNS = 15
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One contact phase: its name, its placements and the paper's figures for it (if any)."""
+
+    name: str
+    placements: tuple[Placement, ...]
+    paper: dict = dataclasses.field(default_factory=dict)
+
+
+@dataclass(frozen=True, eq=False)
+class PhaseResult:
+    """A phase solved and analysed.
+
+    Attributes:
+        phase: The phase.
+        stance: Its stance (q, residuals).
+        contact_set: Its contacts, where Pinocchio puts them (4-sided pyramids unless told).
+        wcm: The WCM about the stance's CoM.
+        timing_ms: Medians: ``lp`` (our first-case decision), ``lp_linprog`` (the paper's LP,
+            eq. 5, HiGHS), ``wcm`` (fresh ContactSet to W), ``shifted`` (eq. 14, a 1 cm shift),
+            ``cdd`` (double description of the same cone; None when pycddlib is missing or fails).
+        cdd_rows: Rows of cdd's answer, or None.
+    """
+
+    phase: Phase
+    stance: Stance
+    contact_set: ContactSet
+    wcm: object
+    timing_ms: dict
+    cdd_rows: int | None
+
+    @property
+    def lp_skipped(self) -> bool:
+        """True when the classification needed no LP (all contact normals parallel)."""
+        return self.contact_set.force_cone().lp_skipped
+
+    def to_json(self) -> dict:
+        """The phase as plain JSON data (see `mcwcm scenario --json`)."""
+        cs = self.contact_set
+        return {
+            "name": self.phase.name,
+            "contacts": [
+                {"name": c.name, "position": c.position.tolist(), "rotation": c.rotation.tolist(), "mu": c.mu, "sides": c.sides}
+                for c in cs
+            ],
+            "com": self.stance.com.tolist(),
+            "mass": self.stance.robot.mass,
+            "q": self.stance.q.tolist(),
+            "residual": {"position_m": self.stance.position_residual, "rotation_rad": self.stance.rotation_residual,
+                         "penetration_m": self.stance.penetration},
+            "arbitrary_com_acceleration": cs.allows_arbitrary_com_acceleration(),
+            "lp_skipped": self.lp_skipped,
+            "rows": self.wcm.k,
+            "cdd_rows": self.cdd_rows,
+            "W": self.wcm.W.tolist(),
+            "timing_ms": self.timing_ms,
+            "paper": self.phase.paper,
+        }
+
+
+def _median_ms(step, runs: int) -> float:
+    return 1e3 * float(np.median(time_call(step, runs, warmup=1)))
+
+
+def _cdd(G: np.ndarray) -> int | None:
+    """Cdd's row count for cone(G), or None when pycddlib is missing or fails.
+
+    Its float mode can report a "numerical inconsistency" on these cones (see STACK.md).
+    """
+    try:
+        return cdd_span_to_face(G)
+    except (MissingDependency, RuntimeError):
+        return None
+
+
+def analyse(phase: Phase, stance: Stance, sides: int = 4, mu: float | None = None, runs: int = TIMING_RUNS) -> PhaseResult:
+    """The phase's contact set and WCM about the CoM, with timings (medians of `runs`)."""
+    contacts = stance.contacts(sides, mu)
+    cs = ContactSet(contacts)
+    com = stance.com
+    wcm = cs.wcm(com)
+    U, normals = cs.force_generators(), cs.normals
+    G = cs.wrench_generators(com)
+    delta = np.array([0.01, 0.0, 0.0])
+    cdd_rows = _cdd(G)
+    timing = {
+        "lp": _median_ms(lambda: classify_force_cone(U, normals), runs),
+        "lp_linprog": _median_ms(lambda: paper_lp(U), max(3, runs // 3)),
+        "wcm": _median_ms(lambda: ContactSet(contacts).wcm(com), runs),
+        "shifted": _median_ms(lambda: wcm.shift(delta), 10 * runs),
+        "cdd": None if cdd_rows is None else _median_ms(lambda: _cdd(G), max(3, runs // 3)),
+    }
+    return PhaseResult(phase, stance, cs, wcm, timing, cdd_rows)
+
+
+def solve_phases(robot: Robot, scene: Scene, phases: list[Phase], q_start=None, max_iterations: int = 500) -> list[Stance]:
+    """The stance of every phase, in order (see the module docstring on carried-over placements)."""
+    stances = []
+    q = robot.q_reference if q_start is None else q_start
+    kept: dict[tuple, Placement] = {}
+    for phase in phases:
+        placements = [kept.get((p.surface, p.on, tuple(p.at)), p) for p in phase.placements]
+        stance = solve_stance(robot, scene, placements, q_start=q, max_iterations=max_iterations)
+        stances.append(stance)
+        q = stance.q
+        kept = {}
+        for p in placements:
+            R, _ = robot.frame_placement(stance.q, p.surface)
+            kept[(p.surface, p.on, tuple(p.at))] = dataclasses.replace(p, heading=tuple(R[:, 0]))
+    return stances

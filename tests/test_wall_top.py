@@ -1,0 +1,72 @@
+"""Scenario 2 (Table I): six phases with the table's contacts, stances within 1 mm / 1 mrad,
+phase 6 without an LP, and every phase's W against the LP on sampled wrenches."""
+
+import itertools
+
+import numpy as np
+import pytest
+from conftest import compare_with_lp, sample_wrenches
+from mcwcm.robots import load_talos, wall_top
+from mcwcm.robots.scenario import analyse, solve_phases
+
+
+@pytest.fixture(scope="module")
+def results():
+    robot = load_talos()
+    phases = wall_top.phases()
+    stances = solve_phases(robot, wall_top.scene(), phases)
+    return [analyse(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
+
+
+def test_contact_counts_are_table_one(results):
+    assert [len(r.contact_set) for r in results] == [8, 12, 10, 10, 12, 12]
+    assert [r.phase.paper["contacts"] for r in results] == [8, 12, 10, 10, 12, 12]
+
+
+def test_stances_within_one_millimetre_and_milliradian(results):
+    for r in results:
+        s = r.stance
+        assert s.position_residual < 1e-3 and s.rotation_residual < 1e-3 and s.penetration < 1e-3, r.phase.name
+
+
+def test_only_phase_six_skips_the_lp(results):
+    assert [r.lp_skipped for r in results] == [False] * 5 + [True]
+    assert not any(r.contact_set.allows_arbitrary_com_acceleration() for r in results)
+
+
+def test_hands_lie_palm_face_down_on_the_wall_top(results):
+    """The hands' heading is left free (IK turns them); their patch must still face down."""
+    for r in results[1:]:
+        for name in ("left_hand", "right_hand"):
+            if any(t.surface.name == name for t in r.stance.targets):
+                R, _ = r.stance.robot.frame_placement(r.stance.q, name)
+                assert np.linalg.norm(R[:, 2] - [0, 0, -1]) < 1e-3, (r.phase.name, name)
+
+
+def test_carried_over_contacts_stay_put(results):
+    """A hand that stays on the wall top from one phase to the next does not move."""
+    right_hand = [np.array([c.position for c in r.contact_set if c.name.startswith("right_hand")]) for r in results[1:]]
+    for a, b in itertools.pairwise(right_hand):
+        assert np.abs(a - b).max() < 1e-5
+
+
+def test_every_phase_w_agrees_with_the_lp(results):
+    rng = np.random.default_rng(11)
+    for r in results:
+        com = r.stance.com
+        G = r.contact_set.wrench_generators(com)
+        wrenches = [w for _ in range(6) for w in sample_wrenches(rng, G, r.wcm)]
+        bad, checked = compare_with_lp(r.contact_set, r.wcm, com, wrenches)
+        assert checked >= 30 and not bad, (r.phase.name, bad[:3])
+        shifted = r.wcm.shift([0.02, -0.01, 0.03])
+        bad, checked = compare_with_lp(r.contact_set, shifted, com + np.array([0.02, -0.01, 0.03]), wrenches)
+        assert checked >= 30 and not bad, (r.phase.name, "shifted", bad[:3])
+
+
+def test_json_has_the_documented_fields(results):
+    doc = results[0].to_json()
+    for key in ("name", "contacts", "com", "mass", "arbitrary_com_acceleration", "W", "timing_ms"):
+        assert key in doc
+    assert set(doc["timing_ms"]) >= {"lp", "wcm", "shifted", "cdd"}
+    assert set(doc["contacts"][0]) >= {"name", "position", "rotation", "mu", "sides"}
+    assert np.array(doc["W"]).shape == (results[0].wcm.k, 6)
