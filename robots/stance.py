@@ -117,10 +117,9 @@ class _Vertices:
 
 def _primitive_corners(geometry) -> np.ndarray | None:
     """Corners of the bounding box of a primitive shape, or None if it has no box."""
-    for attr in ("halfSide",):
-        if hasattr(geometry, attr):
-            h = np.asarray(getattr(geometry, attr))
-            return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
+    if hasattr(geometry, "halfSide"):  # a box
+        h = np.asarray(geometry.halfSide)
+        return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
     if hasattr(geometry, "radius") and hasattr(geometry, "halfLength"):
         r, h = geometry.radius, geometry.halfLength
         return np.array([[sx * r, sy * r, sz * h] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
