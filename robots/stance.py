@@ -11,6 +11,7 @@ contacts are met to `POSITION_TOL` and `ROTATION_TOL` and nothing penetrates mor
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -126,14 +127,14 @@ def _primitive_corners(geometry) -> np.ndarray | None:
     return None
 
 
-_VERTEX_CACHE: dict[int, _Vertices] = {}
+# per robot object, dropped with it (an id()-keyed dict would hand a new robot a dead one's vertices)
+_VERTEX_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _vertices(robot: Robot) -> _Vertices:
-    key = id(robot)
-    if key not in _VERTEX_CACHE:
-        _VERTEX_CACHE[key] = _Vertices(robot)
-    return _VERTEX_CACHE[key]
+    if robot not in _VERTEX_CACHE:
+        _VERTEX_CACHE[robot] = _Vertices(robot)
+    return _VERTEX_CACHE[robot]
 
 
 def _unit(v: np.ndarray, fallback: np.ndarray) -> np.ndarray:
