@@ -1,12 +1,13 @@
 """Stances: a configuration q that puts chosen robot surfaces on scene surfaces, found by IK.
 
-The solver is damped least squares on two levels. Level 1: every contact surface's frame on its
-target (position, and orientation up to the turns the placement leaves free), and every robot
-mesh vertex out of the scene's blocks. Level 2, in the null space of level 1: the CoM over a
-wanted point (optional) and a pull towards a reference posture. Joints stay within their limits
-(a joint that would cross one is locked there for the step). The answer is accepted only if the
-contacts are met to `POSITION_TOL` and `ROTATION_TOL` and nothing penetrates more than
-`PENETRATION_TOL`; otherwise `UnreachableStance` reports the best residuals found.
+Each step is two prioritised least-squares levels under hard constraints (`ik_step`). Level 1:
+every contact surface's frame on its target (position, and orientation up to the turns the
+placement leaves free). Level 2, in the null space of level 1: the CoM over a wanted point
+(optional) and a pull towards a reference posture. Hard, on both levels: joint limits, a bounded
+step, and every robot mesh vertex near the scene kept out of its blocks (`CLEARANCE`). The answer
+is accepted only if the contacts are met to `POSITION_TOL` and `ROTATION_TOL` and nothing
+penetrates more than `PENETRATION_TOL`; otherwise `UnreachableStance` reports the best residuals
+found.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from mcwcm.contact_set import ContactSet
 from mcwcm.contacts import Contact
 from mcwcm.exceptions import InvalidContact, UnreachableStance
 
+from .ik_step import prioritised_step
 from .placement import Placement, Target, resolve
 from .robot import Robot
 from .scene import Scene
@@ -32,16 +34,31 @@ ROTATION_TOL = 1e-6
 #: Deepest accepted penetration of a robot mesh vertex into a scene block, metres: the soles'
 #: meshes are flat to about 1e-5 m, and 1 mm is below what a physical contact deforms.
 PENETRATION_TOL = 1e-3
-#: A vertex of a link that carries a contact and is deeper than this is pushed back to the surface
-#: (level 1). Half of PENETRATION_TOL: a link's mesh may dip a fraction of a millimetre below its
-#: own contact patch (Talos's wrist mesh does, by 0.12 mm, next to the hand patch), and pushing that
-#: out would fight the contact itself.
+#: Links carried by a contact link (a gripper's fingers) and its `NEIGHBOUR_LINKS` may dip this far
+#: into the scene, metres: they sit next to the contact patch, and a clearance would fight it.
 PUSH_DEPTH = 5e-4
-#: Every other link is pushed out of the blocks when it comes closer than this, metres (to half of it,
-#: so that the push switches off before the vertex reaches the surface). Small: an arm lying along
-#: the wall its hand presses on sits a few millimetres from it, and a larger margin would fight the
-#: contact.
+#: How many links before a contact link count as next to it (Talos's wrist and forearm: with the
+#: palm flat on a wall the forearm mesh comes within 0.5 mm of it).
+NEIGHBOUR_LINKS = 2
+#: Every other link keeps this far out of the blocks, metres. Small: an arm lying along the wall
+#: its hand presses on sits a few millimetres from it.
 CLEARANCE = 1e-3
+#: Vertices closer than this to a block (metres, beyond their limit) get a clearance row in a step.
+CLEARANCE_BAND = 1e-2
+#: The largest change of any coordinate in one step (metres for the base, radians): the initial
+#: and largest trust radius. A step that raises the merit is retried with a quarter of the radius;
+#: the search stops when the radius falls below MIN_STEP.
+MAX_STEP = 0.3
+MIN_STEP = 1e-9
+#: Merit of an iterate: contact error norm + this times the worst clearance violation (metres).
+VIOLATION_WEIGHT = 10.0
+#: Clearance violations up to this (metres) are tolerated, in the merit and in the QP's rows alike:
+#: the rows are first order, so a vertex held on its limit overshoots it by second-order amounts,
+#: and a zero tolerance would make the last short steps infeasible. Far below PENETRATION_TOL -
+#: PUSH_DEPTH.
+VIOLATION_SLACK = 1e-4
+#: Below this merit every step is accepted (rounding level).
+MERIT_FLOOR = 1e-12
 #: Weight of the posture pull on level 2 relative to the CoM task (metres vs radians).
 POSTURE_WEIGHT = 0.05
 #: Below this contact residual (metres + radians) the posture pull fades out linearly.
@@ -202,63 +219,66 @@ def solve_stance(
     q_post = q.copy() if q_posture is None else robot.configuration(q_posture)
     com_xy = None if com_target is None else np.asarray(com_target, dtype=float).reshape(2)
     frames = [robot.frame_id(t.surface.name) for t in targets]
-    # the joints that carry a contact surface, and the ones they carry (a gripper's fingers)
-    contact_joints = sorted({int(j) for f in frames for j in model.subtrees[model.frames[f].parentJoint]})
+    # the joints that carry a contact surface (their pose is the contact task's); the ones they
+    # carry (a gripper's fingers) and the NEIGHBOUR_LINKS before them (wrist, forearm) may touch
+    contact_carriers = sorted({int(model.frames[f].parentJoint) for f in frames})
+    contact_joints = sorted({int(j) for c in contact_carriers for j in model.subtrees[c]} | _ancestors(model, contact_carriers))
     vertices = _vertices(robot)
     lower = model.lowerPositionLimit[7:] + LIMIT_MARGIN
     upper = model.upperPositionLimit[7:] - LIMIT_MARGIN
     q[7:] = np.clip(q[7:], lower, upper)
 
-    best = None
-    for iteration in range(max_iterations + 1):
+    def measure(q):
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
-        rows, errors = [], []
-        pos_res = rot_res = 0.0
-        for fid, t in zip(frames, targets, strict=True):
-            M = data.oMf[fid]
-            J = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
-            R_target, free_axes = _nearest_target(t, M.rotation)
-            P = _complement(free_axes)
-            e_p = t.position - M.translation
-            e_r = P @ pin.log3(R_target @ M.rotation.T)
-            rows += [J[:3], P @ J[3:]]
-            errors += [e_p, e_r]
-            pos_res = max(pos_res, float(np.linalg.norm(e_p)))
-            rot_res = max(rot_res, float(np.linalg.norm(e_r)))
+        rows, errors, pos_res, rot_res = _contact_rows(pin, model, data, frames, targets)
         points, owner = vertices.world(data)
         depth, out = scene.depth(points)
-        penetration = float(depth.max()) if len(depth) else -np.inf
-        if best is None or (pos_res + rot_res, penetration) < (best[1] + best[2], best[3]):
-            best = (q.copy(), pos_res, rot_res, penetration)
-        if pos_res < POSITION_TOL and rot_res < ROTATION_TOL and penetration < PENETRATION_TOL:
-            return Stance(robot, q, targets, pos_res, rot_res, penetration, iteration)
-        if iteration == max_iterations:
+        limit = np.where(np.isin(owner, contact_joints), PUSH_DEPTH, -CLEARANCE)
+        checked = ~np.isin(owner, contact_carriers)
+        violation = max(0.0, float(np.max(depth[checked] - limit[checked], initial=-np.inf)) - VIOLATION_SLACK)
+        e = np.concatenate(errors)
+        return _State(q, np.vstack(rows), e, pos_res, rot_res, float(depth.max()), points, owner, depth, out, limit,
+                      checked, float(np.linalg.norm(e)) + VIOLATION_WEIGHT * violation)
+
+    state = measure(q)
+    best = state
+    radius = MAX_STEP
+    for iteration in range(max_iterations + 1):
+        s = state
+        if s.pos_res < POSITION_TOL and s.rot_res < ROTATION_TOL and s.penetration < PENETRATION_TOL:
+            return Stance(robot, s.q, targets, s.pos_res, s.rot_res, s.penetration, iteration)
+        if iteration == max_iterations or radius < MIN_STEP:
             break
-        in_contact = np.isin(owner, contact_joints)
-        pushed = np.flatnonzero(depth > np.where(in_contact, PUSH_DEPTH, -CLEARANCE))
-        for j in np.unique(owner[pushed]):
-            mine = pushed[owner[pushed] == j]
-            Jj = pin.getJointJacobian(model, data, int(j), pin.LOCAL_WORLD_ALIGNED)
-            r = points[mine] - data.oMi[int(j)].translation
-            # a point moves by J_lin dq + w x r, and out . (w x r) = (r x out) . w
-            rows.append(out[mine] @ Jj[:3] + np.cross(r, out[mine]) @ Jj[3:])
-            errors.append(np.where(in_contact[mine], depth[mine], 0.5 * (depth[mine] + CLEARANCE)))
-        J1 = np.vstack([np.atleast_2d(r) for r in rows])
-        e1 = np.concatenate(errors)
+        C, d = _clearance_rows(pin, model, data, s)
         # the pull fades near the answer, so that the last steps are plain Gauss-Newton on level 1
-        w = POSTURE_WEIGHT * min(1.0, (pos_res + rot_res) / FADE_RESIDUAL)
+        w = POSTURE_WEIGHT * min(1.0, (s.pos_res + s.rot_res) / FADE_RESIDUAL)
         secondary_J = [w * np.eye(model.nv)]
-        secondary_e = [w * pin.difference(model, q, q_post)]
+        secondary_e = [w * pin.difference(model, s.q, q_post)]
         if com_xy is not None:
-            Jc = pin.jacobianCenterOfMass(model, data, q, False)
+            Jc = pin.jacobianCenterOfMass(model, data, s.q, False)
             secondary_J.insert(0, Jc[:2])
             secondary_e.insert(0, com_xy - data.com[0][:2])
-        dq = _two_level_step(J1, e1, np.vstack(secondary_J), np.concatenate(secondary_e), q, lower, upper)
-        q = pin.integrate(model, q, dq)
-        q[7:] = np.clip(q[7:], lower, upper)
+        # Levenberg-Marquardt-style damping: large far from the answer, vanishing near it
+        damping = 1e-5 + 1e-2 * min(float(np.linalg.norm(s.e)), 1.0)
+        step_lower = np.full(model.nv, -radius)
+        step_upper = np.full(model.nv, radius)
+        step_lower[6:] = np.maximum(step_lower[6:], lower - s.q[7:])
+        step_upper[6:] = np.minimum(step_upper[6:], upper - s.q[7:])
+        dq = prioritised_step(s.J, s.e, damping, np.vstack(secondary_J), np.concatenate(secondary_e), C, d, step_lower, step_upper)
+        q_new = pin.integrate(model, s.q, dq)
+        q_new[7:] = np.clip(q_new[7:], lower, upper)
+        trial = measure(q_new)
+        # a trust region: a step that makes things worse is retried shorter
+        if trial.merit <= s.merit or trial.merit < MERIT_FLOOR:
+            state = trial
+            radius = min(MAX_STEP, 2.0 * radius)
+            if (state.pos_res + state.rot_res, state.penetration) < (best.pos_res + best.rot_res, best.penetration):
+                best = state
+        else:
+            radius /= 4.0
 
-    q_best, pos_res, rot_res, penetration = best
+    q_best, pos_res, rot_res, penetration = best.q, best.pos_res, best.rot_res, best.penetration
     raise UnreachableStance(
         f"no stance puts {names} on {[p.on for p in placements]} in scene {scene.name!r}: after {max_iterations} iterations the best "
         f"has contact errors {pos_res * 1e3:.3g} mm / {rot_res * 1e3:.3g} mrad and penetration {max(penetration, 0.0) * 1e3:.3g} mm",
@@ -266,33 +286,72 @@ def solve_stance(
     )
 
 
-def _dls(J: np.ndarray, e: np.ndarray, damping: float) -> np.ndarray:
-    """Argmin |J x - e|^2 + damping^2 |x|^2, via the rows' Gram matrix."""
-    return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(len(J)), e)
+def _ancestors(model, joints) -> set[int]:
+    """The `NEIGHBOUR_LINKS` joints before each of `joints` (not the free flyer or the universe)."""
+    found = set()
+    for j in joints:
+        for _ in range(NEIGHBOUR_LINKS):
+            j = int(model.parents[j])
+            if j <= 1:
+                break
+            found.add(j)
+    return found
 
 
-def _two_level_step(J1, e1, J2, e2, q, lower, upper) -> np.ndarray:
-    """One step: level 1 by damped least squares, level 2 in its null space.
+@dataclass(frozen=True, eq=False)
+class _State:
+    """One IK iterate and what the next step needs of it (world frame throughout)."""
 
-    Joints that would cross a limit are locked at it and the step is recomputed without them.
+    q: np.ndarray
+    J: np.ndarray  # Shape (k, nv): contact task rows
+    e: np.ndarray  # Shape (k,): contact errors
+    pos_res: float
+    rot_res: float
+    penetration: float  # deepest vertex of the whole robot, metres
+    points: np.ndarray  # Shape (p, 3): mesh vertices
+    owner: np.ndarray  # Shape (p,): joint of each vertex
+    depth: np.ndarray  # Shape (p,): depth in the scene
+    out: np.ndarray  # Shape (p, 3): way out of the scene
+    limit: np.ndarray  # Shape (p,): deepest allowed
+    checked: np.ndarray  # Shape (p,): vertices with a clearance (not on a contact link itself)
+    merit: float  # contact error norm + VIOLATION_WEIGHT * clearance violation
+
+
+def _contact_rows(pin, model, data, frames, targets):
+    """Each contact's task rows and errors (Jacobians computed), and the largest errors."""
+    rows, errors = [], []
+    pos_res = rot_res = 0.0
+    for fid, t in zip(frames, targets, strict=True):
+        M = data.oMf[fid]
+        J = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        R_target, free_axes = _nearest_target(t, M.rotation)
+        P = _complement(free_axes)
+        e_p = t.position - M.translation
+        e_r = P @ pin.log3(R_target @ M.rotation.T)
+        rows += [J[:3], P @ J[3:]]
+        errors += [e_p, e_r]
+        pos_res = max(pos_res, float(np.linalg.norm(e_p)))
+        rot_res = max(rot_res, float(np.linalg.norm(e_r)))
+    return rows, errors, pos_res, rot_res
+
+
+def _clearance_rows(pin, model, data, s: _State):
+    """Hard rows C dq >= d keeping the vertices near the scene out of it, to first order.
+
+    A vertex's depth after the step is depth - out . (J_lin dq + w x r), and out . (w x r) =
+    (r x out) . w. Vertices of the contact links themselves get no row: their pose is set by the
+    contact task. Links they carry may reach `PUSH_DEPTH` deep, all others stay `CLEARANCE` out.
+
+    Returns:
+        C: Shape (m, nv). d: Shape (m,).
     """
-    nv = J1.shape[1]
-    free = np.ones(nv, dtype=bool)
-    for _ in range(4):
-        mask = free.astype(float)
-        A1 = J1 * mask
-        # Levenberg-Marquardt-style damping: large far from the answer, vanishing near it
-        damping = 1e-6 + 1e-2 * min(float(np.linalg.norm(e1)), 1.0)
-        dq1 = _dls(A1, e1, damping)
-        pinv = np.linalg.pinv(A1, rcond=1e-8)
-        N = (np.eye(nv) - pinv @ A1) * mask
-        dq = dq1 + N @ _dls(J2 @ N, e2 - J2 @ dq1, 1e-3)
-        dq *= mask
-        step = 1.0 / max(1.0, float(np.abs(dq).max()) / 0.3)  # no joint moves more than 0.3 rad a step
-        dq *= step
-        joints = q[7:] + dq[6:]
-        crossing = np.flatnonzero((joints < lower - 1e-12) | (joints > upper + 1e-12))
-        if crossing.size == 0:
-            return dq
-        free[6 + crossing] = False
-    return dq
+    near = np.flatnonzero((s.depth > s.limit - CLEARANCE_BAND) & s.checked)
+    rows, bounds = [np.zeros((0, model.nv))], [np.zeros(0)]
+    for j in np.unique(s.owner[near]):
+        mine = near[s.owner[near] == j]
+        Jj = pin.getJointJacobian(model, data, int(j), pin.LOCAL_WORLD_ALIGNED)
+        r = s.points[mine] - data.oMi[int(j)].translation
+        out = s.out[mine]
+        rows.append(out @ Jj[:3] + np.cross(r, out) @ Jj[3:])
+        bounds.append(s.depth[mine] - s.limit[mine] - VIOLATION_SLACK)
+    return np.vstack(rows), np.concatenate(bounds)

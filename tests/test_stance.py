@@ -47,7 +47,8 @@ def test_out_of_reach_is_an_unreachable_stance(talos, scene):
     far = [Placement("left_sole", "ground", (0.0, 0.1), FORWARD), Placement("left_hand", "wall.top", (-0.17, 2.5))]
     with pytest.raises(UnreachableStance, match="no stance puts") as info:
         solve_stance(talos, scene, far, max_iterations=60)
-    assert info.value.position_residual > 0.5
+    # the hand target is 2.7 m from the sole; Talos spans well under 2.5 m from sole to palm
+    assert info.value.position_residual > 0.2
     assert info.value.q.shape == (39,)
 
 
