@@ -1,4 +1,4 @@
-"""The ``mcwcm`` command: ``analyze``, ``demo`` and ``bench``.
+"""The ``mcwcm`` command: ``analyze``, ``demo``, ``scenario`` and ``bench``.
 
 Bad input prints one line, ``error: <what, naming the field>``, on stderr and exits with status 2;
 no traceback. A solver failure exits with status 3.
@@ -47,6 +47,10 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     d = sub.add_parser("demo", help="analyze every example configuration and print one table")
     d.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    s = sub.add_parser("scenario", help="run one of the paper's scenarios on Talos and print its table")
+    s.add_argument("name", choices=["chimney", "wall-top"], help="chimney climbing, or hanging from a wall top (Table I)")
+    s.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    s.add_argument("--no-spacing-search", action="store_true", help="chimney: skip the bisection on wall spacing (about 10 s)")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
     b.add_argument("--json", metavar="PATH", help="write the results as JSON")
     b.add_argument("--plot", metavar="PNG", help="write a log-log plot of time against generators")
@@ -62,6 +66,8 @@ def main(argv: list[str] | None = None) -> int:
             return _analyze(args)
         if args.command == "demo":
             return _demo(args)
+        if args.command == "scenario":
+            return _scenario(args)
         from .benchmark import run_cli
 
         return run_cli(args)
@@ -83,6 +89,14 @@ def _analyze(args) -> int:
         print(json.dumps({"file": args.file, **result.to_json()}))
     else:
         print(describe(result, args.file))
+    return 0
+
+
+def _scenario(args) -> int:
+    from .robots.report import json_ready, run_scenario, table
+
+    report = run_scenario(args.name, spacing_search=not args.no_spacing_search)
+    print(json.dumps(json_ready(report)) if args.json else table(report))
     return 0
 
 

@@ -1,7 +1,8 @@
 """Running a scenario: stances phase by phase, and each phase's WCM with its timings.
 
 A scenario is a scene and a list of phases; a phase lists the placements that hold in it.
-Phases are solved in order, each starting from the previous stance. A placement that carries on
+Phases are solved in order, each starting from the previous stance (and, if that fails, from the
+robot's reference posture). A placement that carries on
 into the next phase (same surface, same spot) keeps the heading it was given in the phase where
 it was made, so a hand that stays put does not turn under inverse kinematics.
 """
@@ -15,7 +16,7 @@ import numpy as np
 
 from mcwcm.benchmark import cdd_span_to_face, time_call
 from mcwcm.contact_set import ContactSet
-from mcwcm.exceptions import MissingDependency
+from mcwcm.exceptions import MissingDependency, UnreachableStance
 from mcwcm.force_cone import classify_force_cone
 from mcwcm.lp import paper_lp
 
@@ -130,7 +131,15 @@ def solve_phases(robot: Robot, scene: Scene, phases: list[Phase], q_start=None, 
     kept: dict[tuple, Placement] = {}
     for phase in phases:
         placements = [kept.get((p.surface, p.on, tuple(p.at)), p) for p in phase.placements]
-        stance = solve_stance(robot, scene, placements, q_start=q, max_iterations=max_iterations)
+        try:
+            stance = solve_stance(robot, scene, placements, q_start=q, max_iterations=max_iterations)
+        except UnreachableStance as first:
+            if q is robot.q_reference:
+                raise
+            try:  # the previous stance can be a poor start (a local minimum): start afresh
+                stance = solve_stance(robot, scene, placements, q_start=robot.q_reference, max_iterations=max_iterations)
+            except UnreachableStance:
+                raise first from None
         stances.append(stance)
         q = stance.q
         kept = {}

@@ -12,18 +12,8 @@ import pytest
 from scipy.optimize import linprog
 
 import mcwcm
+from mcwcm.ground_truth import BOUNDARY_BAND, ON_FACET_TOL, compare_with_lp, sample_wrenches  # noqa: F401 (used by tests)
 from mcwcm.linalg import rotation_from_z
-
-#: Wrenches (of unit norm) whose WCM margin is within this of zero are too close to the boundary
-#: for a floating-point comparison with the LP (HiGHS's feasibility tolerance is 1e-7); they are
-#: left out of the comparison.
-BOUNDARY_BAND = 1e-6
-
-#: Near-boundary test wrenches sit this far (relative to their norm) on either side of a facet.
-NEAR_BOUNDARY_OFFSET = 1e-4
-
-#: A generator is on a facet when |row . g| is below this (unit rows, unit generators).
-ON_FACET_TOL = 1e-9
 
 FAMILIES = ("vertical", "around", "parallel", "mixed", "surfaces", "duplicates")
 
@@ -91,51 +81,6 @@ def random_contact_count(rng):
     """1-32 contacts, weighted towards the small sets where degeneracies live."""
     return int(rng.choice([1, 2, 3, 4, 5, 6, 8, 10, 12, 16, 24, 32],
                           p=[.12, .12, .1, .1, .08, .08, .1, .07, .08, .06, .05, .04]))
-
-
-def sample_wrenches(rng, G, wcm):
-    """Unit wrenches inside, outside and on both sides of facets of cone(G).
-
-    Returns:
-        A list of (kind, wrench) with kind in {'inside', 'random', 'span', 'near-in', 'near-out'}.
-    """
-    N = G.shape[1]
-    out = [("inside", G @ rng.exponential(size=N)) for _ in range(3)]
-    out += [("random", rng.normal(size=6)) for _ in range(3)]
-    if N > 1:
-        out.append(("span", G @ rng.normal(size=N)))
-    ineq = wcm.W[: wcm.k - 2 * wcm.n_equalities]
-    Gs = G / np.linalg.norm(G, axis=0)
-    for _ in range(3):
-        if not len(ineq):
-            break
-        r = ineq[rng.integers(len(ineq))]
-        on = np.abs(r @ Gs) < ON_FACET_TOL
-        if not on.any():
-            continue
-        xf = Gs[:, on] @ rng.uniform(0.5, 1.5, size=on.sum())
-        xf /= np.linalg.norm(xf)
-        out.append(("near-in", xf + NEAR_BOUNDARY_OFFSET * r))
-        out.append(("near-out", xf - NEAR_BOUNDARY_OFFSET * r))
-    return [(kind, w / np.linalg.norm(w)) for kind, w in out if np.linalg.norm(w) > 0]
-
-
-def compare_with_lp(cs, wcm, point, wrenches):
-    """Compare WCM membership with the LP on each wrench outside the boundary band.
-
-    Returns:
-        (disagreements, checked): a list of (kind, margin, lp) and the number compared.
-    """
-    bad, checked = [], 0
-    for kind, w in wrenches:
-        m = wcm.margin(w)
-        if abs(m) < BOUNDARY_BAND:
-            continue
-        lp = mcwcm.wrench_feasible_lp(cs, w, point)
-        checked += 1
-        if lp != (m >= 0):
-            bad.append((kind, m, lp))
-    return bad, checked
 
 
 def positively_spans(U):
@@ -214,3 +159,15 @@ def same_cone(a, b, tol=1e-6):
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261213)
+
+
+def wall_contacts(mu, tilt=0.0, per_wall=2, rng=None, width=0.6, sides=4):
+    """Contacts on two walls y = +-width whose normals point into the gap and tilt down by `tilt`
+    (an overhang on both sides for tilt > 0: friction must hold the robot up)."""
+    contacts = []
+    for side in (1.0, -1.0):
+        n = np.array([0.0, -side * np.cos(tilt), -np.sin(tilt)])
+        for k in range(per_wall):
+            x, z = (rng.uniform(-0.3, 0.3), rng.uniform(0, 1.5)) if rng is not None else (0.1 * k, 0.4 * k)
+            contacts.append(mcwcm.point_contact([x, side * width, z], n, mu, sides))
+    return mcwcm.ContactSet(contacts)

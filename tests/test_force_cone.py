@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import FAMILIES, positively_spans, random_contact_count, random_contact_set
+from conftest import FAMILIES, positively_spans, random_contact_count, random_contact_set, wall_contacts
 
 import mcwcm
 from mcwcm.force_cone import classify_force_cone
@@ -32,21 +32,9 @@ def test_agrees_with_positive_spanning_lp_on_random_configurations():
     assert compared > 500 and 50 < arbitrary < compared - 50  # both answers occur often
 
 
-def _walls(mu, tilt=0.0, per_wall=2, rng=None, width=0.6, sides=4):
-    """Contacts on two walls y = +-width whose normals point into the gap and tilt down by `tilt`
-    (an overhang on both sides for tilt > 0: friction must hold the robot up)."""
-    contacts = []
-    for side in (1.0, -1.0):
-        n = np.array([0.0, -side * np.cos(tilt), -np.sin(tilt)])
-        for k in range(per_wall):
-            x, z = (rng.uniform(-0.3, 0.3), rng.uniform(0, 1.5)) if rng is not None else (0.1 * k, 0.4 * k)
-            contacts.append(mcwcm.point_contact([x, side * width, z], n, mu, sides))
-    return mcwcm.ContactSet(contacts)
-
-
 @pytest.mark.parametrize("mu", [0.02, 0.3, 0.8, 1.5])
 def test_vertical_chimney_allows_any_acceleration_for_any_friction(mu):
-    cs = _walls(mu)
+    cs = wall_contacts(mu)
     assert cs.allows_arbitrary_com_acceleration() and positively_spans(cs.force_generators())
     _, s = cs.paper_lp()
     assert s == pytest.approx(0.0, abs=1e-7)  # the paper's LP agrees: no dual vector but 0
@@ -57,7 +45,7 @@ def _critical_mu(tilt, sides):
     lo, hi = 1e-3, 20.0
     for _ in range(40):
         mid = np.sqrt(lo * hi)
-        if positively_spans(_walls(mid, tilt, sides=sides).force_generators()):
+        if positively_spans(wall_contacts(mid, tilt, sides=sides).force_generators()):
             hi = mid
         else:
             lo = mid
@@ -72,7 +60,7 @@ def test_overhanging_walls_whose_friction_is_just_too_low(tilt_deg, sides):
     # at least that much and at most tan(tilt) / cos(pi / sides)
     assert np.tan(tilt) * 0.999 <= mu_c <= np.tan(tilt) / np.cos(np.pi / sides) * 1.001
     for factor, expected in ((0.99, False), (1.01, True)):
-        cs = _walls(mu_c * factor, tilt, sides=sides)
+        cs = wall_contacts(mu_c * factor, tilt, sides=sides)
         assert cs.allows_arbitrary_com_acceleration() is expected
         assert positively_spans(cs.force_generators()) is expected
 
@@ -81,7 +69,7 @@ def test_random_chimney_like_configurations():
     rng = np.random.default_rng(12)
     compared = 0
     for _ in range(300):
-        cs = _walls(float(np.exp(rng.uniform(np.log(0.05), np.log(1.5)))), rng.uniform(-0.2, 0.8),
+        cs = wall_contacts(float(np.exp(rng.uniform(np.log(0.05), np.log(1.5)))), rng.uniform(-0.2, 0.8),
                     per_wall=int(rng.integers(1, 4)), rng=rng, sides=int(rng.integers(3, 9)))
         fc = cs.force_cone()
         if _decisive(fc):

@@ -1,0 +1,104 @@
+"""Scenario 1 of the paper: climbing between two vertical walls (PAPER.md §6).
+
+The scene (`chimney_scene`): two parallel walls, inner faces at y = ±spacing/2, no ground. Only
+the hands (palm patches) and the soles' front edges touch the walls. The cycle's three stances:
+feet edges only (4 contacts), feet and hands (12), hands only (8). μ = 0.8, 4-sided pyramids.
+
+The spacing, 1.0 m, suits Talos: its legs reach the walls with the hip turned out, and its
+palms with the forearm along the wall.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mcwcm.exceptions import UnreachableStance
+
+from .placement import Placement
+from .robot import Robot
+from .scenario import Phase
+from .scene import Scene, chimney_scene
+from .stance import Stance, solve_stance
+
+#: Wall spacing, metres.
+SPACING = 1.0
+#: Heights of the feet edges and the palms on the walls, metres (the walls' centre is at 1.5 m).
+FEET_HEIGHT = 1.0
+HANDS_HEIGHT = 1.9
+WALL_CENTRE = 1.5
+
+#: The paper's LP times, ms, by number of contacts.
+PAPER_LP_MS = {4: 0.2, 8: 0.35, 12: 0.55}
+
+
+def scene(spacing: float = SPACING, mu: float = 0.8) -> Scene:
+    """The chimney: two parallel walls `spacing` apart."""
+    return chimney_scene(spacing, mu)
+
+
+def _on_left(surface: str, height: float) -> Placement:
+    # the left wall's face (-y) has tangent x and bitangent z
+    return Placement(surface, "left_wall", (0.0, height - WALL_CENTRE))
+
+
+def _on_right(surface: str, height: float) -> Placement:
+    # the right wall's face (+y) has tangent z and bitangent x
+    return Placement(surface, "right_wall", (height - WALL_CENTRE, 0.0))
+
+
+def phases() -> list[Phase]:
+    """The climbing cycle's stances: feet edges (4 contacts), feet and hands (12), hands (8)."""
+    feet = [_on_left("left_sole_front", FEET_HEIGHT), _on_right("right_sole_front", FEET_HEIGHT)]
+    hands = [_on_left("left_hand", HANDS_HEIGHT), _on_right("right_hand", HANDS_HEIGHT)]
+    table = [("1: feet edges only", feet), ("2: feet edges and hands", feet + hands), ("3: hands only", hands)]
+    return [
+        Phase(name, tuple(placements), {"contacts": n, "lp_ms": PAPER_LP_MS[n], "arbitrary_com_acceleration": True})
+        for (name, placements), n in zip(table, (4, 12, 8), strict=True)
+    ]
+
+
+@dataclass(frozen=True)
+class SpacingLimit:
+    """Where a stance is lost as the walls move apart.
+
+    Attributes:
+        reached: The widest spacing tried where IK found the stance (metres).
+        lost: The narrowest spacing tried where it did not (metres); None if none was tried.
+        stance: The stance at `reached`.
+    """
+
+    reached: float
+    lost: float | None
+    stance: Stance
+
+
+def spacing_limit(robot: Robot, phase: Phase, start: Stance, widest: float = 2.0, tol: float = 0.02,
+                  max_iterations: int = 200) -> SpacingLimit:
+    """Bisection on the wall spacing for the widest at which IK still finds `phase`'s stance.
+
+    The walls are parallel, so wherever the stance exists it allows arbitrary CoM acceleration;
+    it is lost where Talos can no longer reach both walls. Each solve starts from the last stance
+    found. Placements are given in the walls' own coordinates, so they carry over unchanged.
+
+    Args:
+        robot: The robot.
+        phase: The phase (its placements).
+        start: Its stance at `SPACING`, known to exist.
+        widest: Upper end of the search, metres.
+        tol: Width of the final bracket, metres.
+        max_iterations: IK budget per spacing tried.
+    """
+    lo, hi, best = SPACING, widest, start
+    try:
+        best = solve_stance(robot, scene(hi), list(phase.placements), q_start=start.q, max_iterations=max_iterations)
+        return SpacingLimit(hi, None, best)
+    except UnreachableStance:
+        pass
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        try:
+            best = solve_stance(robot, scene(mid), list(phase.placements), q_start=best.q, max_iterations=max_iterations)
+            lo = mid
+        except UnreachableStance:
+            hi = mid
+    return SpacingLimit(lo, hi, best)
