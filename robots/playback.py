@@ -1,0 +1,216 @@
+"""Playback of a scenario in meshcat: scene, robot, contacts, pyramids, CoM, CoM accelerations.
+
+Per phase: the robot in its stance, the contacts with their friction pyramids, the CoM and the
+CoM accelerations the phase allows at L̇ = 0.
+
+`replay_page(...)` writes a self-contained HTML page whose animation steps through the phases
+(each held `HOLD_S` seconds, then blended into the next); `live(...)` shows the same in a meshcat
+viewer (its own server on 127.0.0.1) and steps through the phases in place. meshcat is imported
+here, lazily: `import mcwcm` and `import mcwcm.robots` do not need it.
+
+Frames: world frame, metres. The acceleration set is drawn with its origin at the CoM, scaled by
+`ACCEL_SCALE` metres per m/s² (gravity then points 0.49 m down from the CoM).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mcwcm.acceleration_set import feasible_accelerations
+from mcwcm.exceptions import MissingDependency
+
+from .scenario import PhaseResult
+from .scene import Scene
+
+#: Seconds each phase is held in the page's animation, then seconds of blend into the next.
+HOLD_S = 2.0
+BLEND_S = 1.0
+FPS = 30
+#: Metres drawn per m/s² of CoM acceleration, and the truncating box's half-width, m/s².
+ACCEL_SCALE = 0.05
+ACCEL_BOUND = 15.0
+#: Length of a drawn friction-pyramid edge per unit normal force, metres.
+PYRAMID_LENGTH = 0.08
+#: The page's uniform background (RGB in [0, 1]).
+BACKGROUND = (1.0, 1.0, 1.0)
+
+#: Where the camera looks from, relative to the mean CoM of the phases, metres (world frame).
+CAMERA_OFFSET = np.array([-1.2, -3.2, 0.9])
+
+_COLORS = {"scene": 0xB8B0A0, "contact": 0xD62728, "pyramid": 0xFF7F0E, "com": 0x1F77B4, "accel": 0x2CA02C}
+
+
+def _meshcat():
+    try:
+        import meshcat
+        import meshcat.geometry as mg
+        import meshcat.transformations as mt
+    except ImportError as exc:  # pragma: no cover - meshcat is a dependency
+        raise MissingDependency("playback needs meshcat: pip install meshcat") from exc
+    return meshcat, mg, mt
+
+
+def _pose(rotation, position) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = rotation, position
+    return T
+
+
+def draw_scene(vis, scene: Scene) -> None:
+    """Every block of the scene as a box, under ``scene/``."""
+    _, mg, _ = _meshcat()
+    for block in scene.blocks:
+        node = vis["scene"][block.name]
+        node.set_object(mg.Box(list(block.size)), mg.MeshLambertMaterial(color=_COLORS["scene"], opacity=0.6, transparent=True))
+        node.set_transform(_pose(block.rotation, block.center))
+
+
+def draw_phase(vis, result: PhaseResult) -> None:
+    """One phase's contacts, pyramids, CoM and acceleration set, under ``phases/<index>/``."""
+    _, mg, mt = _meshcat()
+    cs, com = result.contact_set, result.stance.com
+    node = vis
+    points, segments = [], []
+    for c in cs:
+        points.append(c.position)
+        for u in c.force_generators().T:
+            segments += [c.position, c.position + PYRAMID_LENGTH * u]
+    node["contacts"].set_object(mg.PointsGeometry(np.array(points).T), mg.PointsMaterial(size=0.03, color=_COLORS["contact"]))
+    node["pyramids"].set_object(mg.LineSegments(mg.PointsGeometry(np.array(segments).T),
+                                                mg.LineBasicMaterial(color=_COLORS["pyramid"], linewidth=2)))
+    node["com"].set_object(mg.Sphere(0.04), mg.MeshLambertMaterial(color=_COLORS["com"]))
+    node["com"].set_transform(mt.translation_matrix(com))
+    accel = feasible_accelerations(result.wcm, bound=ACCEL_BOUND)
+    shape = node["accelerations"]
+    shape.set_transform(mt.translation_matrix(com))
+    V = ACCEL_SCALE * accel.vertices
+    if accel.dimension >= 2:
+        shape.set_object(mg.TriangularMeshGeometry(V, accel.triangles),
+                         mg.MeshLambertMaterial(color=_COLORS["accel"], opacity=0.45, transparent=True))
+    elif accel.dimension == 1:
+        shape.set_object(mg.Line(mg.PointsGeometry(V.T), mg.LineBasicMaterial(color=_COLORS["accel"], linewidth=4)))
+    elif accel.dimension == 0:
+        shape.set_object(mg.Sphere(0.02), mg.MeshLambertMaterial(color=_COLORS["accel"]))
+        shape.set_transform(mt.translation_matrix(com + V[0]))
+
+
+class RobotDrawing:
+    """The robot's visual meshes in a meshcat viewer, placed for any q (Pinocchio's visualizer)."""
+
+    def __init__(self, vis, robot) -> None:
+        from pinocchio.visualize import MeshcatVisualizer
+
+        visual_model = robot.visual_model if robot.visual_model is not None else robot.collision_model
+        self._viz = MeshcatVisualizer(robot.model, robot.collision_model, visual_model)
+        self._viz.initViewer(viewer=vis)
+        self._viz.loadViewerModel(rootNodeName="robot")
+        self._vis = vis
+
+    def display(self, q, target=None) -> None:
+        """Place the meshes for q, in the viewer or (given) in an animation frame."""
+        if target is None:
+            self._viz.display(q)
+            return
+        self._viz.viewer = target  # Pinocchio's visualizer only calls viewer[path].set_transform
+        try:
+            self._viz.display(q)
+        finally:
+            self._viz.viewer = self._vis
+
+
+def _viewer():
+    """A meshcat viewer on its own server; meshcat's "open the visualizer" line goes to stderr."""
+    import contextlib
+    import sys
+
+    meshcat, _, _ = _meshcat()
+    with contextlib.redirect_stdout(sys.stderr):
+        return meshcat.Visualizer()
+
+
+def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot) -> RobotDrawing | None:
+    vis["/Background"].set_property("top_color", list(BACKGROUND))
+    vis["/Background"].set_property("bottom_color", list(BACKGROUND))
+    vis["/Grid"].set_property("visible", False)
+    vis["/Axes"].set_property("visible", False)
+    if scene is not None:
+        draw_scene(vis, scene)
+    for i, r in enumerate(results):
+        draw_phase(vis["phases"][str(i)], r)
+    com = np.mean([r.stance.com for r in results], axis=0)
+    _aim_camera(vis, com)
+    return None if robot is None else RobotDrawing(vis, robot)
+
+
+def _aim_camera(vis, target) -> None:
+    # meshcat's camera sits on a y-up node under /Cameras/default/rotated: (x, z, -y) in world terms
+    eye = np.asarray(target) + CAMERA_OFFSET
+    vis["/Cameras/default"].set_transform(np.eye(4))
+    vis["/Cameras/default/rotated/<object>"].set_property("position", [float(eye[0]), float(eye[2]), float(-eye[1])])
+    vis["/Cameras/default/rotated/<object>"].set_property("target", [float(target[0]), float(target[2]), float(-target[1])])
+
+
+def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=None) -> int:
+    """Write a self-contained HTML page that steps through the phases. Returns its size in bytes.
+
+    Args:
+        path: Where to write the page.
+        scene: The scene, or None to leave its blocks out.
+        results: The phases, solved and analysed.
+        robot: The robot to draw (its visual meshes), or None for the scene and markers only.
+    """
+    from meshcat.animation import Animation
+
+    vis = _viewer()
+    try:
+        drawing = _setup(vis, scene, results, robot)
+        anim = Animation(default_framerate=FPS)
+        hold, blend = int(HOLD_S * FPS), int(BLEND_S * FPS)
+        for i, r in enumerate(results):
+            start = i * (hold + blend)
+            for frame in (start, start + hold):
+                with anim.at_frame(vis, frame) as f:
+                    for j in range(len(results)):
+                        f["phases"][str(j)].set_property("visible", "boolean", j == i)
+                    if drawing is not None:
+                        drawing.display(r.stance.q, target=f)
+        if drawing is not None:
+            drawing.display(results[0].stance.q)
+        for j in range(1, len(results)):
+            vis["phases"][str(j)].set_property("visible", False)
+        vis.set_animation(anim, play=True, repetitions=1000)
+        html = vis.static_html()
+    finally:
+        vis.delete()
+        _close(vis)
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(html)
+    return len(html.encode("utf-8"))
+
+
+def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: float = HOLD_S, cycles: int = 1, log=print):
+    """Show the phases in a meshcat viewer (a browser tab on its URL), one after the other.
+
+    Returns:
+        The viewer (its server stays up while the object lives), for further use.
+    """
+    import time
+
+    vis = _viewer()
+    log(f"meshcat viewer: {vis.url()}")
+    drawing = _setup(vis, scene, results, robot)
+    for _ in range(cycles):
+        for i, r in enumerate(results):
+            for j in range(len(results)):
+                vis["phases"][str(j)].set_property("visible", j == i)
+            drawing.display(r.stance.q)
+            log(f"  phase {r.phase.name}")
+            time.sleep(seconds_per_phase)
+    return vis
+
+
+def _close(vis) -> None:
+    server = getattr(vis.window, "server_proc", None)
+    if server is not None:
+        server.kill()
+        server.wait()

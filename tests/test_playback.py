@@ -1,0 +1,60 @@
+"""The replay page, opened in headless Chromium: the robot must be drawn."""
+
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from mcwcm.robots import analyse, load_talos, solve_phases, wall_top
+from mcwcm.robots.playback import BACKGROUND, replay_page
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.fixture(scope="module")
+def first_phase():
+    robot = load_talos(with_visuals=True)
+    phases = wall_top.phases()[:1]
+    stances = solve_phases(robot, wall_top.scene(), phases)
+    return robot, [analyse(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
+
+
+def _screenshot(page, png, profile):
+    """Chromium's screenshot of the page after 5 s of virtual time (the animation's first phase)."""
+    subprocess.run(
+        [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}", "--window-size=800,600",
+         "--virtual-time-budget=5000", f"--screenshot={png}", page.as_uri()],
+        check=True, capture_output=True, timeout=180,
+    )
+    import matplotlib.image
+
+    return matplotlib.image.imread(png)[..., :3]
+
+
+def _drawn_pixels(image):
+    """Pixels that differ from the page's uniform background, outside meshcat's control bar."""
+    canvas = image[30:]  # the top 20 px hold the "Open Controls" bar
+    return int((np.abs(canvas - np.array(BACKGROUND)).max(axis=2) > 0.02).sum())
+
+
+def test_page_is_self_contained(first_phase, tmp_path):
+    robot, results = first_phase
+    page = tmp_path / "replay.html"
+    size = replay_page(page, wall_top.scene(), results, robot)
+    text = page.read_text(encoding="utf-8")
+    assert size == len(text.encode("utf-8")) > 1_000_000  # the meshes are inside
+    assert "http://127.0.0.1" not in text.split("<script")[0]  # no server needed to open it
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed (apt-get install chromium); .ci/run installs it")
+def test_robot_is_drawn_in_a_real_browser(first_phase, tmp_path):
+    robot, results = first_phase
+    with_robot, without = tmp_path / "with.html", tmp_path / "without.html"
+    # the scene's blocks fill the view either way, so the comparison leaves them out
+    replay_page(with_robot, None, results, robot)
+    replay_page(without, None, results, None)
+    drawn_with = _drawn_pixels(_screenshot(with_robot, tmp_path / "with.png", tmp_path / "p1"))
+    drawn_without = _drawn_pixels(_screenshot(without, tmp_path / "without.png", tmp_path / "p2"))
+    assert drawn_without > 200  # contacts, pyramids, CoM and the acceleration set
+    assert drawn_with > drawn_without + 1500, (drawn_with, drawn_without)  # measured: 12164 vs 9590
