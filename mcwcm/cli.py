@@ -46,10 +46,13 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--com", nargs=3, type=_finite, metavar=("X", "Y", "Z"), help="point for the WCM (overrides the file's com)")
     a.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     d = sub.add_parser("demo", help="analyze every example configuration and print one table")
-    d.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    d.add_argument("--json", action="store_true", help="print one JSON object instead of the tables")
+    d.add_argument("--replay", metavar="DIR", default="replay", help="where the scenarios' replay pages go (default: ./replay)")
+    d.add_argument("--no-scenarios", action="store_true", help="only the example configurations, not the Talos scenarios")
     s = sub.add_parser("scenario", help="run one of the paper's scenarios on Talos and print its table")
     s.add_argument("name", choices=["chimney", "wall-top"], help="chimney climbing, or hanging from a wall top (Table I)")
     s.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    s.add_argument("--html", metavar="PATH", help="also write a self-contained replay page (meshcat)")
     s.add_argument("--no-spacing-search", action="store_true", help="chimney: skip the bisection on wall spacing (about 10 s)")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
     b.add_argument("--json", metavar="PATH", help="write the results as JSON")
@@ -93,11 +96,30 @@ def _analyze(args) -> int:
 
 
 def _scenario(args) -> int:
-    from .robots.report import json_ready, run_scenario, table
+    from .robots.report import json_ready, replay, run_scenario, table
 
-    report = run_scenario(args.name, spacing_search=not args.no_spacing_search)
+    report = run_scenario(args.name, spacing_search=not args.no_spacing_search, with_visuals=bool(args.html))
+    if args.html:
+        size = replay(report, args.html)
+        sys.stderr.write(f"replay page: {args.html} ({size / 1e6:.1f} MB)\n")
     print(json.dumps(json_ready(report)) if args.json else table(report))
     return 0
+
+
+def _demo_scenarios(replay_dir: str, log) -> list[dict]:
+    """Both Talos scenarios, each with its replay page written to replay_dir."""
+    from .robots.report import SCENARIOS, replay, run_scenario
+
+    Path(replay_dir).mkdir(parents=True, exist_ok=True)
+    reports = []
+    for name in SCENARIOS:
+        report = run_scenario(name, with_visuals=True)
+        page = Path(replay_dir) / f"{name}.html"
+        size = replay(report, page)
+        log(f"replay page: {page} ({size / 1e6:.1f} MB)")
+        report["replay_page"] = str(page)
+        reports.append(report)
+    return reports
 
 
 def describe(result: Analysis, name: str) -> str:
@@ -138,8 +160,12 @@ def _demo(args) -> int:
     for path in example_configurations():
         result = analyze(load_configuration(path))
         rows.append((path.name, result))
+    reports = [] if args.no_scenarios else _demo_scenarios(args.replay, lambda line: sys.stderr.write(line + "\n"))
     if args.json:
-        print(json.dumps({"configurations": [{"file": n, **r.to_json()} for n, r in rows]}))
+        from .robots.report import json_ready
+
+        print(json.dumps({"configurations": [{"file": n, **r.to_json()} for n, r in rows],
+                          "scenarios": [json_ready(r) for r in reports]}))
         return 0
     header = (f"{'configuration':<28} {'contacts':>8} {'gens':>5} {'arbitrary':>9} {'rows':>5} {'dim':>3} "
               f"{'stand':>6} {'WCM ms':>7} {'shift us':>8}")
@@ -153,6 +179,13 @@ def _demo(args) -> int:
             f"{'yes' if r.wcm.arbitrary_com_acceleration else 'no':>9} {r.wcm.k:>5} {r.wcm.dimension:>3} {stand:>6} "
             f"{r.timing_ms['wcm']:>7.3f} {1e3 * r.timing_ms['shift']:>8.1f}"
         )
+    if reports:
+        from .robots.report import table
+
+        for report in reports:
+            print()
+            print(table(report))
+            print(f"replay page: {report['replay_page']}")
     return 0
 
 

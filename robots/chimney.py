@@ -27,6 +27,9 @@ FEET_HEIGHT = 1.0
 HANDS_HEIGHT = 1.9
 WALL_CENTRE = 1.5
 
+#: The replay's camera, relative to the CoM: looking into the chimney along its walls.
+CAMERA_OFFSET = (-3.2, 0.0, 0.4)
+
 #: The paper's LP times, ms, by number of contacts.
 PAPER_LP_MS = {4: 0.2, 8: 0.35, 12: 0.55}
 

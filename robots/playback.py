@@ -85,8 +85,9 @@ def draw_phase(vis, result: PhaseResult) -> None:
     shape.set_transform(mt.translation_matrix(com))
     V = ACCEL_SCALE * accel.vertices
     if accel.dimension >= 2:
-        shape.set_object(mg.TriangularMeshGeometry(V, accel.triangles),
-                         mg.MeshLambertMaterial(color=_COLORS["accel"], opacity=0.45, transparent=True))
+        # any acceleration (no WCM rows): only the truncating box, as a wireframe
+        style = {"wireframe": True} if result.wcm.k == 0 else {"opacity": 0.45, "transparent": True}
+        shape.set_object(mg.TriangularMeshGeometry(V, accel.triangles), mg.MeshLambertMaterial(color=_COLORS["accel"], **style))
     elif accel.dimension == 1:
         shape.set_object(mg.Line(mg.PointsGeometry(V.T), mg.LineBasicMaterial(color=_COLORS["accel"], linewidth=4)))
     elif accel.dimension == 0:
@@ -128,7 +129,7 @@ def _viewer():
         return meshcat.Visualizer()
 
 
-def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot) -> RobotDrawing | None:
+def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot, camera_offset=None) -> RobotDrawing | None:
     vis["/Background"].set_property("top_color", list(BACKGROUND))
     vis["/Background"].set_property("bottom_color", list(BACKGROUND))
     vis["/Grid"].set_property("visible", False)
@@ -138,19 +139,19 @@ def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot) -> Robot
     for i, r in enumerate(results):
         draw_phase(vis["phases"][str(i)], r)
     com = np.mean([r.stance.com for r in results], axis=0)
-    _aim_camera(vis, com)
+    _aim_camera(vis, com, CAMERA_OFFSET if camera_offset is None else np.asarray(camera_offset, dtype=float))
     return None if robot is None else RobotDrawing(vis, robot)
 
 
-def _aim_camera(vis, target) -> None:
+def _aim_camera(vis, target, offset) -> None:
     # meshcat's camera sits on a y-up node under /Cameras/default/rotated: (x, z, -y) in world terms
-    eye = np.asarray(target) + CAMERA_OFFSET
+    eye = np.asarray(target) + offset
     vis["/Cameras/default"].set_transform(np.eye(4))
     vis["/Cameras/default/rotated/<object>"].set_property("position", [float(eye[0]), float(eye[2]), float(-eye[1])])
     vis["/Cameras/default/rotated/<object>"].set_property("target", [float(target[0]), float(target[2]), float(-target[1])])
 
 
-def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=None) -> int:
+def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=None, camera_offset=None) -> int:
     """Write a self-contained HTML page that steps through the phases. Returns its size in bytes.
 
     Args:
@@ -158,12 +159,13 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
         scene: The scene, or None to leave its blocks out.
         results: The phases, solved and analysed.
         robot: The robot to draw (its visual meshes), or None for the scene and markers only.
+        camera_offset: Shape (3,): the eye relative to the phases' mean CoM (default CAMERA_OFFSET).
     """
     from meshcat.animation import Animation
 
     vis = _viewer()
     try:
-        drawing = _setup(vis, scene, results, robot)
+        drawing = _setup(vis, scene, results, robot, camera_offset)
         anim = Animation(default_framerate=FPS)
         hold, blend = int(HOLD_S * FPS), int(BLEND_S * FPS)
         for i, r in enumerate(results):
@@ -188,7 +190,8 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
     return len(html.encode("utf-8"))
 
 
-def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: float = HOLD_S, cycles: int = 1, log=print):
+def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: float = HOLD_S, cycles: int = 1,
+         camera_offset=None, log=print):
     """Show the phases in a meshcat viewer (a browser tab on its URL), one after the other.
 
     Returns:
@@ -198,7 +201,7 @@ def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: flo
 
     vis = _viewer()
     log(f"meshcat viewer: {vis.url()}")
-    drawing = _setup(vis, scene, results, robot)
+    drawing = _setup(vis, scene, results, robot, camera_offset)
     for _ in range(cycles):
         for i, r in enumerate(results):
             for j in range(len(results)):

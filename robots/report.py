@@ -32,7 +32,7 @@ def scene_json(scene: Scene) -> dict:
     }
 
 
-def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True) -> dict:
+def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True, with_visuals: bool = False) -> dict:
     """Run one scenario.
 
     Args:
@@ -40,11 +40,13 @@ def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True
         runs: Repetitions of each timed step (medians are reported).
         spacing_search: For the chimney, bisect for the spacing where each stance is lost (about
             10 s of IK).
+        with_visuals: Load the robot's visual meshes too (for `replay`).
 
     Returns:
         ``{"scenario", "robot", "scene", "phases": [...]}`` with each phase as
         `PhaseResult.to_json` and, for the chimney, ``mu_threshold`` and ``spacing_limit``.
-        The `PhaseResult` objects are under the key ``"results"`` (not JSON; pop it to dump).
+        The `PhaseResult` objects are under ``"results"`` and the robot and scene under
+        ``"objects"`` (not JSON: `json_ready` drops both).
 
     Raises:
         UnknownName: Not one of `SCENARIOS`.
@@ -52,7 +54,7 @@ def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True
     if name not in SCENARIOS:
         raise UnknownName(f"scenario must be one of {list(SCENARIOS)}, got {name!r}")
     module = chimney if name == "chimney" else wall_top
-    robot = load_talos()
+    robot = load_talos(with_visuals=with_visuals)
     scene, phases = module.scene(), module.phases()
     stances = solve_phases(robot, scene, phases)
     results = [analyse(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
@@ -69,6 +71,7 @@ def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True
         "spacing_m": chimney.SPACING if name == "chimney" else None,
         "phases": out,
         "results": results,
+        "objects": {"robot": robot, "scene": scene},
     }
 
 
@@ -129,7 +132,16 @@ def _residual(p: dict) -> str:
 
 def json_ready(report: dict) -> dict:
     """The report without its Python objects, for `json.dumps`."""
-    return {k: v for k, v in report.items() if k != "results"}
+    return {k: v for k, v in report.items() if k not in ("results", "objects")}
+
+
+def replay(report: dict, path) -> int:
+    """Write the scenario's replay page (see `playback.replay_page`); returns its size in bytes."""
+    from .playback import replay_page
+
+    objects = report["objects"]
+    camera = chimney.CAMERA_OFFSET if report["scenario"] == "chimney" else None
+    return replay_page(path, objects["scene"], report["results"], objects["robot"], camera)
 
 
 def check_against_lp(results: list[PhaseResult], draws: int = 20, seed: int = 0) -> list[dict]:
