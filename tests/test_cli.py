@@ -45,13 +45,52 @@ def test_analyze_chimney_json():
 
 
 def test_demo_prints_one_table():
-    res = run("demo")
+    res = run("demo", "--no-scenarios")
     assert res.returncode == 0, res.stderr
     for name in EXAMPLES:
         assert name in res.stdout
     assert res.stdout.splitlines()[0].startswith("configuration")
-    js = json.loads(run("demo", "--json").stdout)
+
+
+def test_demo_runs_both_scenarios_and_writes_their_replay_pages(tmp_path):
+    res = run("demo", "--json", "--replay", tmp_path / "replay", timeout=600)
+    assert res.returncode == 0, res.stderr
+    js = json.loads(res.stdout)  # stdout is the JSON alone (meshcat's server notice goes to stderr)
     assert len(js["configurations"]) == len(EXAMPLES)
+    assert [s["scenario"] for s in js["scenarios"]] == ["chimney", "wall-top"]
+    assert [len(p["contacts"]) for s in js["scenarios"] for p in s["phases"]] == [4, 12, 8, 8, 12, 10, 10, 12, 12]
+    for s in js["scenarios"]:
+        page = tmp_path / "replay" / f"{s['scenario']}.html"
+        assert s["replay_page"] == str(page) and page.stat().st_size > 1_000_000
+        assert "<canvas" in page.read_text(encoding="utf-8") or "meshcat" in page.read_text(encoding="utf-8")
+
+
+REQUIRED_PHASE_FIELDS = {"name", "contacts", "com", "mass", "arbitrary_com_acceleration", "W", "timing_ms"}
+
+
+def test_scenario_chimney_json(capsys):
+    assert cli.main(["scenario", "chimney", "--json", "--no-spacing-search"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["scenario"] == "chimney" and len(out["phases"]) == 3
+    for p in out["phases"]:
+        assert set(p) >= REQUIRED_PHASE_FIELDS and {"lp", "wcm", "shifted", "cdd"} <= set(p["timing_ms"])
+        assert all({"name", "position", "rotation", "mu", "sides"} <= set(c) for c in p["contacts"])
+        assert p["arbitrary_com_acceleration"] is True and p["W"] == [] and p["mu_threshold"]["vanishes"]
+        assert p["mass"] == pytest.approx(90.272, abs=1e-3)
+
+
+def test_scenario_wall_top_prints_the_paper_beside_ours(capsys):
+    assert cli.main(["scenario", "wall-top"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "WCM paper" in lines[1] and "WCM ours" in lines[1]
+    rows = [line for line in lines if line[:2] in {f"{i}:" for i in range(1, 7)}]
+    assert len(rows) == 6
+    assert "2.34" in rows[0] and "0.038" in rows[0] and rows[5].split()[-2] == "yes"  # paper's figures; phase 6 skips the LP
+
+
+def test_unknown_scenario_is_a_usage_error():
+    res = run("scenario", "moon")
+    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "invalid choice: 'moon'" in res.stderr
 
 
 BAD_FILE = """contacts:

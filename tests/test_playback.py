@@ -1,5 +1,6 @@
 """The replay page, opened in headless Chromium: the robot must be drawn."""
 
+import os
 import shutil
 import subprocess
 
@@ -47,8 +48,11 @@ def test_page_is_self_contained(first_phase, tmp_path):
     assert "http://127.0.0.1" not in text.split("<script")[0]  # no server needed to open it
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed (apt-get install chromium); .ci/run installs it")
 def test_robot_is_drawn_in_a_real_browser(first_phase, tmp_path):
+    if CHROMIUM is None:
+        if os.environ.get("CI"):  # .ci/run installs it: missing there is a CI defect, not a skip
+            pytest.fail("Chromium is missing in CI")
+        pytest.skip("Chromium is not installed (apt-get install chromium); .ci/run installs it")
     robot, results = first_phase
     with_robot, without = tmp_path / "with.html", tmp_path / "without.html"
     # the scene's blocks fill the view either way, so the comparison leaves them out
