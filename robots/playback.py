@@ -190,9 +190,18 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
     return len(html.encode("utf-8"))
 
 
-def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: float = HOLD_S, cycles: int = 1,
+def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: float = HOLD_S, cycles: int | None = 1,
          camera_offset=None, log=print):
     """Show the phases in a meshcat viewer (a browser tab on its URL), one after the other.
+
+    Args:
+        scene: The scene.
+        results: The phases, solved and analysed.
+        robot: The robot (its visual meshes are drawn if it has them).
+        seconds_per_phase: How long each phase is shown.
+        cycles: How many times to step through the phases; None: until interrupted (Ctrl-C).
+        camera_offset: Shape (3,): the eye relative to the phases' mean CoM.
+        log: Where the viewer's URL and the phase names go.
 
     Returns:
         The viewer (its server stays up while the object lives), for further use.
@@ -202,7 +211,9 @@ def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: flo
     vis = _viewer()
     log(f"meshcat viewer: {vis.url()}")
     drawing = _setup(vis, scene, results, robot, camera_offset)
-    for _ in range(cycles):
+    cycle = 0
+    while cycles is None or cycle < cycles:
+        cycle += 1
         for i, r in enumerate(results):
             for j in range(len(results)):
                 vis["phases"][str(j)].set_property("visible", j == i)
