@@ -30,6 +30,9 @@ WALL_CENTRE = 1.5
 #: The replay's camera, relative to the CoM: looking into the chimney along its walls.
 CAMERA_OFFSET = (-3.2, 0.0, 0.4)
 
+#: Hanging by the hands, the climber bends its knees to bring the feet up off the walls.
+LEGS_TUCKED = {"leg_left_4_joint": 2.0, "leg_right_4_joint": 2.0}
+
 #: The paper's LP times, ms, by number of contacts.
 PAPER_LP_MS = {4: 0.2, 8: 0.35, 12: 0.55}
 
@@ -53,10 +56,10 @@ def phases() -> list[Phase]:
     """The climbing cycle's stances: feet edges (4 contacts), feet and hands (12), hands (8)."""
     feet = [_on_left("left_sole_front", FEET_HEIGHT), _on_right("right_sole_front", FEET_HEIGHT)]
     hands = [_on_left("left_hand", HANDS_HEIGHT), _on_right("right_hand", HANDS_HEIGHT)]
-    table = [("1: feet edges only", feet), ("2: feet edges and hands", feet + hands), ("3: hands only", hands)]
+    table = [("1: feet edges only", feet, {}), ("2: feet edges and hands", feet + hands, {}), ("3: hands only", hands, LEGS_TUCKED)]
     return [
-        Phase(name, tuple(placements), {"contacts": n, "lp_ms": PAPER_LP_MS[n], "arbitrary_com_acceleration": True})
-        for (name, placements), n in zip(table, (4, 12, 8), strict=True)
+        Phase(name, tuple(placements), {"contacts": n, "lp_ms": PAPER_LP_MS[n], "arbitrary_com_acceleration": True}, posture)
+        for (name, placements, posture), n in zip(table, (4, 12, 8), strict=True)
     ]
 
 

@@ -92,6 +92,20 @@ class Robot:
                                  f"{self.model.upperPositionLimit[j]:.4g}], got {q[j]:.6g}")
         return q
 
+    def with_joints(self, q, angles: dict[str, float]) -> np.ndarray:
+        """A copy of q with the named revolute joints set, radians (e.g. ``{"leg_left_4_joint": 1.2}``).
+
+        Raises:
+            UnknownName: A joint does not exist.
+            InvalidContact: The result is off a joint limit.
+        """
+        q = self.configuration(q).copy()
+        for name, angle in angles.items():
+            if not self.model.existJointName(name):
+                raise UnknownName(f"robot {self.name!r} has no joint {name!r}")
+            q[self.model.joints[self.model.getJointId(name)].idx_q] = angle
+        return self.configuration(q)
+
     def joint_name_of_q(self, index: int) -> str:
         """The name of the joint that q[index] belongs to."""
         for j in range(1, self.model.njoints):

@@ -31,11 +31,20 @@ TIMING_RUNS = 15
 
 @dataclass(frozen=True)
 class Phase:
-    """One contact phase: its name, its placements and the paper's figures for it (if any)."""
+    """One contact phase.
+
+    Attributes:
+        name: Shown in tables.
+        placements: The contacts that hold in it.
+        paper: The paper's figures for it (if any).
+        posture: Joint angles (radians, by joint name) set before its IK starts: how the limbs
+            that leave contact move away (a climber's legs tucked up while it hangs by its hands).
+    """
 
     name: str
     placements: tuple[Placement, ...]
     paper: dict = dataclasses.field(default_factory=dict)
+    posture: dict = dataclasses.field(default_factory=dict)
 
 
 @dataclass(frozen=True, eq=False)
@@ -131,6 +140,7 @@ def solve_phases(robot: Robot, scene: Scene, phases: list[Phase], q_start=None, 
     kept: dict[tuple, Placement] = {}
     for phase in phases:
         placements = [kept.get((p.surface, p.on, tuple(p.at)), p) for p in phase.placements]
+        q = robot.with_joints(q, phase.posture) if phase.posture else q
         try:
             stance = solve_stance(robot, scene, placements, q_start=q, max_iterations=max_iterations)
         except UnreachableStance as first:

@@ -25,6 +25,13 @@ def test_stances_have_the_cycles_contacts_and_meet_them(report):
             np.testing.assert_allclose(corners[:, 1], walls[t.scene_surface.name] * chimney.SPACING / 2, atol=2e-6)
 
 
+def test_hanging_by_the_hands_brings_the_feet_off_the_walls(report):
+    hands_only = report["results"][2].stance
+    for foot, wall_y in (("left_sole_front", 0.5), ("right_sole_front", -0.5)):
+        _, p = hands_only.robot.frame_placement(hands_only.q, foot)
+        assert abs(p[1] - wall_y) > 0.02  # measured: 6 cm and 3 cm
+
+
 def test_every_stance_allows_any_com_acceleration_by_the_lp(report):
     for r in report["results"]:
         assert r.contact_set.allows_arbitrary_com_acceleration()

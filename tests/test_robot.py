@@ -93,3 +93,13 @@ def test_bad_names_and_configurations(talos):
     q[0] = np.nan
     with pytest.raises(InvalidContact, match="finite"):
         talos.com(q)
+
+
+def test_with_joints_sets_named_joints_and_checks_them(talos):
+    q = talos.with_joints(talos.q_reference, {"leg_left_4_joint": 1.2})
+    assert q[talos.model.joints[talos.model.getJointId("leg_left_4_joint")].idx_q] == 1.2
+    assert np.count_nonzero(q != talos.q_reference) == 1
+    with pytest.raises(UnknownName, match="no joint 'leg_left_9_joint'"):
+        talos.with_joints(talos.q_reference, {"leg_left_9_joint": 0.0})
+    with pytest.raises(InvalidContact, match="leg_left_4_joint"):
+        talos.with_joints(talos.q_reference, {"leg_left_4_joint": 3.5})
