@@ -17,6 +17,7 @@ from .exceptions import (
 )
 from .feasibility import wrench_feasible_lp, wrench_residual_lp
 from .force_cone import ForceCone
+from .phases import ContactPhase
 from .wcm import GRAVITY, WCM
 
 __version__ = "0.1.0"
@@ -26,6 +27,7 @@ __all__ = [
     "WCM",
     "ConfigError",
     "Contact",
+    "ContactPhase",
     "ContactSet",
     "ForceCone",
     "InvalidContact",

@@ -39,12 +39,15 @@ class Phase:
         paper: The paper's figures for it (if any).
         posture: Joint angles (radians, by joint name) set before its IK starts: how the limbs
             that leave contact move away (a climber's legs tucked up while it hangs by its hands).
+        com_target: Shape (2,) or None: where the IK should put the CoM in the x-y plane (a stance
+            on the feet alone must have its CoM over them to stand).
     """
 
     name: str
     placements: tuple[Placement, ...]
     paper: dict = dataclasses.field(default_factory=dict)
     posture: dict = dataclasses.field(default_factory=dict)
+    com_target: tuple | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,12 +145,13 @@ def solve_phases(robot: Robot, scene: Scene, phases: list[Phase], q_start=None, 
         placements = [kept.get((p.surface, p.on, tuple(p.at)), p) for p in phase.placements]
         q = robot.with_joints(q, phase.posture) if phase.posture else q
         try:
-            stance = solve_stance(robot, scene, placements, q_start=q, max_iterations=max_iterations)
+            stance = solve_stance(robot, scene, placements, q_start=q, com_target=phase.com_target, max_iterations=max_iterations)
         except UnreachableStance as first:
             if q is robot.q_reference:
                 raise
             try:  # the previous stance can be a poor start (a local minimum): start afresh
-                stance = solve_stance(robot, scene, placements, q_start=robot.q_reference, max_iterations=max_iterations)
+                stance = solve_stance(robot, scene, placements, q_start=robot.q_reference, com_target=phase.com_target,
+                                      max_iterations=max_iterations)
             except UnreachableStance:
                 raise first from None
         stances.append(stance)

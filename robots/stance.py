@@ -57,8 +57,9 @@ VIOLATION_WEIGHT = 10.0
 #: and a zero tolerance would make the last short steps infeasible. Far below PENETRATION_TOL -
 #: PUSH_DEPTH.
 VIOLATION_SLACK = 1e-4
-#: Below this merit every step is accepted (rounding level).
-MERIT_FLOOR = 1e-12
+#: Below this merit every step is accepted: the contacts are met to a tenth of POSITION_TOL, and
+#: what is left to do is level 2's.
+MERIT_FLOOR = 1e-7
 #: Weight of the posture pull on level 2 relative to the CoM task (metres vs radians).
 POSTURE_WEIGHT = 0.05
 #: Below this contact residual (metres + radians) the posture pull fades out linearly.
@@ -189,6 +190,7 @@ def solve_stance(
     com_target=None,
     q_posture=None,
     max_iterations: int = 300,
+    min_iterations: int = 0,
 ) -> Stance:
     """Find q with the given surfaces on their placements, within joint limits, off the scene.
 
@@ -200,6 +202,8 @@ def solve_stance(
         com_target: Shape (2,) or None: a wanted CoM position in the world x-y plane (level 2).
         q_posture: Shape (nq,): the posture pulled towards on level 2 (default: q_start).
         max_iterations: Iteration budget.
+        min_iterations: Keep iterating at least this long even once the contacts are met, for the
+            level-2 tasks (a CoM pulled as far as the contacts allow).
 
     Raises:
         UnknownName: A robot or scene surface does not exist.
@@ -246,9 +250,12 @@ def solve_stance(
     radius = MAX_STEP
     for iteration in range(max_iterations + 1):
         s = state
-        if s.pos_res < POSITION_TOL and s.rot_res < ROTATION_TOL and s.penetration < PENETRATION_TOL:
+        met = s.pos_res < POSITION_TOL and s.rot_res < ROTATION_TOL and s.penetration < PENETRATION_TOL
+        if met and (iteration >= min_iterations or radius < MIN_STEP):
             return Stance(robot, s.q, targets, s.pos_res, s.rot_res, s.penetration, iteration)
         if iteration == max_iterations or radius < MIN_STEP:
+            if met:
+                return Stance(robot, s.q, targets, s.pos_res, s.rot_res, s.penetration, iteration)
             break
         C, d = _clearance_rows(pin, model, data, s)
         # the pull fades near the answer, so that the last steps are plain Gauss-Newton on level 1

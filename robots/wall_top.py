@@ -9,6 +9,8 @@ hand, right foot), and the robot moves to its left (+y). μ = 0.8, 4-sided pyram
 
 from __future__ import annotations
 
+import dataclasses
+
 from .placement import Placement
 from .scenario import Phase
 from .scene import Scene, wall_top_scene
@@ -16,6 +18,9 @@ from .scene import Scene, wall_top_scene
 FORWARD = (1.0, 0.0, 0.0)
 #: The wall's front face is 1.2 m tall, centred at z = 0.6: (u, v) on it are (height - 0.6, y).
 LEFT_FOOT_ON_WALL = Placement("left_sole_front", "wall.front", (-0.15, 0.2), (0.0, 1.0, 0.0))
+
+#: Phase 1's CoM in the x-y plane: between the left sole (ground) and the right (incline).
+FEET_ONLY_COM = (0.25, -0.04)
 
 #: Table I of the paper: contacts, WCM and shifted-WCM times in ms.
 PAPER_TABLE = [
@@ -50,4 +55,7 @@ def phases() -> list[Phase]:
         ("6: left foot ground, both hands top",
          [Placement("left_sole", "ground", (0.1, 0.2), FORWARD), _hand("left", 0.4), _hand("right", -0.25)]),
     ]
-    return [Phase(name, tuple(placements), paper) for (name, placements), paper in zip(table, PAPER_TABLE, strict=True)]
+    phases = [Phase(name, tuple(placements), paper) for (name, placements), paper in zip(table, PAPER_TABLE, strict=True)]
+    # on its feet alone the robot stands only with its CoM over them (between the two soles)
+    phases[0] = dataclasses.replace(phases[0], com_target=FEET_ONLY_COM)
+    return phases

@@ -1,0 +1,97 @@
+"""The paper's scenarios as planning problems: contact phases, regions and the plan's report.
+
+`planning_problem("wall-top")` solves the scenario's stances (`mcwcm.robots`), turns each into a
+`ContactPhase` of `PHASE_DURATION` seconds with the contacts where Pinocchio puts them, and gives
+each phase a CoM box (`reachability.com_regions`). The plan starts at rest at the first stance's
+CoM and ends at rest at the last's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mcwcm.phases import ContactPhase
+
+from .com_planner import CoMPlanner, Plan, PlannerOptions
+from .reachability import com_regions
+from .verification import PlanCheck, verify_plan
+
+#: Seconds per phase.
+PHASE_DURATION = 1.0
+
+
+@dataclass(frozen=True, eq=False)
+class PlanningProblem:
+    """A scenario ready to plan.
+
+    Attributes:
+        name: The scenario.
+        phases: The contact phases.
+        mass: kg.
+        start, goal: Shape (3,): the first and last stances' CoM.
+        regions: Per phase, Shape (2, 3).
+        stance_coms: Shape (P, 3): each stance's CoM.
+        results: The scenario's `PhaseResult` list (stances, contact sets, WCMs).
+    """
+
+    name: str
+    phases: tuple
+    mass: float
+    start: np.ndarray
+    goal: np.ndarray
+    regions: list
+    stance_coms: np.ndarray
+    results: list
+
+    def planner(self, options: PlannerOptions | None = None, formulation: str = "wcm") -> CoMPlanner:
+        """The planner for this problem; each phase's WCM is computed about its stance's CoM."""
+        return CoMPlanner(self.phases, self.mass, self.start, self.goal, references=self.stance_coms,
+                          regions=self.regions, options=options, formulation=formulation)
+
+
+def planning_problem(name: str, duration: float = PHASE_DURATION) -> PlanningProblem:
+    """Solve the scenario's stances and build its planning problem (see the module docstring)."""
+    from mcwcm.robots import chimney, load_talos, solve_phases, wall_top
+    from mcwcm.robots.scenario import analyse
+
+    module = {"chimney": chimney, "wall-top": wall_top}[name]
+    robot = load_talos()
+    scene, phases = module.scene(), module.phases()
+    stances = solve_phases(robot, scene, phases)
+    results = [analyse(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
+    contact_phases = tuple(ContactPhase(duration, r.contact_set, p.name) for p, r in zip(phases, results, strict=True))
+    coms = np.array([s.com for s in stances])
+    regions = com_regions(coms)
+    return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results)
+
+
+def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:
+    """The plan as plain JSON data (see `mcwcm plan --json`)."""
+    knots = [
+        {"t": float(t), "phase": int(p), "com": c.tolist(), "com_velocity": v.tolist(), "com_acceleration": a.tolist(),
+         "angular_momentum_rate": ld.tolist()}
+        for t, p, c, v, a, ld in zip(plan.times, plan.phase_of_knot, plan.com, plan.com_velocity, plan.com_acceleration,
+                                     plan.angular_momentum_rate, strict=True)
+    ]
+    phases = [
+        {"name": ph.name, "duration": float(d), "mass": problem.mass, "region": region.tolist(), "margin": _finite(m),
+         "rows": r.wcm.k,
+         "contacts": [{"name": c.name, "position": c.position.tolist(), "rotation": c.rotation.tolist(), "mu": c.mu,
+                       "sides": c.sides} for c in ph.contact_set]}
+        for ph, d, region, m, r in zip(problem.phases, plan.durations, problem.regions, plan.margins, problem.results, strict=True)
+    ]
+    return {"scenario": problem.name, "mass": problem.mass, "cost": plan.cost, "stats": plan.stats,
+            "verification": check.to_json(), "phases": phases, "knots": knots}
+
+
+def _finite(x: float):
+    return None if not np.isfinite(x) else float(x)
+
+
+def plan_scenario(name: str, options: PlannerOptions | None = None) -> tuple[PlanningProblem, Plan, PlanCheck]:
+    """Build, solve and verify a scenario's plan."""
+    problem = planning_problem(name)
+    plan = problem.planner(options).solve()
+    return problem, plan, verify_plan(plan, problem.phases, problem.mass)

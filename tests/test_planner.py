@@ -1,0 +1,112 @@
+"""The CoM planner on the paper's scenarios, checked by the LP and against the contact-force baseline."""
+
+import numpy as np
+import pytest
+from conftest import sample_wrenches
+from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
+from mcwcm.controllers.contact_constraints import wcm_rows_numeric
+from mcwcm.controllers.scenario_plan import planning_problem
+
+import mcwcm
+from mcwcm.friction_threshold import with_mu
+from mcwcm.wcm import GRAVITY
+
+OPTIONS = PlannerOptions(knots_per_phase=10)
+
+
+@pytest.fixture(scope="module")
+def wall_top():
+    problem = planning_problem("wall-top")
+    return problem, problem.planner(OPTIONS).solve(log=lambda line: None)
+
+
+def test_wall_top_plan_passes_the_lp_everywhere(wall_top):
+    problem, plan = wall_top
+    assert plan.stats["status"] == "Solve_Succeeded"
+    check = verify_plan(plan, problem.phases, problem.mass)
+    assert check.passed and check.points == 6 * 10 * 11 + 1 + 5 and check.knots_checked == 6 * 10 + 1 + 5
+    assert np.all(plan.margins >= -1e-9)
+    np.testing.assert_allclose(plan.com[0], problem.start, atol=1e-9)
+    np.testing.assert_allclose(plan.com[-1], problem.goal, atol=1e-9)
+    np.testing.assert_allclose(plan.com_velocity[[0, -1]], 0.0, atol=1e-9)
+
+
+def test_contact_force_baseline_finds_the_same_plan(wall_top):
+    problem, plan = wall_top
+    forces = problem.planner(OPTIONS, formulation="forces").solve(log=lambda line: None)
+    assert forces.cost == pytest.approx(plan.cost, rel=1e-3)
+    np.testing.assert_allclose(forces.com, plan.com, atol=2e-3)
+    assert verify_plan(forces, problem.phases, problem.mass).passed
+
+
+def test_chimney_plan_passes_the_lp_everywhere():
+    problem = planning_problem("chimney")
+    plan = problem.planner(OPTIONS).solve(log=lambda line: None)
+    assert verify_plan(plan, problem.phases, problem.mass).passed
+    assert np.all(np.isinf(plan.margins))  # every stance allows any wrench: no row applies
+
+
+def test_shifted_wcm_equals_the_one_recomputed_at_the_knot(wall_top, rng):
+    """The planner's W, shifted by eq. 14 to a knot's CoM, against W recomputed there from the
+    contacts: the same margin (smallest unit-row value, to 1e-5) and the same answer (outside a
+    1e-6 band) on unit wrenches inside, outside and at facets.
+    (Row by row they can differ: sliver facets of contacts coplanar only to 1e-8 move with the
+    rounding of a fresh computation; the cone they bound does not.)"""
+    problem, plan = wall_top
+    planner = problem.planner(OPTIONS)
+    checked = 0
+    for k in rng.choice(len(plan.times), size=8, replace=False):
+        p = plan.phase_of_knot[k]
+        c = plan.com[k]
+        shifted = planner.wcms[p].shift(c - planner.references[p])
+        fresh = problem.phases[p].contact_set.wcm(c)
+        G = problem.phases[p].contact_set.wrench_generators(c)
+        for _, w in sample_wrenches(rng, G, fresh):
+            assert abs(shifted.margin(w) - fresh.margin(w)) < 1e-5, (k, w)  # measured: up to 2.7e-6
+            # and the planner's own row formula has the sign of the fresh W's margin
+            ours = wcm_rows_numeric(planner.wcms[p].W, planner.references[p], c[:, None], w[:3, None], w[3:, None]).min()
+            if abs(fresh.margin(w)) > 1e-6:
+                assert (ours >= 0) == (fresh.margin(w) >= 0)
+                checked += 1
+    assert checked > 50
+
+
+def test_sample_meets_the_knots_and_warm_start_helps(wall_top):
+    problem, plan = wall_top
+    for k in (0, 7, 33, len(plan.times) - 1):
+        c, _, a, _ = plan.sample(plan.times[k])
+        np.testing.assert_allclose(c, plan.com[k], atol=1e-9)
+        np.testing.assert_allclose(a, plan.com_acceleration[k], atol=1e-9)
+    again = problem.planner(OPTIONS).solve(warm_start=plan, log=lambda line: None)
+    assert again.stats["iterations"] < plan.stats["iterations"]
+    assert again.cost == pytest.approx(plan.cost, rel=1e-6)
+
+
+def test_too_little_friction_fails_naming_the_phase(wall_top):
+    problem, _ = wall_top
+    slippery = list(problem.phases)
+    slippery[0] = mcwcm.ContactPhase(1.0, with_mu(problem.phases[0].contact_set, 0.02), problem.phases[0].name)
+    planner = CoMPlanner(slippery, problem.mass, problem.start, problem.goal, references=problem.stance_coms,
+                         regions=problem.regions, options=OPTIONS)
+    with pytest.raises(mcwcm.SolverError, match=r"most violated in phase 0 \('1: right foot inclined") as info:
+        planner.solve(log=lambda line: None)
+    assert info.value.solver == "ipopt" and "knot" in str(info.value)
+
+
+def test_bad_planner_input():
+    cs = mcwcm.ContactSet(mcwcm.rectangle([0, 0, 0], np.eye(3), 0.2, 0.1, 0.8))
+    phases = [mcwcm.ContactPhase(1.0, cs, "stand")]
+    with pytest.raises(mcwcm.InvalidContact, match="formulation"):
+        CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], formulation="magic")
+    with pytest.raises(mcwcm.InvalidContact, match="knots_per_phase"):
+        CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], options=PlannerOptions(knots_per_phase=1))
+    with pytest.raises(mcwcm.InvalidContact, match="mass"):
+        CoMPlanner(phases, -1.0, [0, 0, 0.9], [0, 0, 0.9])
+
+
+def test_standing_still_is_planned_at_rest():
+    cs = mcwcm.ContactSet(mcwcm.rectangle([0, 0, 0], np.eye(3), 0.2, 0.1, 0.8))
+    plan = CoMPlanner([mcwcm.ContactPhase(1.0, cs, "stand")], 90.0, [0, 0, 0.9], [0, 0, 0.9]).solve(log=lambda line: None)
+    np.testing.assert_allclose(plan.com, [[0, 0, 0.9]] * len(plan.times), atol=1e-7)
+    np.testing.assert_allclose(plan.com_acceleration, 0.0, atol=1e-6)
+    assert plan.margins[0] > 0 and GRAVITY[2] < 0
