@@ -73,6 +73,8 @@ class Plan:
         cost: The objective's value.
         margins: Shape (P,): each phase's smallest contact-row value over its knots, in units of
             the robot's weight (WCM formulation; for the baseline, recomputed from the WCM).
+        knot_margins: Shape (K + 1,): the same per knot (a switch knot: the smaller of its two
+            phases'; inf where no row applies).
         stats: ``{"formulation", "status", "iterations", "solve_s", "variables", "constraints"}``.
         duals: Shape (constraints,): IPOPT's multipliers, for a warm start of the same problem.
     """
@@ -89,6 +91,7 @@ class Plan:
     margins: np.ndarray
     stats: dict = field(default_factory=dict)
     duals: np.ndarray | None = None
+    knot_margins: np.ndarray | None = None
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(c, ċ, c̈, L̇) at time t, each Shape (3,) (L̇ linear between knots)."""
@@ -268,21 +271,22 @@ class CoMPlanner:
         Ld = np.zeros_like(C) if built["Ld"] is None else np.asarray(value(built["Ld"])).reshape(3, -1).T
         durations = np.asarray(value(built["T"]), dtype=float).reshape(-1)
         times = knot_times(self.grid, durations)
+        per_phase, per_knot = self.margins(C, A, Ld)
         return Plan(times, C, V, A, J, Ld, durations, np.array([self.grid.phase_of_knot(k) for k in range(len(times))]),
-                    float(value(built["cost"])), self.margins(C, A, Ld), stats, duals)
+                    float(value(built["cost"])), per_phase, stats, duals=duals, knot_margins=per_knot)
 
-    def margins(self, C: np.ndarray, A: np.ndarray, Ld: np.ndarray) -> np.ndarray:
-        """Shape (P,): each phase's smallest row value over its knots, / (m |g|) (inf: no rows)."""
-        out = []
+    def margins(self, C: np.ndarray, A: np.ndarray, Ld: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Smallest row value / (m |g|): per phase, Shape (P,), and per knot, Shape (K + 1,) (inf: no rows)."""
+        per_knot = np.full(len(C), np.inf)
         for p in range(len(self.phases)):
             knots = list(self.grid.knots_of(p))
             if self.wcms[p].k == 0:
-                out.append(np.inf)
                 continue
             F = self.mass * (A[knots].T - np.asarray(GRAVITY)[:, None])
             rows = wcm_rows_numeric(self.wcms[p].W, self.references[p], C[knots].T, F, Ld[knots].T)
-            out.append(float(rows.min()) / self.weight)
-        return np.array(out)
+            per_knot[knots] = np.minimum(per_knot[knots], rows.min(axis=0) / self.weight)
+        per_phase = np.array([per_knot[list(self.grid.knots_of(p))].min() for p in range(len(self.phases))])
+        return per_phase, per_knot
 
     def _failure(self, opti, built, exc: RuntimeError) -> SolverError:
         """The solver's failure as a SolverError naming the phase and knot most violated."""

@@ -71,9 +71,9 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:
     """The plan as plain JSON data (see `mcwcm plan --json`)."""
     knots = [
         {"t": float(t), "phase": int(p), "com": c.tolist(), "com_velocity": v.tolist(), "com_acceleration": a.tolist(),
-         "angular_momentum_rate": ld.tolist()}
-        for t, p, c, v, a, ld in zip(plan.times, plan.phase_of_knot, plan.com, plan.com_velocity, plan.com_acceleration,
-                                     plan.angular_momentum_rate, strict=True)
+         "angular_momentum_rate": ld.tolist(), "margin": _finite(m)}
+        for t, p, c, v, a, ld, m in zip(plan.times, plan.phase_of_knot, plan.com, plan.com_velocity, plan.com_acceleration,
+                                        plan.angular_momentum_rate, plan.knot_margins, strict=True)
     ]
     phases = [
         {"name": ph.name, "duration": float(d), "mass": problem.mass, "region": region.tolist(), "margin": _finite(m),
@@ -95,3 +95,35 @@ def plan_scenario(name: str, options: PlannerOptions | None = None) -> tuple[Pla
     problem = planning_problem(name)
     plan = problem.planner(options).solve()
     return problem, plan, verify_plan(plan, problem.phases, problem.mass)
+
+
+def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None) -> dict:
+    """Plan a scenario, verify it by the LP, optionally plot it; the plan's JSON report."""
+    problem = planning_problem(name)
+    plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
+    check = verify_plan(plan, problem.phases, problem.mass)
+    report = plan_report(problem, plan, check)
+    if plot:
+        from .plot import plot_plan
+
+        plot_plan(plan, [p.name for p in problem.phases], plot, title=f"{name} CoM plan")
+        report["plot"] = plot
+    return report
+
+
+def plan_summary(report: dict) -> str:
+    """The plan's report as a few lines of text."""
+    s, v = report["stats"], report["verification"]
+    lines = [
+        f"CoM plan through {report['scenario']}: {len(report['phases'])} phases, {len(report['knots'])} knots, "
+        f"{s['formulation']} formulation",
+        f"IPOPT: {s['status']}, {s['iterations']} iterations, {s['solve_s']:.2f} s, cost {report['cost']:.5g} "
+        f"({s['variables']} variables, {s['constraints']} constraints)",
+        f"LP check: {v['points']} points ({v['knots']} at knots), {v['failures']} infeasible, worst residual {v['worst_residual']:.2g}",
+    ]
+    for p in report["phases"]:
+        margin = "any wrench (no rows)" if p["margin"] is None else f"margin {p['margin']:.4f} x weight"
+        lines.append(f"  {p['name']:<58} {p['duration']:.2f} s  {p['rows']:>4} rows  {margin}")
+    if "plot" in report:
+        lines.append(f"plot: {report['plot']}")
+    return "\n".join(lines)

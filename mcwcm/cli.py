@@ -54,6 +54,11 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     s.add_argument("--html", metavar="PATH", help="also write a self-contained replay page (meshcat)")
     s.add_argument("--no-spacing-search", action="store_true", help="chimney: skip the bisection on wall spacing (about 10 s)")
+    pl = sub.add_parser("plan", help="plan the CoM through one of the paper's scenarios (CasADi + IPOPT)")
+    pl.add_argument("name", choices=["chimney", "wall-top"], help="the scenario")
+    pl.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
+    pl.add_argument("--plot", metavar="PNG", help="write the CoM trajectory and margins as a figure")
+    pl.add_argument("--knots", type=int, default=20, metavar="N", help="intervals per phase (default 20, at least 2)")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
     b.add_argument("--json", metavar="PATH", help="write the results as JSON")
     b.add_argument("--plot", metavar="PNG", help="write a log-log plot of time against generators")
@@ -71,6 +76,8 @@ def main(argv: list[str] | None = None) -> int:
             return _demo(args)
         if args.command == "scenario":
             return _scenario(args)
+        if args.command == "plan":
+            return _plan(args)
         from .benchmark import run_cli
 
         return run_cli(args)
@@ -104,6 +111,27 @@ def _scenario(args) -> int:
         sys.stderr.write(f"replay page: {args.html} ({size / 1e6:.1f} MB)\n")
     print(json.dumps(json_ready(report)) if args.json else table(report))
     return 0
+
+
+def _plan(args) -> int:
+    from .controllers.scenario_plan import plan_summary, run_plan
+
+    if args.knots < 2:
+        raise InvalidContact(f"--knots must be at least 2, got {args.knots}")
+    report = run_plan(args.name, args.knots, plot=args.plot)
+    print(json.dumps(report) if args.json else plan_summary(report))
+    return 0
+
+
+def _demo_plan(replay_dir: str, log) -> dict:
+    """The wall-top traverse planned (CasADi + IPOPT), checked by the LP, plotted into replay_dir."""
+    from .controllers.scenario_plan import run_plan
+
+    Path(replay_dir).mkdir(parents=True, exist_ok=True)
+    plot = str(Path(replay_dir) / "wall-top-plan.png")
+    report = run_plan("wall-top", plot=plot, log=log)
+    log(f"plan plot: {plot}")
+    return report
 
 
 def _demo_scenarios(replay_dir: str, log) -> list[dict]:
@@ -160,12 +188,14 @@ def _demo(args) -> int:
     for path in example_configurations():
         result = analyze(load_configuration(path))
         rows.append((path.name, result))
-    reports = [] if args.no_scenarios else _demo_scenarios(args.replay, lambda line: sys.stderr.write(line + "\n"))
+    log = lambda line: sys.stderr.write(line + "\n")  # noqa: E731
+    reports = [] if args.no_scenarios else _demo_scenarios(args.replay, log)
+    plan = None if args.no_scenarios else _demo_plan(args.replay, log)
     if args.json:
         from .robots.report import json_ready
 
         print(json.dumps({"configurations": [{"file": n, **r.to_json()} for n, r in rows],
-                          "scenarios": [json_ready(r) for r in reports]}))
+                          "scenarios": [json_ready(r) for r in reports], "plan": plan}))
         return 0
     header = (f"{'configuration':<28} {'contacts':>8} {'gens':>5} {'arbitrary':>9} {'rows':>5} {'dim':>3} "
               f"{'stand':>6} {'WCM ms':>7} {'shift us':>8}")
@@ -186,6 +216,11 @@ def _demo(args) -> int:
             print()
             print(table(report))
             print(f"replay page: {report['replay_page']}")
+    if plan is not None:
+        from .controllers.scenario_plan import plan_summary
+
+        print()
+        print(plan_summary(plan))
     return 0
 
 

@@ -59,6 +59,8 @@ def test_demo_runs_both_scenarios_and_writes_their_replay_pages(tmp_path):
     assert len(js["configurations"]) == len(EXAMPLES)
     assert [s["scenario"] for s in js["scenarios"]] == ["chimney", "wall-top"]
     assert [len(p["contacts"]) for s in js["scenarios"] for p in s["phases"]] == [4, 12, 8, 8, 12, 10, 10, 12, 12]
+    assert js["plan"]["scenario"] == "wall-top" and js["plan"]["verification"]["passed"]
+    assert (tmp_path / "replay" / "wall-top-plan.png").stat().st_size > 10_000
     for s in js["scenarios"]:
         page = tmp_path / "replay" / f"{s['scenario']}.html"
         assert s["replay_page"] == str(page) and page.stat().st_size > 1_000_000
@@ -86,6 +88,22 @@ def test_scenario_wall_top_prints_the_paper_beside_ours(capsys):
     rows = [line for line in lines if line[:2] in {f"{i}:" for i in range(1, 7)}]
     assert len(rows) == 6
     assert "2.34" in rows[0] and "0.038" in rows[0] and rows[5].split()[-2] == "yes"  # paper's figures; phase 6 skips the LP
+
+
+def test_plan_json_has_knots_and_phases(capsys, tmp_path):
+    assert cli.main(["plan", "wall-top", "--json", "--knots", "4", "--plot", str(tmp_path / "p.png")]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["knots"]) == 6 * 4 + 1 and len(out["phases"]) == 6
+    k = out["knots"][5]
+    assert {"t", "phase", "com", "com_acceleration", "angular_momentum_rate"} <= set(k) and k["phase"] == 1
+    assert all({"name", "contacts", "mass"} <= set(p) for p in out["phases"])
+    assert {"name", "position", "rotation", "mu", "sides"} <= set(out["phases"][0]["contacts"][0])
+    assert out["verification"]["passed"] and (tmp_path / "p.png").stat().st_size > 10_000
+
+
+def test_plan_with_too_few_knots_is_a_usage_error():
+    res = run("plan", "chimney", "--knots", "1")
+    assert res.returncode == 2 and "error: --knots must be at least 2, got 1" in res.stderr
 
 
 def test_unknown_scenario_is_a_usage_error():
