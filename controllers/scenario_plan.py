@@ -2,7 +2,7 @@
 
 `planning_problem("wall-top")` solves the scenario's stances (`mcwcm.robots`), turns each into a
 `ContactPhase` of `PHASE_DURATION` seconds with the contacts where Pinocchio puts them, and gives
-each phase a CoM box (`reachability.com_regions`). The plan starts at rest at the first stance's
+each phase a CoM box spanned by IK stances (`reachability`). The plan starts at rest at the first stance's
 CoM and ends at rest at the last's.
 """
 
@@ -15,7 +15,7 @@ import numpy as np
 from mcwcm.phases import ContactPhase
 
 from .com_planner import CoMPlanner, Plan, PlannerOptions
-from .reachability import com_regions
+from .reachability import com_regions, switch_stances
 from .verification import PlanCheck, verify_plan
 
 #: Seconds per phase.
@@ -34,6 +34,7 @@ class PlanningProblem:
         regions: Per phase, Shape (2, 3).
         stance_coms: Shape (P, 3): each stance's CoM.
         results: The scenario's `PhaseResult` list (stances, contact sets, WCMs).
+        switches: Per switch, the IK stance with both phases' contacts (None where IK found none).
     """
 
     name: str
@@ -44,6 +45,7 @@ class PlanningProblem:
     regions: list
     stance_coms: np.ndarray
     results: list
+    switches: list
 
     def planner(self, options: PlannerOptions | None = None, formulation: str = "wcm") -> CoMPlanner:
         """The planner for this problem; each phase's WCM is computed about its stance's CoM."""
@@ -63,8 +65,9 @@ def planning_problem(name: str, duration: float = PHASE_DURATION) -> PlanningPro
     results = [analyse(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
     contact_phases = tuple(ContactPhase(duration, r.contact_set, p.name) for p, r in zip(phases, results, strict=True))
     coms = np.array([s.com for s in stances])
-    regions = com_regions(coms)
-    return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results)
+    switches = switch_stances(robot, scene, phases, stances)
+    regions = com_regions(coms, [None if s is None else s.com for s in switches])
+    return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches)
 
 
 def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:
@@ -83,6 +86,7 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:
         for ph, d, region, m, r in zip(problem.phases, plan.durations, problem.regions, plan.margins, problem.results, strict=True)
     ]
     return {"scenario": problem.name, "mass": problem.mass, "cost": plan.cost, "stats": plan.stats,
+            "switch_stances_found": [s is not None for s in problem.switches],
             "verification": check.to_json(), "phases": phases, "knots": knots}
 
 

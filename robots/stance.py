@@ -199,7 +199,8 @@ def solve_stance(
         scene: The scene the placements refer to (its blocks are kept clear of the robot).
         placements: At least one; each robot surface at most once.
         q_start: Shape (nq,): where the iterations start (default: the robot's reference).
-        com_target: Shape (2,) or None: a wanted CoM position in the world x-y plane (level 2).
+        com_target: Shape (2,), (3,) or None: a wanted CoM position in the world x-y plane, or in
+            space (level 2).
         q_posture: Shape (nq,): the posture pulled towards on level 2 (default: q_start).
         max_iterations: Iteration budget.
         min_iterations: Keep iterating at least this long even once the contacts are met, for the
@@ -221,7 +222,9 @@ def solve_stance(
     model, data = robot.model, robot.data
     q = robot.configuration(robot.q_reference if q_start is None else q_start).copy()
     q_post = q.copy() if q_posture is None else robot.configuration(q_posture)
-    com_xy = None if com_target is None else np.asarray(com_target, dtype=float).reshape(2)
+    com_xy = None if com_target is None else np.asarray(com_target, dtype=float).reshape(-1)
+    if com_xy is not None and len(com_xy) not in (2, 3):
+        raise InvalidContact(f"com_target must have 2 or 3 coordinates, got {len(com_xy)}")
     frames = [robot.frame_id(t.surface.name) for t in targets]
     # the joints that carry a contact surface (their pose is the contact task's); the ones they
     # carry (a gripper's fingers) and the NEIGHBOUR_LINKS before them (wrist, forearm) may touch
@@ -264,8 +267,8 @@ def solve_stance(
         secondary_e = [w * pin.difference(model, s.q, q_post)]
         if com_xy is not None:
             Jc = pin.jacobianCenterOfMass(model, data, s.q, False)
-            secondary_J.insert(0, Jc[:2])
-            secondary_e.insert(0, com_xy - data.com[0][:2])
+            secondary_J.insert(0, Jc[: len(com_xy)])
+            secondary_e.insert(0, com_xy - data.com[0][: len(com_xy)])
         # Levenberg-Marquardt-style damping: large far from the answer, vanishing near it
         damping = 1e-5 + 1e-2 * min(float(np.linalg.norm(s.e)), 1.0)
         step_lower = np.full(model.nv, -radius)

@@ -110,3 +110,20 @@ def test_standing_still_is_planned_at_rest():
     np.testing.assert_allclose(plan.com, [[0, 0, 0.9]] * len(plan.times), atol=1e-7)
     np.testing.assert_allclose(plan.com_acceleration, 0.0, atol=1e-6)
     assert plan.margins[0] > 0 and GRAVITY[2] < 0
+
+
+def test_switch_stances_exist_and_ik_reaches_the_plan_on_the_feet(wall_top):
+    """Every switch of the wall-top sequence has an IK stance with both phases' contacts, and IK
+    puts the CoM where the plan does in the phases on the feet alone or ending on them (measured:
+    1.1 mm and 0.0 mm). In the hanging phases it stays 10-14 cm away: see the README."""
+    from mcwcm.controllers.reachability import ik_check
+    from mcwcm.robots import load_talos
+    from mcwcm.robots import wall_top as scenario
+
+    problem, plan = wall_top
+    assert all(s is not None and s.position_residual < 1e-6 for s in problem.switches)
+    for region, s in zip(problem.regions[:-1], problem.switches, strict=True):
+        assert np.all(region[0] <= s.com) and np.all(s.com <= region[1])
+    checks = ik_check(load_talos(), scenario.scene(), scenario.phases(), [r.stance for r in problem.results], plan, [3, 58])
+    assert [c["phase"] for c in checks] == [0, 5]
+    assert all(c["com_error_m"] is not None and c["com_error_m"] < 0.01 for c in checks)
