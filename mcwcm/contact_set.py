@@ -13,7 +13,7 @@ from .exceptions import InvalidContact, InvalidWrench
 from .force_cone import ForceCone, classify_force_cone
 from .linalg import rotation_from_z
 from .lp import paper_lp
-from .validation import cheap_array, real_array, rotation_matrix
+from .validation import cheap_array, real_array, rotation_matrix, sequence_of
 from .wcm import WCM
 
 
@@ -30,15 +30,7 @@ class ContactSet:
     def __init__(self, contacts: Iterable[Contact]) -> None:
         if isinstance(contacts, Contact):
             contacts = [contacts]
-        try:
-            items = tuple(contacts)
-        except TypeError:
-            raise InvalidContact(f"contacts must be an iterable of Contact, got {contacts!r}") from None
-        if not items:
-            raise InvalidContact("contacts must hold at least one contact, got none")
-        for i, c in enumerate(items):
-            if not isinstance(c, Contact):
-                raise InvalidContact(f"contacts[{i}] must be a Contact, got {type(c).__name__}")
+        items = sequence_of(contacts, Contact, "contacts", "contact", InvalidContact)
         object.__setattr__(self, "contacts", items)
         U = np.hstack([c.force_generators() for c in items])
         owner = np.repeat(np.arange(len(items)), [c.sides for c in items])

@@ -11,7 +11,7 @@ import numpy as np
 
 from .contact_set import ContactSet
 from .exceptions import InvalidContact
-from .validation import positive_number
+from .validation import positive_number, sequence_of
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,16 +42,7 @@ def check_sequence(phases) -> tuple[ContactPhase, ...]:
     Raises:
         InvalidContact: Empty, or an item is not a ContactPhase.
     """
-    try:
-        items = tuple(phases)
-    except TypeError:
-        raise InvalidContact(f"phases must be an iterable of ContactPhase, got {phases!r}") from None
-    if not items:
-        raise InvalidContact("phases must hold at least one ContactPhase, got none")
-    for i, p in enumerate(items):
-        if not isinstance(p, ContactPhase):
-            raise InvalidContact(f"phases[{i}] must be a ContactPhase, got {type(p).__name__}")
-    return items
+    return sequence_of(phases, ContactPhase, "phases", "ContactPhase", InvalidContact)
 
 
 def switch_times(phases) -> np.ndarray:

@@ -99,3 +99,17 @@ def rotation_matrix(value: object, field: str, error: type[McwcmError]) -> np.nd
     if abs(det - 1.0) > ROTATION_TOL:
         raise error(f"{field} must have determinant +1 (a rotation, not a reflection), got {det:.6g}")
     return R
+
+
+def sequence_of(value: object, kind: type, field: str, noun: str, error: type[McwcmError]) -> tuple:
+    """A non-empty tuple of `kind` items, with messages naming `field` (and `noun` for one item)."""
+    try:
+        items = tuple(value)
+    except TypeError:
+        raise error(f"{field} must be an iterable of {kind.__name__}, got {value!r}") from None
+    if not items:
+        raise error(f"{field} must hold at least one {noun}, got none")
+    for i, item in enumerate(items):
+        if not isinstance(item, kind):
+            raise error(f"{field}[{i}] must be a {kind.__name__}, got {type(item).__name__}")
+    return items
