@@ -57,6 +57,8 @@ VIOLATION_WEIGHT = 10.0
 #: and a zero tolerance would make the last short steps infeasible. Far below PENETRATION_TOL -
 #: PUSH_DEPTH.
 VIOLATION_SLACK = 1e-4
+#: With `min_iterations`, below this merit every step is accepted until then (metres + radians).
+SETTLE_MERIT = 1e-3
 #: Below this merit every step is accepted: the contacts are met to a tenth of POSITION_TOL, and
 #: what is left to do is level 2's.
 MERIT_FLOOR = 1e-7
@@ -280,7 +282,10 @@ def solve_stance(
         q_new[7:] = np.clip(q_new[7:], lower, upper)
         trial = measure(q_new)
         # a trust region: a step that makes things worse is retried shorter
-        if trial.merit <= s.merit or trial.merit < MERIT_FLOOR:
+        # while level 2 is still being served (min_iterations), its steps may open the contacts by
+        # up to SETTLE_MERIT; the steps after it close them again
+        floor = SETTLE_MERIT if iteration < min_iterations else MERIT_FLOOR
+        if trial.merit <= s.merit or trial.merit < floor:
             state = trial
             radius = min(MAX_STEP, 2.0 * radius)
             if (state.pos_res + state.rot_res, state.penetration) < (best.pos_res + best.rot_res, best.penetration):
