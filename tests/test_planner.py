@@ -127,3 +127,31 @@ def test_switch_stances_exist_and_ik_reaches_the_plan_on_the_feet(wall_top):
     checks = ik_check(load_talos(), scenario.scene(), scenario.phases(), [r.stance for r in problem.results], plan, [3, 15, 35, 58])
     assert [c["phase"] for c in checks] == [0, 1, 3, 5]
     assert all(c["com_error_m"] is not None and c["com_error_m"] < 1e-5 for c in checks)
+
+
+def _own_margins(problem, plan):
+    """Per phase: its own rows' smallest value over its own knots, / weight (what robustness raises)."""
+    planner = problem.planner(PlannerOptions(knots_per_phase=4))
+    out = []
+    for p in range(len(problem.phases)):
+        knots = list(planner.grid.knots_of(p))
+        F = problem.mass * (plan.com_acceleration[knots].T - np.asarray(GRAVITY)[:, None])
+        rows = wcm_rows_numeric(planner.wcms[p].W, planner.references[p], plan.com[knots].T, F, plan.angular_momentum_rate[knots].T)
+        out.append(rows.min() / planner.weight)
+    return np.array(out)
+
+
+def test_options_free_angular_momentum_robustness_and_durations(wall_top):
+    problem, _ = wall_top
+    base = problem.planner(PlannerOptions(knots_per_phase=4)).solve(log=lambda line: None)
+    free_l = problem.planner(PlannerOptions(knots_per_phase=4, free_angular_momentum=True)).solve(log=lambda line: None)
+    assert free_l.cost <= base.cost + 1e-9  # L̇ = 0 is one of its choices
+    assert verify_plan(free_l, problem.phases, problem.mass).passed  # L̇ enters the LP check
+    robust = problem.planner(PlannerOptions(knots_per_phase=4, robustness_weight=1.0)).solve(log=lambda line: None)
+    # each phase's own rows at its own knots; measured: 0.512 -> 0.531 (the boxes and the rest at both ends bound it)
+    assert _own_margins(problem, robust).sum() > _own_margins(problem, base).sum() + 0.01
+    assert verify_plan(robust, problem.phases, problem.mass).passed
+    timed = problem.planner(PlannerOptions(knots_per_phase=4, duration_bounds=(0.5, 2.0))).solve(log=lambda line: None)
+    assert np.all(timed.durations >= 0.5 - 1e-9) and np.all(timed.durations <= 2.0 + 1e-9)
+    assert timed.cost <= base.cost + 1e-9 and not np.allclose(timed.durations, 1.0)
+    assert verify_plan(timed, problem.phases, problem.mass).passed
