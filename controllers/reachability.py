@@ -75,8 +75,8 @@ def ik_check(robot, scene, phases, stances, plan, knots, iterations: int = 150) 
     """For each knot, IK with its phase's contacts pulling the CoM to the planned one.
 
     Returns:
-        Per knot: ``{"knot", "phase", "com_error_m"}``: how far the IK's CoM stayed from the plan's
-        (the contacts met to the stance tolerances), or ``com_error_m`` None where IK failed.
+        Per knot: ``{"knot", "phase", "com_error_m"}``: how far the CoM of the nearest stance IK
+        found (contacts met to the stance tolerances) is from the plan's; None where IK found none.
     """
     from mcwcm.robots.stance import solve_stance
 
@@ -88,7 +88,7 @@ def ik_check(robot, scene, phases, stances, plan, knots, iterations: int = 150) 
         start = stances[p]
         try:
             st = solve_stance(robot, scene, stance_placements(start, phases[p]), q_start=start.q, com_target=plan.com[k],
-                              max_iterations=iterations, min_iterations=iterations)
+                              max_iterations=2 * iterations, min_iterations=iterations)
             error = float(np.linalg.norm(st.com - plan.com[k]))
         except UnreachableStance:
             error = None

@@ -267,7 +267,9 @@ def solve_stance(
         w = POSTURE_WEIGHT * min(1.0, (s.pos_res + s.rot_res) / FADE_RESIDUAL)
         secondary_J = [w * np.eye(model.nv)]
         secondary_e = [w * pin.difference(model, s.q, q_post)]
-        if com_xy is not None:
+        # with min_iterations the CoM is served until then, and then held only weakly, so that the
+        # contacts close where the CoM got to (an unreachable target then yields the nearest stance)
+        if com_xy is not None and (min_iterations == 0 or iteration < min_iterations):
             Jc = pin.jacobianCenterOfMass(model, data, s.q, False)
             secondary_J.insert(0, Jc[: len(com_xy)])
             secondary_e.insert(0, com_xy - data.com[0][: len(com_xy)])

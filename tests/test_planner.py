@@ -155,3 +155,11 @@ def test_options_free_angular_momentum_robustness_and_durations(wall_top):
     assert np.all(timed.durations >= 0.5 - 1e-9) and np.all(timed.durations <= 2.0 + 1e-9)
     assert timed.cost <= base.cost + 1e-9 and not np.allclose(timed.durations, 1.0)
     assert verify_plan(timed, problem.phases, problem.mass).passed
+
+
+def test_a_long_solve_reports_progress(wall_top):
+    problem, _ = wall_top
+    lines = []
+    plan = problem.planner(PlannerOptions(knots_per_phase=20)).solve(log=lines.append)
+    assert plan.stats["solve_s"] > 1.0  # measured: about 5 s at 20 knots per phase
+    assert lines and all(line.strip().startswith("IPOPT iteration") for line in lines)
