@@ -24,7 +24,9 @@ def joint_torques(robot, q, v, a, contacts, forces) -> np.ndarray:
 
     Args:
         robot: The `Robot`.
-        q: Shape (nq,). v, a: Shape (nv,).
+        q: Shape (nq,): the configuration.
+        v: Shape (nv,): the velocity.
+        a: Shape (nv,): the acceleration.
         contacts: The contacts (named ``surface[i]``, as `Robot.contacts` makes them).
         forces: Shape (n, 3), world frame, newtons: the force at each contact.
 
