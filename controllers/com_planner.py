@@ -226,7 +226,6 @@ class CoMPlanner:
         opti.subject_to(V[:, 0] == 0)
         opti.subject_to(V[:, -1] == 0)
         g = ca.DM(GRAVITY)
-        slacks = []
         for p, phase in enumerate(self.phases):
             knots = list(self.grid.knots_of(p))
             Cp, Ap = C[:, knots], A[:, knots]
@@ -246,7 +245,6 @@ class CoMPlanner:
                 opti.subject_to(ca.vec(rows) >= s)
                 opti.subject_to(opti.bounded(0, s, 1))
                 cost -= self.options.robustness_weight * s
-                slacks.append(s)
             else:
                 opti.subject_to(ca.vec(rows) >= 0)
         opti.minimize(cost)

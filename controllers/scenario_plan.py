@@ -1,9 +1,9 @@
 """The paper's scenarios as planning problems: contact phases, regions and the plan's report.
 
 `planning_problem("wall-top")` solves the scenario's stances (`mcwcm.robots`), turns each into a
-`ContactPhase` of `PHASE_DURATION` seconds with the contacts where Pinocchio puts them, and gives
-each phase a CoM box spanned by IK stances (`reachability`). The plan starts at rest at the first stance's
-CoM and ends at rest at the last's.
+`ContactPhase` of `PHASE_DURATION` seconds with the contacts where Pinocchio puts them, and
+gives each phase a CoM box spanned by IK stances (`reachability`). The plan starts at rest at the
+first stance's CoM and ends at rest at the last's.
 """
 
 from __future__ import annotations
@@ -92,13 +92,6 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:
 
 def _finite(x: float):
     return None if not np.isfinite(x) else float(x)
-
-
-def plan_scenario(name: str, options: PlannerOptions | None = None) -> tuple[PlanningProblem, Plan, PlanCheck]:
-    """Build, solve and verify a scenario's plan."""
-    problem = planning_problem(name)
-    plan = problem.planner(options).solve()
-    return problem, plan, verify_plan(plan, problem.phases, problem.mass)
 
 
 def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None) -> dict:
