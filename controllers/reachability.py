@@ -23,7 +23,7 @@ HEIGHT_SPAN = 0.02
 def switch_placements(stance_a, phase_a, phase_b) -> list:
     """Both phases' placements: phase_b's, and phase_a's on the surfaces phase_b leaves free."""
     b_surfaces = {p.surface for p in phase_b.placements}
-    kept = [p for p in stance_placements(stance_a, phase_a) if p.surface not in b_surfaces]
+    kept = [p for p in stance_a.as_met(phase_a.placements) if p.surface not in b_surfaces]
     return kept + list(phase_b.placements)
 
 
@@ -60,17 +60,6 @@ def com_regions(stance_coms, switch_coms) -> list[np.ndarray]:
     return regions
 
 
-def stance_placements(stance, phase) -> list:
-    """The phase's placements as the stance met them (each heading fixed as achieved)."""
-    import dataclasses
-
-    out = []
-    for p in phase.placements:
-        R, _ = stance.robot.frame_placement(stance.q, p.surface)
-        out.append(dataclasses.replace(p, heading=tuple(R[:, 0])))
-    return out
-
-
 def ik_check(robot, scene, phases, stances, plan, knots, iterations: int = 150) -> list[dict]:
     """For each knot, IK with its phase's contacts pulling the CoM to the planned one.
 
@@ -87,7 +76,7 @@ def ik_check(robot, scene, phases, stances, plan, knots, iterations: int = 150) 
         p = int(plan.phase_of_knot[k])
         start = stances[p]
         try:
-            st = solve_stance(robot, scene, stance_placements(start, phases[p]), q_start=start.q, com_target=plan.com[k],
+            st = solve_stance(robot, scene, start.as_met(phases[p].placements), q_start=start.q, com_target=plan.com[k],
                               max_iterations=2 * iterations, min_iterations=iterations)
             error = float(np.linalg.norm(st.com - plan.com[k]))
         except UnreachableStance:

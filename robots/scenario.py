@@ -156,8 +156,5 @@ def solve_phases(robot: Robot, scene: Scene, phases: list[Phase], q_start=None, 
                 raise first from None
         stances.append(stance)
         q = stance.q
-        kept = {}
-        for p in placements:
-            R, _ = robot.frame_placement(stance.q, p.surface)
-            kept[(p.surface, p.on, tuple(p.at))] = dataclasses.replace(p, heading=tuple(R[:, 0]))
+        kept = {(p.surface, p.on, tuple(p.at)): p for p in stance.as_met(placements)}
     return stances

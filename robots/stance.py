@@ -12,6 +12,7 @@ found.
 
 from __future__ import annotations
 
+import dataclasses
 import weakref
 from dataclasses import dataclass
 
@@ -108,6 +109,14 @@ class Stance:
     def contact_set(self, sides: int = 4, mu: float | None = None) -> ContactSet:
         """`contacts` as a `mcwcm.ContactSet`."""
         return ContactSet(self.contacts(sides, mu))
+
+    def as_met(self, placements) -> list[Placement]:
+        """The placements with each heading fixed as this stance met it (a surface that stays put)."""
+        out = []
+        for p in placements:
+            R, _ = self.robot.frame_placement(self.q, p.surface)
+            out.append(dataclasses.replace(p, heading=tuple(R[:, 0])))
+        return out
 
 
 class _Vertices:
