@@ -275,16 +275,20 @@ class CoMPlanner:
 
     def margins(self, C: np.ndarray, A: np.ndarray, Ld: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Smallest row value / (m |g|): per phase, Shape (P,), and per knot, Shape (K + 1,) (inf: no rows)."""
-        per_knot = np.full(len(C), np.inf)
+        table = self._row_minima(C, A, Ld)
+        return table.min(axis=1), table.min(axis=0)
+
+    def _row_minima(self, C: np.ndarray, A: np.ndarray, Ld: np.ndarray) -> np.ndarray:
+        """Shape (P, K + 1): phase p's smallest row value / (m |g|) at each of its knots (inf elsewhere)."""
+        table = np.full((len(self.phases), len(C)), np.inf)
         for p in range(len(self.phases)):
             knots = list(self.grid.knots_of(p))
             if self.wcms[p].k == 0:
                 continue
             F = self.mass * (A[knots].T - np.asarray(GRAVITY)[:, None])
             rows = wcm_rows_numeric(self.wcms[p].W, self.references[p], C[knots].T, F, Ld[knots].T)
-            per_knot[knots] = np.minimum(per_knot[knots], rows.min(axis=0) / self.weight)
-        per_phase = np.array([per_knot[list(self.grid.knots_of(p))].min() for p in range(len(self.phases))])
-        return per_phase, per_knot
+            table[p, knots] = rows.min(axis=0) / self.weight
+        return table
 
     def _failure(self, opti, built, exc: RuntimeError) -> SolverError:
         """The solver's failure as a SolverError naming the phase and knot most violated."""
@@ -294,17 +298,10 @@ class CoMPlanner:
             Ld = np.zeros_like(C) if built["Ld"] is None else np.asarray(opti.debug.value(built["Ld"])).reshape(3, -1).T
         except RuntimeError:  # pragma: no cover - no iterate to inspect
             return SolverError(f"IPOPT failed before a first iterate ({status})", solver="ipopt", status=status)
-        worst = (np.inf, None, None)
-        for p in range(len(self.phases)):
-            if self.wcms[p].k == 0:
-                continue
-            for k in self.grid.knots_of(p):
-                F = self.mass * (A[k] - np.asarray(GRAVITY))
-                value = float(wcm_rows_numeric(self.wcms[p].W, self.references[p], C[k][:, None], F[:, None], Ld[k][:, None]).min())
-                if value / self.weight < worst[0]:
-                    worst = (value / self.weight, p, k)
-        value, p, k = worst
-        if p is None:
+        table = self._row_minima(C, A, Ld)
+        p, k = np.unravel_index(int(np.argmin(table)), table.shape)  # the first of equal minima, phase order
+        value = float(table[p, k])
+        if not np.isfinite(value):
             where = "no contact row is violated (the boundary conditions or regions cannot be met)"
         else:
             t = knot_times(self.grid, [ph.duration for ph in self.phases])[k]

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from mcwcm.robots.scenario import contacts_json
 
 from mcwcm.phases import ContactPhase
 
@@ -55,14 +56,10 @@ class PlanningProblem:
 
 def planning_problem(name: str, duration: float = PHASE_DURATION) -> PlanningProblem:
     """Solve the scenario's stances and build its planning problem (see the module docstring)."""
-    from mcwcm.robots import chimney, load_talos, solve_phases, wall_top
-    from mcwcm.robots.scenario import analyse
+    from mcwcm.robots.report import solve_scenario
 
-    module = {"chimney": chimney, "wall-top": wall_top}[name]
-    robot = load_talos()
-    scene, phases = module.scene(), module.phases()
-    stances = solve_phases(robot, scene, phases)
-    results = [analyse(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
+    robot, scene, results = solve_scenario(name, runs=1)
+    phases, stances = [r.phase for r in results], [r.stance for r in results]
     contact_phases = tuple(ContactPhase(duration, r.contact_set, p.name) for p, r in zip(phases, results, strict=True))
     coms = np.array([s.com for s in stances])
     switches = switch_stances(robot, scene, phases, stances)
@@ -81,8 +78,7 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:
     phases = [
         {"name": ph.name, "duration": float(d), "mass": problem.mass, "region": region.tolist(), "margin": _finite(m),
          "rows": r.wcm.k,
-         "contacts": [{"name": c.name, "position": c.position.tolist(), "rotation": c.rotation.tolist(), "mu": c.mu,
-                       "sides": c.sides} for c in ph.contact_set]}
+         "contacts": contacts_json(ph.contact_set)}
         for ph, d, region, m, r in zip(problem.phases, plan.durations, problem.regions, plan.margins, problem.results, strict=True)
     ]
     return {"scenario": problem.name, "mass": problem.mass, "cost": plan.cost, "stats": plan.stats,

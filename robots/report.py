@@ -32,6 +32,21 @@ def scene_json(scene: Scene) -> dict:
     }
 
 
+def solve_scenario(name: str, runs: int = TIMING_RUNS, with_visuals: bool = False):
+    """Talos, the scenario's scene, and each phase solved by IK and analysed: (robot, scene, results).
+
+    Raises:
+        UnknownName: Not one of `SCENARIOS`.
+    """
+    if name not in SCENARIOS:
+        raise UnknownName(f"scenario must be one of {list(SCENARIOS)}, got {name!r}")
+    module = chimney if name == "chimney" else wall_top
+    robot = load_talos(with_visuals=with_visuals)
+    scene, phases = module.scene(), module.phases()
+    stances = solve_phases(robot, scene, phases)
+    return robot, scene, [analyse(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
+
+
 def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True, with_visuals: bool = False) -> dict:
     """Run one scenario.
 
@@ -51,13 +66,7 @@ def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True
     Raises:
         UnknownName: Not one of `SCENARIOS`.
     """
-    if name not in SCENARIOS:
-        raise UnknownName(f"scenario must be one of {list(SCENARIOS)}, got {name!r}")
-    module = chimney if name == "chimney" else wall_top
-    robot = load_talos(with_visuals=with_visuals)
-    scene, phases = module.scene(), module.phases()
-    stances = solve_phases(robot, scene, phases)
-    results = [analyse(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
+    robot, scene, results = solve_scenario(name, runs, with_visuals)
     out = []
     for r in results:
         record = r.to_json()

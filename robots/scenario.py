@@ -82,10 +82,7 @@ class PhaseResult:
         cs = self.contact_set
         return {
             "name": self.phase.name,
-            "contacts": [
-                {"name": c.name, "position": c.position.tolist(), "rotation": c.rotation.tolist(), "mu": c.mu, "sides": c.sides}
-                for c in cs
-            ],
+            "contacts": contacts_json(cs),
             "com": self.stance.com.tolist(),
             "mass": self.stance.robot.mass,
             "q": self.stance.q.tolist(),
@@ -99,6 +96,12 @@ class PhaseResult:
             "timing_ms": self.timing_ms,
             "paper": self.phase.paper,
         }
+
+
+def contacts_json(contact_set: ContactSet) -> list[dict]:
+    """Each contact as ``{"name", "position", "rotation", "mu", "sides"}`` (world frame, SI units)."""
+    return [{"name": c.name, "position": c.position.tolist(), "rotation": c.rotation.tolist(), "mu": c.mu, "sides": c.sides}
+            for c in contact_set]
 
 
 def _median_ms(step, runs: int) -> float:
