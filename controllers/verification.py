@@ -16,6 +16,8 @@ from mcwcm.feasibility import wrench_residual_lp
 from mcwcm.tolerances import LP_FEASIBILITY_TOL
 from mcwcm.wcm import GRAVITY
 
+from .com_trajectory import KnotGrid
+
 #: Points checked inside each interval, besides its knots.
 BETWEEN = 10
 
@@ -51,15 +53,15 @@ def verify_plan(plan, phases, mass: float, between: int = BETWEEN) -> PlanCheck:
     """Check the plan with the LP (see the module docstring)."""
     g = np.asarray(GRAVITY)
     samples = []  # (t, phase, is_knot)
-    n = (len(plan.times) - 1) // len(phases)
+    grid = KnotGrid((len(plan.times) - 1) // len(phases), len(phases))
     for k, t in enumerate(plan.times):
-        p = min(k // n, len(phases) - 1)
+        p = grid.phase_of_knot(k)
         samples.append((t, p, True))
-        if k % n == 0 and 0 < k < len(plan.times) - 1:
+        if k % grid.knots_per_phase == 0 and 0 < k < len(plan.times) - 1:
             samples.append((t, p - 1, True))  # a switch knot: the ending phase too
         if k < len(plan.times) - 1:
             for s in range(1, between + 1):
-                samples.append((t + s * (plan.times[k + 1] - t) / (between + 1), min(k // n, len(phases) - 1), False))
+                samples.append((t + s * (plan.times[k + 1] - t) / (between + 1), grid.phase_of_interval(k), False))
     failures, worst = [], 0.0
     for t, p, _ in samples:
         c, _, a, ld = plan.sample(t)
