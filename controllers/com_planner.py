@@ -96,8 +96,11 @@ class Plan:
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(c, ċ, c̈, L̇) at time t, each Shape (3,) (L̇ linear between knots)."""
         c, v, a = evaluate(self.times, self.com, self.com_velocity, self.com_acceleration, self.jerk, t)
-        ld = np.array([np.interp(t, self.times, self.angular_momentum_rate[:, i]) for i in range(3)])
-        return c, v, a, ld
+        times, L = self.times, self.angular_momentum_rate
+        t = min(max(t, times[0]), times[-1])
+        k = min(int(np.searchsorted(times, t, side="right")) - 1, len(times) - 2)
+        s = (t - times[k]) / (times[k + 1] - times[k])
+        return c, v, a, (1.0 - s) * L[k] + s * L[k + 1]
 
     def phase_at(self, t: float) -> int:
         """The phase running at time t."""

@@ -67,8 +67,8 @@ def evaluate(times, c, v, a, jerk, t):
         jerk: Shape (K, 3), per interval.
         t: Time, seconds; clipped to [times[0], times[-1]].
     """
-    t = float(np.clip(t, times[0], times[-1]))
-    k = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(jerk) - 1))
+    t = min(max(float(t), times[0]), times[-1])
+    k = min(max(int(np.searchsorted(times, t, side="right")) - 1, 0), len(jerk) - 1)
     tau = t - times[k]
     j = jerk[k]
     return (c[k] + tau * v[k] + tau**2 / 2 * a[k] + tau**3 / 6 * j,

@@ -1,21 +1,27 @@
 """Contact forces inside every friction pyramid that add up to a given wrench.
 
-Given a contact set and a wrench w = [F; M] (moments about `point`), find α >= 0, one weight per
-pyramid edge, with [Υ; Γ] α = w, minimising Σ_i |f_i|² + ε |α|² (f_i = U_i α_i, the force at
-contact i): the least total squared force, which spreads the load over the contacts instead of
-loading one and leaving others idle. ε (`EDGE_DAMPING`, relative) makes the problem strictly
-convex when pyramid edges are parallel across contacts.
+Given a contact set and a wrench w = [F; M] (moments about `point`), find one force f_i per
+contact with
+    Σ f_i = F,   Σ (p_i - point) x f_i = M,   a_ij · f_i >= 0 for every face j of pyramid i,
+minimising Σ_i |f_i|²: the least total squared force, which spreads the load over the contacts
+instead of loading one and leaving others idle (and keeps internal squeezing forces, which do
+nothing for the motion, as small as the pyramids allow). The objective is the identity, so the
+problem is strictly convex and well conditioned whatever the geometry.
 
-The equalities are taken on an orthonormal basis of the range of [Υ; Γ] (coplanar or collinear
-contacts make it rank-deficient), so a w in the cone is always feasible; quadprog solves the QP
-exactly (dual active set). If w lies outside the cone by more than rounding, or the QP reports
-inconsistency, the nearest non-negative combination (NNLS) is returned with status ``"nearest"``
-and its residual: the caller decides.
+The equalities are taken on an orthonormal basis of their range when the contacts are degenerate
+(coplanar or collinear contacts make it rank-deficient), so a w in the cone is always feasible.
+quadprog solves the QP (dual active set, on the pyramid edges' weights, see `_solve`). A `ForceDistributor` serves many wrenches of
+one contact set, as a control loop does: it keeps the faces that were active at the last answer
+and first solves the KKT system on them, a single linear solve, accepting the result only when
+it meets every KKT condition (so it is the optimum exactly); otherwise quadprog runs. If w lies
+outside the cone by more than rounding, the nearest non-negative combination of the pyramid
+edges (NNLS) is returned with status ``"nearest"`` and its residual: the caller decides.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.optimize import nnls
@@ -24,69 +30,211 @@ from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import InvalidWrench
 from mcwcm.validation import real_array
 
-#: ε of the objective, relative to the force term.
+#: ε of the edge-weight form's objective (quadprog's cold solve), relative to the force term.
 EDGE_DAMPING = 1e-9
-#: Singular values of [Υ; Γ] below this (relative) span nothing.
+#: Singular values of the equality matrix below this (relative) span nothing.
 RANGE_RTOL = 1e-10
-#: The answer's residual |[Υ; Γ] α - w| accepted as exact, relative to 1 + |w|.
+#: The answer's residual |Σ wrench - w| accepted as exact, relative to 1 + |w|.
 RESIDUAL_TOL = 1e-9
+#: A face value a · f above -FACE_TOL (1 + |f|) counts as inside the pyramid (rounding); a face
+#: at most this far from zero is active. Likewise for the active faces' multipliers.
+FACE_TOL = 1e-10
 
 
-@dataclass(frozen=True)
+def pyramid_faces(contact) -> np.ndarray:
+    """Shape (m, 3): inward normals of the faces of a contact's pyramid (world frame), unit rows.
+
+    Face j is spanned by edges j and j + 1; a force f is inside the pyramid iff faces @ f >= 0.
+    """
+    E = contact.force_generators().T  # Shape (m, 3), in order around the normal
+    faces = np.cross(E, np.roll(E, -1, axis=0))
+    faces *= np.sign(faces @ contact.normal)[:, None]
+    return faces / np.linalg.norm(faces, axis=1, keepdims=True)
+
+
+@dataclass(frozen=True, eq=False)
 class ForceDistribution:
     """Contact forces for one wrench.
 
     Attributes:
         forces: Shape (n, 3), world frame, newtons: the force at each contact, in its order.
-        alpha: Shape (N,): the weight of each pyramid edge (>= 0).
         status: ``"ok"`` (the wrench is met to RESIDUAL_TOL) or ``"nearest"`` (it is not in the
             cone: the forces give the nearest wrench the contacts can make).
-        residual: |[Υ; Γ] α - w|, newtons and newton metres.
+        residual: |Σ wrench of the forces - w|, newtons and newton metres.
+        contact_set: The contacts.
     """
 
     forces: np.ndarray
-    alpha: np.ndarray
     status: str
     residual: float
+    contact_set: ContactSet
+
+    @cached_property
+    def alpha(self) -> np.ndarray:
+        """Shape (N,): the forces as weights (>= 0) of the pyramid edges, contact by contact."""
+        U, owner = self.contact_set.force_generators(), self.contact_set.generator_owner
+        alpha = np.zeros(U.shape[1])
+        for i, f in enumerate(self.forces):
+            idx = np.flatnonzero(owner == i)
+            alpha[idx] = nnls(U[:, idx], f)[0]
+        return alpha
 
 
 def distribute(contact_set: ContactSet, wrench, point) -> ForceDistribution:
     """Distribute `wrench` (Shape (6,), [F; M] with M about `point`) over the contacts."""
-    import quadprog
+    return ForceDistributor(contact_set).distribute(wrench, point)
 
-    w = real_array(wrench, (6,), "wrench", InvalidWrench)
-    G = contact_set.wrench_generators(real_array(point, (3,), "point", InvalidWrench))
-    U = contact_set.force_generators()
-    owner = contact_set.generator_owner
-    N = G.shape[1]
-    # Σ_i |f_i|² = αᵀ H α with H block-diagonal per contact: U_iᵀ U_i
-    H = np.zeros((N, N))
-    for i in range(len(contact_set)):
-        idx = np.flatnonzero(owner == i)
-        H[np.ix_(idx, idx)] = U[:, idx].T @ U[:, idx]
-    H += EDGE_DAMPING * np.trace(H) / N * np.eye(N)
-    Uq, s, _ = np.linalg.svd(G, full_matrices=False)
-    Q = Uq[:, s > RANGE_RTOL * s[0]]  # Shape (6, r): the range of G
-    A_eq, b_eq = Q.T @ G, Q.T @ w
-    alpha = None
-    if np.linalg.norm(w - Q @ b_eq) <= RESIDUAL_TOL * (1.0 + np.linalg.norm(w)):  # w in the range
+
+class ForceDistributor:
+    """`distribute` for one contact set, many wrenches (see the module docstring).
+
+    Args:
+        contact_set: The contacts.
+    """
+
+    def __init__(self, contact_set: ContactSet) -> None:
+        import quadprog
+
+        self._solve_qp = quadprog.solve_qp
+        self.contact_set = contact_set
+        contacts = list(contact_set)
+        n = len(contacts)
+        P = np.array([c.position for c in contacts])
+        self._sum = np.tile(np.eye(3), n)  # Shape (3, 3n): Σ f_i
+        # Σ p_i x f_i, moments about the world origin, Shape (3, 3n)
+        self._moment0 = np.hstack([np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]]) for p in P])
+        faces = [pyramid_faces(c) for c in contacts]
+        self._faces = np.zeros((sum(f.shape[0] for f in faces), 3 * n))
+        self._face_owner = np.repeat(np.arange(n), [f.shape[0] for f in faces])
+        self._edge_owner = contact_set.generator_owner
+        r = 0
+        for i, f in enumerate(faces):
+            self._faces[r:r + f.shape[0], 3 * i:3 * i + 3] = f
+            r += f.shape[0]
+        # moving the moment point is an invertible map of wrench space, so the rank is the same
+        # about every point: the range needs an SVD per call only for degenerate contacts
+        s = np.linalg.svd(self.equalities(np.zeros(3)), compute_uv=False)
+        self._full_rank = bool(s[-1] > RANGE_RTOL * s[0])
+        self._E = _edges_as_forces(contact_set)
+        H = self._E.T @ self._E  # Σ_i |f_i|² = αᵀ Eᵀ E α
+        self._H_alpha = H + EDGE_DAMPING * np.trace(H) / H.shape[0] * np.eye(H.shape[0])
+        self._active: tuple | None = None  # the last answer's active set (`_active_set`)
+
+    def equalities(self, point: np.ndarray) -> np.ndarray:
+        """Shape (6, 3n): the wrench of the forces (stacked) about `point`."""
+        A = np.empty((6, self._sum.shape[1]))
+        A[:3] = self._sum
+        x, y, z = point
+        # Σ (p_i - point) x f_i = Σ p_i x f_i - point x Σ f_i
+        A[3] = self._moment0[0] - (y * self._sum[2] - z * self._sum[1])
+        A[4] = self._moment0[1] - (z * self._sum[0] - x * self._sum[2])
+        A[5] = self._moment0[2] - (x * self._sum[1] - y * self._sum[0])
+        return A
+
+    def distribute(self, wrench, point) -> ForceDistribution:
+        """Distribute `wrench` (Shape (6,), [F; M] with M about `point`) over the contacts."""
+        return self.distribute_checked(real_array(wrench, (6,), "wrench", InvalidWrench),
+                                       real_array(point, (3,), "point", InvalidWrench))
+
+    def distribute_checked(self, w: np.ndarray, point: np.ndarray) -> ForceDistribution:
+        """`distribute` for arrays already known to be finite, Shape (6,) and (3,) (a control tick)."""
+        A = self.equalities(point)
+        tol = RESIDUAL_TOL * (1.0 + np.linalg.norm(w))
+        if self._full_rank and self._active is not None:
+            f = self._on_active_set(A, w, *self._active)
+            if f is not None:
+                residual = float(np.linalg.norm(A @ f - w))
+                if residual <= tol:
+                    return ForceDistribution(f.reshape(-1, 3), "ok", residual, self.contact_set)
+        out = self._solve(A, w, tol)
+        self._active = self._active_set(out.forces) if out.status == "ok" else None
+        return out
+
+    def _active_set(self, forces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(unloaded contacts Shape (n,), active faces Shape (faces,)) of an answer.
+
+        A contact carrying (to rounding) nothing is unloaded: all its faces are active, and
+        they are dependent, so it leaves the linear system and is checked by its dual instead.
+        """
+        norms = np.linalg.norm(forces, axis=1)
+        unloaded = norms <= FACE_TOL * (1.0 + norms.max())
+        f = forces.ravel()
+        active = (self._faces @ f <= FACE_TOL * (1.0 + np.linalg.norm(f))) & ~unloaded[self._face_owner]
+        return unloaded, active
+
+    def _on_active_set(self, A: np.ndarray, w: np.ndarray, unloaded: np.ndarray, active: np.ndarray) -> np.ndarray | None:
+        """The optimum if the last answer's active set holds; None when it does not.
+
+        With the loaded contacts' columns A_L and their active faces F_a, B = [A_L; F_a], the
+        KKT conditions on that set are f_L = Bᵀ y, B f_L = [w; 0], y = [λ; μ_a]. The answer is
+        the optimum exactly when μ_a >= 0, every inactive face holds, and each unloaded contact
+        i has no descent: A_iᵀ λ · e <= 0 for each edge e of its pyramid.
+        """
+        cols = ~np.repeat(unloaded, 3)
+        Fa = self._faces[active][:, cols]
+        B = np.vstack([A[:, cols], Fa])
+        BBt = B @ B.T
+        rhs = np.concatenate([w, np.zeros(Fa.shape[0])])
         try:
-            alpha = quadprog.solve_qp(H, np.zeros(N), np.hstack([A_eq.T, np.eye(N)]), np.concatenate([b_eq, np.zeros(N)]),
-                                      A_eq.shape[0])[0]
-        except ValueError:  # "constraints are inconsistent": w is outside the cone
-            alpha = None
-    if alpha is not None:
-        alpha = np.maximum(alpha, 0.0)
+            y = np.linalg.solve(BBt, rhs)
+        except np.linalg.LinAlgError:
+            return None
+        # y is a certificate only if it solves the system (B may have lost rank: then solve's
+        # answer can be anything, and the QP decides)
+        if not np.linalg.norm(BBt @ y - rhs) <= RESIDUAL_TOL * (1.0 + np.linalg.norm(w)):
+            return None
+        f = np.zeros(A.shape[1])
+        f[cols] = B.T @ y
+        scale = FACE_TOL * (1.0 + np.abs(y).max())
+        if y[6:].min(initial=0.0) < -scale:
+            return None
+        inactive = ~active & ~unloaded[self._face_owner]
+        if (self._faces[inactive] @ f).min(initial=0.0) < -FACE_TOL * (1.0 + np.linalg.norm(f)):
+            return None
+        if unloaded.any():
+            descent = self._E.T @ (A.T @ y[:6])  # Shape (N,): each edge's A_iᵀ λ · e
+            if descent[unloaded[self._edge_owner]].max() > scale:
+                return None
+        return f
+
+    def _solve(self, A: np.ndarray, w: np.ndarray, tol: float) -> ForceDistribution:
+        """The QP by quadprog on the edge weights α >= 0 (f = E α), or NNLS outside the cone.
+
+        On the edge weights the inequalities are plain bounds, on which quadprog's dual active
+        set never cycles (on the face form it can, with duplicate contacts). The objective gains
+        `EDGE_DAMPING` |α|² to be strictly convex, which moves the forces by that much.
+        """
+        G = A @ self._E  # [Υ; Γ] about `point`, Shape (6, N)
+        N = G.shape[1]
+        if self._full_rank:
+            A_eq, b_eq, in_range = G, w, True
+        else:
+            Uq, s, _ = np.linalg.svd(G, full_matrices=False)
+            Q = Uq[:, s > RANGE_RTOL * s[0]]  # Shape (6, r): the range of G
+            A_eq, b_eq = Q.T @ G, Q.T @ w
+            in_range = np.linalg.norm(w - Q @ b_eq) <= tol
+        if in_range:
+            try:
+                alpha = self._solve_qp(self._H_alpha, np.zeros(N), np.hstack([A_eq.T, np.eye(N)]),
+                                       np.concatenate([b_eq, np.zeros(N)]), A_eq.shape[0])[0]
+            except ValueError:  # "constraints are inconsistent": w is outside the cone
+                alpha = None
+            if alpha is not None and np.all(np.isfinite(alpha)):  # quadprog may give NaN when degenerate
+                alpha = np.maximum(alpha, 0.0)
+                residual = float(np.linalg.norm(G @ alpha - w))
+                if residual <= tol:
+                    return ForceDistribution((self._E @ alpha).reshape(-1, 3), "ok", residual, self.contact_set)
+        scale = np.linalg.norm(G, axis=0)
+        alpha = nnls(G / scale, w)[0] / scale
         residual = float(np.linalg.norm(G @ alpha - w))
-        if residual <= RESIDUAL_TOL * (1.0 + np.linalg.norm(w)):
-            return ForceDistribution(_forces(U, owner, alpha, len(contact_set)), alpha, "ok", residual)
-    scale = np.linalg.norm(G, axis=0)
-    beta, _ = nnls(G / scale, w)
-    alpha = beta / scale
-    residual = float(np.linalg.norm(G @ alpha - w))
-    status = "ok" if residual <= RESIDUAL_TOL * (1.0 + np.linalg.norm(w)) else "nearest"
-    return ForceDistribution(_forces(U, owner, alpha, len(contact_set)), alpha, status, residual)
+        return ForceDistribution((self._E @ alpha).reshape(-1, 3), "ok" if residual <= tol else "nearest", residual,
+                                 self.contact_set)
 
 
-def _forces(U: np.ndarray, owner: np.ndarray, alpha: np.ndarray, n: int) -> np.ndarray:
-    return np.stack([U[:, owner == i] @ alpha[owner == i] for i in range(n)])
+def _edges_as_forces(contact_set: ContactSet) -> np.ndarray:
+    """Shape (3n, N): the stacked contact forces per unit weight of each pyramid edge."""
+    U, owner = contact_set.force_generators(), contact_set.generator_owner
+    E = np.zeros((3 * len(contact_set), U.shape[1]))
+    for j, i in enumerate(owner):
+        E[3 * i:3 * i + 3, j] = U[:, j]
+    return E

@@ -54,3 +54,81 @@ def joint_torques(robot, q, v, a, contacts, forces) -> np.ndarray:
 def torque_ratios(robot, tau: np.ndarray) -> np.ndarray:
     """Shape (nv - 6,): |τ_i| / τ_i,max for the actuated joints."""
     return np.abs(tau[6:]) / torque_limits(robot)
+
+
+class ContactPoints:
+    """A contact set's points grouped by the robot surface they lie on.
+
+    Contacts are named ``surface[i]``, each surface's consecutive. For `point_jacobians` and
+    `inverse_dynamics`.
+
+    Args:
+        contact_set: The contacts.
+
+    Attributes:
+        groups: (surface, Shape (c, 3) positions) per surface, in the contacts' order.
+        wrench_map: Shape (6 g, 3 n): stacked forces -> each surface's [Σ f; Σ p x f] (moments
+            about the world origin).
+    """
+
+    def __init__(self, contact_set) -> None:
+        groups: list = []
+        for c in contact_set:
+            surface = c.name.split("[")[0]
+            if not surface:
+                raise InvalidContact(f"contact {c.name!r} does not name a robot surface")
+            if groups and groups[-1][0] == surface:
+                groups[-1][1].append(c.position)
+            else:
+                groups.append((surface, [c.position]))
+        self.groups = [(s, np.array(p)) for s, p in groups]
+        n = sum(p.shape[0] for _, p in self.groups)
+        self.wrench_map = np.zeros((6 * len(self.groups), 3 * n))
+        i = 0
+        for gi, (_, positions) in enumerate(self.groups):
+            for p in positions:
+                self.wrench_map[6 * gi:6 * gi + 3, 3 * i:3 * i + 3] = np.eye(3)
+                self.wrench_map[6 * gi + 3:6 * gi + 6, 3 * i:3 * i + 3] = [[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]]
+                i += 1
+
+
+def point_jacobians(terms, points: ContactPoints) -> np.ndarray:
+    """Shape (3 n, nv): each contact point's linear-velocity Jacobian, world axes, stacked.
+
+    A point p on surface s moves with v_s + ω_s x (p - o_s), so its Jacobian is
+    J_s,lin - [p - o_s]x J_s,ang, and `point_jacobians(...).T @ forces.ravel()` is the
+    generalized force of the contact forces (`terms`: `DynamicsTerms` with every surface's
+    Jacobian and placement).
+    """
+    blocks = []
+    for s, positions in points.groups:
+        J = terms.jacobians[s]
+        r = positions - terms.placements[s][1]
+        lin, ang = J[:3], J[3:]
+        # row by row, lin - r x ang: [r]x ang = (r1 a2 - r2 a1, r2 a0 - r0 a2, r0 a1 - r1 a0)
+        block = np.empty((r.shape[0], 3, J.shape[1]))
+        block[:, 0] = lin[0] - (r[:, 1, None] * ang[2] - r[:, 2, None] * ang[1])
+        block[:, 1] = lin[1] - (r[:, 2, None] * ang[0] - r[:, 0, None] * ang[2])
+        block[:, 2] = lin[2] - (r[:, 0, None] * ang[1] - r[:, 1, None] * ang[0])
+        blocks.append(block.reshape(-1, J.shape[1]))
+    return np.vstack(blocks)
+
+
+def inverse_dynamics(robot, terms, qdd: np.ndarray, points: ContactPoints, forces: np.ndarray) -> np.ndarray:
+    """Generalized forces, Shape (nv,): RNEA(q, v, q̈) less the contact forces' share.
+
+    The fast form of `joint_torques` for a control tick: each surface's forces (Shape (n, 3),
+    world frame, in `points`' order) are summed into one wrench about its frame's origin o,
+    [Σ f; Σ p x f - o x Σ f], which its Jacobian (LOCAL_WORLD_ALIGNED) maps to joint space.
+    """
+    import pinocchio as pin
+
+    tau = np.array(pin.rnea(robot.model, robot.data, terms.q, terms.v, qdd))
+    w = (points.wrench_map @ np.ravel(forces)).reshape(-1, 6)  # per surface, moments about the origin
+    jacobians = []
+    for (s, _), ws in zip(points.groups, w, strict=True):
+        o = terms.placements[s][1]
+        F = ws[:3]
+        ws[3:] -= (o[1] * F[2] - o[2] * F[1], o[2] * F[0] - o[0] * F[2], o[0] * F[1] - o[1] * F[0])
+        jacobians.append(terms.jacobians[s])
+    return tau - np.vstack(jacobians).T @ w.ravel()

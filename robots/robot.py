@@ -39,6 +39,7 @@ class Robot:
         self.collision_model = collision_model
         self.visual_model = visual_model
         self._surfaces = {s.name: s for s in surfaces}
+        self._frame_ids: dict[str, int] = {}  # filled as frames are asked for (a control tick asks often)
         for s in surfaces:
             parent = model.frames[self.frame_id(s.frame)]
             placement = parent.placement * pin.SE3(np.array(s.rotation_local), np.array(s.position_local))
@@ -73,9 +74,12 @@ class Robot:
 
     def frame_id(self, name: str) -> int:
         """Pinocchio's index of the frame `name`. Raises UnknownName if the model has no such frame."""
-        if not isinstance(name, str) or not self.model.existFrame(name):
-            raise UnknownName(f"{self.name} has no frame {name!r} (see robot.model.frames for the {self.model.nframes} frames)")
-        return self.model.getFrameId(name)
+        fid = self._frame_ids.get(name) if isinstance(name, str) else None
+        if fid is None:
+            if not isinstance(name, str) or not self.model.existFrame(name):
+                raise UnknownName(f"{self.name} has no frame {name!r} (see robot.model.frames for the {self.model.nframes} frames)")
+            fid = self._frame_ids[name] = self.model.getFrameId(name)
+        return fid
 
     def configuration(self, q) -> np.ndarray:
         """Q as a checked float array: Shape (nq,), finite, unit base quaternion, within joint limits."""

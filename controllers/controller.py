@@ -1,0 +1,136 @@
+"""One control tick: Pinocchio terms, the whole-body QP, contact forces, joint torques.
+
+Two formulations, the same tasks:
+- ``"wcm"`` (the paper's): `WholeBodyQP` chooses q̈ under the shifted WCM; `ForceDistributor`
+  then splits the wrench it needs over the contacts (least total squared force), and inverse
+  dynamics gives the torques;
+- ``"forces"`` (the baseline, TSID-style): `ForceQP` chooses q̈ and the forces together, and
+  with ``torque_limits=True`` keeps every torque within the URDF's effort limits.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from mcwcm.contact_set import ContactSet
+from mcwcm.exceptions import InvalidContact
+
+from .dynamics_terms import DynamicsTerms, dynamics_terms
+from .force_distribution import ForceDistributor
+from .force_qp import ForceQP
+from .motion_reference import MotionReference, Reference
+from .tasks import TaskSettings
+from .torques import ContactPoints, inverse_dynamics
+from .whole_body_qp import QPStep, WholeBodyQP
+
+FORMULATIONS = ("wcm", "forces")
+
+
+@dataclass(frozen=True, eq=False)
+class Command:
+    """What one tick commands, and why.
+
+    Attributes:
+        tau: Shape (nv - 6,): joint torques, N m.
+        qdd: Shape (nv,): the accelerations the QP chose.
+        forces: Shape (n, 3), world frame, N: the contact forces at the phase's contacts.
+        wrench: Shape (6,): the contact wrench q̈ needs, about the CoM.
+        step: The QP's `QPStep` (its status, iterations and KKT residuals).
+        distribution: ``"ok"``, ``"nearest"`` (the wrench was outside the cone) or ``"qp"`` (the
+            forces came from the force-variable QP).
+        phase: The phase index.
+        reference: The `Reference` tracked.
+        terms: The `DynamicsTerms` at the measured state.
+        timing: Seconds spent on ``terms``, ``qp``, ``forces`` and ``torques``.
+    """
+
+    tau: np.ndarray
+    qdd: np.ndarray
+    forces: np.ndarray
+    wrench: np.ndarray
+    step: QPStep
+    distribution: str
+    phase: int
+    reference: Reference
+    terms: DynamicsTerms
+    timing: dict
+
+    @property
+    def solved(self) -> bool:
+        """The QP was solved (False: `qdd` is the fallback, see `whole_body_qp`)."""
+        return self.step.solved
+
+
+#: The controller works with every μ times this: forces it chooses keep a tenth of their friction
+#: in reserve, so that what the simulated (or real) contacts do differently from the model does
+#: not make them slip. The simulation checks the forces against the true μ.
+FRICTION_SAFETY = 0.9
+
+
+class WholeBodyController:
+    """The whole-body controller along a `MotionReference`.
+
+    Args:
+        robot: The robot.
+        reference: The motion to track.
+        contact_sets: Per phase, its `ContactSet` (contacts named ``surface[i]``), true μ.
+        formulation: ``"wcm"`` or ``"forces"``.
+        torque_limits: With ``"forces"``: keep torques within the effort limits.
+        settings: Task gains, weights and priorities.
+        dt: Control period, seconds.
+        friction_safety: In (0, 1]: the share of μ the controller uses (`FRICTION_SAFETY`).
+
+    Attributes:
+        contact_sets: Per phase, the contacts with μ scaled by `friction_safety`.
+        wcms: Per phase, their WCM (about the phase's stance CoM), computed once here.
+    """
+
+    def __init__(self, robot, reference: MotionReference, contact_sets, formulation: str = "wcm",
+                 torque_limits: bool = False, settings: TaskSettings | None = None, dt: float = 1e-3,
+                 friction_safety: float = FRICTION_SAFETY) -> None:
+        if formulation not in FORMULATIONS:
+            raise InvalidContact(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
+        if torque_limits and formulation != "forces":
+            raise InvalidContact("torque_limits needs the force variables: use formulation='forces'")
+        if not 0.0 < friction_safety <= 1.0:
+            raise InvalidContact(f"friction_safety must be in (0, 1], got {friction_safety!r}")
+        self.robot, self.reference, self.formulation = robot, reference, formulation
+        self.contact_sets = [ContactSet(dataclasses.replace(c, mu=c.mu * friction_safety) for c in cs)
+                             for cs in contact_sets]
+        self.wcms = [cs.wcm(st.com) for cs, st in zip(self.contact_sets, reference.stances, strict=True)]
+        self.settings = settings or TaskSettings()
+        if formulation == "wcm":
+            self.qp = WholeBodyQP(robot, self.wcms, self.settings, dt)
+            self._distributors = [ForceDistributor(cs) for cs in self.contact_sets]
+            self._points = [ContactPoints(cs) for cs in self.contact_sets]
+        else:
+            self.qp = ForceQP(robot, self.contact_sets, self.settings, dt, torque_limits)
+        self._phase = -1
+
+    def tick(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:
+        """The command for the measured state (q Shape (nq,), v Shape (nv,)) at time t."""
+        t0 = time.perf_counter()
+        ref_obj = self.reference
+        k = ref_obj.phase_at(t)
+        terms = dynamics_terms(self.robot, q, v, ref_obj.contacts[k] + ref_obj.swing_surfaces(k))
+        if k != self._phase:
+            ref_obj.start_phase(k, terms.placements)
+            self._phase = k
+        ref = ref_obj.at(t)
+        t1 = time.perf_counter()
+        step = self.qp.solve(terms, ref)
+        t2 = time.perf_counter()
+        if step.forces is not None:
+            forces, how, tau, t3 = step.forces, "qp", step.torques, t2
+        else:
+            split = self._distributors[k].distribute_checked(step.wrench, terms.com)
+            forces, how = split.forces, split.status
+            t3 = time.perf_counter()
+            tau = inverse_dynamics(self.robot, terms, step.qdd, self._points[k], forces)[6:]
+        t4 = time.perf_counter()
+        return Command(tau, step.qdd, forces, step.wrench, step, how, k, ref, terms,
+                       {"terms": t1 - t0, "qp": t2 - t1, "forces": t3 - t2, "torques": t4 - t3})

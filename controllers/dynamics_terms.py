@@ -1,0 +1,77 @@
+"""The Pinocchio quantities one control tick needs, computed once per tick for (q, v).
+
+All in the world frame. Frame Jacobians are Pinocchio's LOCAL_WORLD_ALIGNED ones: rows 0-2 the
+linear velocity of the frame's origin, rows 3-5 its angular velocity, both along world axes. A
+frame's drift is its classical acceleration at q̈ = 0 (J̇ q̇ with the ω × v term), so the frame's
+linear and angular acceleration are J q̈ + drift.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class DynamicsTerms:
+    """Everything a tick reads from Pinocchio.
+
+    Attributes:
+        q, v: Shape (nq,), (nv,): the state they were computed at.
+        com: Shape (3,): CoM, metres. com_velocity: Shape (3,), m/s.
+        momentum: Shape (6,): centroidal momentum [m ċ; L], L about the CoM.
+        centroidal_map: A_g, Shape (6, nv): momentum = A_g v.
+        centroidal_drift: Ȧ_g v, Shape (6,): the momentum rate at q̈ = 0 (A_g q̈ + Ȧ_g v = ḣ).
+        jacobians: Frame name -> Shape (6, nv).
+        drifts: Frame name -> Shape (6,).
+        placements: Frame name -> (rotation (3, 3), position (3,)).
+        base_rotation: Shape (3, 3): the free-flyer's orientation.
+        base_angular_velocity: Shape (3,), rad/s, in the base frame (v[3:6]).
+    """
+
+    q: np.ndarray
+    v: np.ndarray
+    com: np.ndarray
+    com_velocity: np.ndarray
+    momentum: np.ndarray
+    centroidal_map: np.ndarray
+    centroidal_drift: np.ndarray
+    jacobians: dict
+    drifts: dict
+    placements: dict
+    base_rotation: np.ndarray
+    base_angular_velocity: np.ndarray
+
+
+def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms:
+    """Compute the terms at (q, v) for the named frames (surfaces or model frames).
+
+    Args:
+        robot: The `mcwcm.robots.Robot`.
+        q: Shape (nq,), unchecked (the control loop's own state).
+        v: Shape (nv,).
+        frames: Names of the frames whose Jacobian, drift and placement are wanted.
+    """
+    import pinocchio as pin
+
+    model, data = robot.model, robot.data
+    pin.computeCentroidalMapTimeVariation(model, data, q, v)  # A_g, its derivative, h_g, the CoM
+    A_g = np.array(data.Ag)
+    momentum = A_g @ v
+    drift_g = np.array(data.dAg) @ v
+    com = np.array(data.com[0])
+    # forward kinematics with q̈ = 0 leaves each body's drift acceleration in data.a
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    pin.computeJointJacobians(model, data)  # on the placements just computed
+    pin.updateFramePlacements(model, data)
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    jacobians, drifts, placements = {}, {}, {}
+    for name in frames:
+        fid = robot.frame_id(name)
+        jacobians[name] = pin.getFrameJacobian(model, data, fid, world)
+        drifts[name] = pin.getFrameClassicalAcceleration(model, data, fid, world).vector
+        M = data.oMf[fid]
+        placements[name] = (M.rotation.copy(), M.translation.copy())
+    return DynamicsTerms(q, v, com, momentum[:3] / robot.mass, momentum, A_g, drift_g, jacobians, drifts, placements,
+                         data.oMi[1].rotation.copy(), np.array(v[3:6]))

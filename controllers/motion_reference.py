@@ -1,0 +1,166 @@
+"""What the whole-body controller tracks at time t: the planned CoM, posture, base and swing limbs.
+
+Phase k runs from T_k to T_{k+1} with the contacts of stance k. During it
+- the CoM follows the plan (c, ċ, c̈; L̇ as planned);
+- the joints and the base orientation move from stance k to stance k + 1 on a minimum-jerk
+  profile σ(s), s = (t - T_k) / duration (the last phase holds its own stance);
+- every surface that is free in phase k and in contact in phase k + 1 swings from where it is at
+  T_k (measured, `start_phase`) to where stance k + 1 puts it: position
+  p0 + (p1 - p0) σ(s) + SWING_HEIGHT β(s) n, with β(s) = 64 s³ (1 - s)³ (a bump with zero
+  velocity and acceleration at both ends) and n the mean of the normals it leaves and meets;
+  orientation R0 Exp(σ(s) log(R0ᵀ R1)). It arrives at T_{k+1} at rest.
+A free surface with no contact ahead is left to the posture task.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mcwcm.exceptions import McwcmError
+
+#: Peak lift of a swing along the normals it leaves and meets, metres: clears the wall-top edge
+#: and the incline's lip with a margin for tracking error.
+SWING_HEIGHT = 0.05
+
+
+@dataclass(frozen=True)
+class FrameReference:
+    """A frame's reference: rotation, position, velocity and acceleration.
+
+    Attributes:
+        rotation: Shape (3, 3). position: Shape (3,), world frame.
+        velocity, acceleration: Shape (6,) each, [linear; angular], world axes.
+    """
+
+    rotation: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+
+
+@dataclass(frozen=True)
+class Reference:
+    """The controller's targets at one instant.
+
+    Attributes:
+        phase: Index of the running phase.
+        com, com_velocity, com_acceleration: Shape (3,) each, world frame.
+        angular_momentum_rate: Shape (3,), N m.
+        posture, posture_velocity, posture_acceleration: Shape (nv - 6,): joint targets.
+        base: The free-flyer's orientation target (its position is left to the CoM task).
+        swings: Surface name -> `FrameReference`, for the limbs on their way to a contact.
+        contacts: The surfaces in contact.
+    """
+
+    phase: int
+    com: np.ndarray
+    com_velocity: np.ndarray
+    com_acceleration: np.ndarray
+    angular_momentum_rate: np.ndarray
+    posture: np.ndarray
+    posture_velocity: np.ndarray
+    posture_acceleration: np.ndarray
+    base: FrameReference
+    swings: dict
+    contacts: tuple
+
+
+def minimum_jerk(s: float, duration: float) -> tuple[float, float, float]:
+    """σ, dσ/dt, d²σ/dt² of 10 s³ - 15 s⁴ + 6 s⁵, s clipped to [0, 1], over `duration` seconds."""
+    s = min(max(s, 0.0), 1.0)
+    return (s**3 * (10 - 15 * s + 6 * s**2), 30 * s**2 * (1 - s) ** 2 / duration,
+            60 * s * (1 - s) * (1 - 2 * s) / duration**2)
+
+
+def _bump(s: float, duration: float) -> tuple[float, float, float]:
+    """β = 64 s³ (1 - s)³ and its time derivatives."""
+    s = min(max(s, 0.0), 1.0)
+    return (64 * s**3 * (1 - s) ** 3, 192 * s**2 * (1 - s) ** 2 * (1 - 2 * s) / duration,
+            192 * s * (1 - s) * (2 - 10 * s + 10 * s**2) / duration**2)
+
+
+class MotionReference:
+    """The references along a plan.
+
+    Args:
+        robot: The robot.
+        stances: Per phase, the stance (its `q` and `targets`).
+        plan: The CoM `Plan` through the same phases.
+    """
+
+    def __init__(self, robot, stances, plan) -> None:
+        import pinocchio as pin
+
+        self._pin = pin
+        self.robot, self.plan = robot, plan
+        self.stances = list(stances)
+        self.contacts = [tuple(t.surface.name for t in s.targets) for s in self.stances]
+        self.normals = [{t.surface.name: np.array(t.normal) for t in s.targets} for s in self.stances]
+        self.starts = np.concatenate([[0.0], np.cumsum(plan.durations)])
+        self._swings: dict = {}
+        self._phase = -1
+
+    @property
+    def duration(self) -> float:
+        """Seconds, the whole motion."""
+        return float(self.starts[-1])
+
+    def phase_at(self, t: float) -> int:
+        """The phase running at t."""
+        return self.plan.phase_at(t)
+
+    def swing_surfaces(self, k: int) -> tuple:
+        """The surfaces that swing in phase k: free in it and in contact in phase k + 1."""
+        if k + 1 >= len(self.stances):
+            return ()
+        return tuple(s for s in self.contacts[k + 1] if s not in self.contacts[k])
+
+    def start_phase(self, k: int, placements: dict) -> None:
+        """Latch where each swinging surface starts: `placements[name]` = (rotation, position)."""
+        self._phase = k
+        self._swings = {}
+        for name in self.swing_surfaces(k):
+            R1, p1 = self.robot.frame_placement(self.stances[k + 1].q, name)
+            R0, p0 = placements[name]
+            n = self.normals[k + 1][name] + (self.normals[k - 1].get(name, 0.0) if k > 0 else 0.0)
+            if np.linalg.norm(n) < 1e-6:  # leaves one face for the opposite one: lift off the first
+                n = self.normals[k - 1][name]
+            self._swings[name] = (R0, p0, R1, p1, n / np.linalg.norm(n), self._pin.log3(R0.T @ R1))
+        nxt = min(k + 1, len(self.stances) - 1)
+        B0, B1 = _base_rotation(self._pin, self.stances[k].q), _base_rotation(self._pin, self.stances[nxt].q)
+        self._base = (B0, self._pin.log3(B0.T @ B1))
+
+    def at(self, t: float) -> Reference:
+        """The references at t (call `start_phase` when a phase begins)."""
+        k = self.phase_at(t)
+        c, cd, cdd, ld = self.plan.sample(t)
+        T = float(self.plan.durations[k])
+        sig, dsig, ddsig = minimum_jerk((t - self.starts[k]) / T, T)
+        q0 = self.stances[k].q
+        dq = self.stances[min(k + 1, len(self.stances) - 1)].q[7:] - q0[7:]
+        if k != self._phase:
+            raise McwcmError(f"phase {k} runs at t = {t:g} s, but start_phase({k}, ...) was not called")
+        base = _slerp(self._pin, *self._base, sig, dsig, ddsig)
+        swings = {}
+        beta = _bump((t - self.starts[k]) / T, T)
+        for name, (R0, p0, _, p1, n, w) in self._swings.items():
+            turn = _slerp(self._pin, R0, w, sig, dsig, ddsig)
+            lin = [p0 + (p1 - p0) * sig + SWING_HEIGHT * beta[0] * n, (p1 - p0) * dsig + SWING_HEIGHT * beta[1] * n,
+                   (p1 - p0) * ddsig + SWING_HEIGHT * beta[2] * n]
+            swings[name] = FrameReference(turn.rotation, lin[0], np.concatenate([lin[1], turn.velocity[3:]]),
+                                          np.concatenate([lin[2], turn.acceleration[3:]]))
+        return Reference(k, c, cd, cdd, ld, q0[7:] + dq * sig, dq * dsig, dq * ddsig, base, swings, self.contacts[k])
+
+
+def _base_rotation(pin, q: np.ndarray) -> np.ndarray:
+    return pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
+
+
+def _slerp(pin, R0, w, sig, dsig, ddsig) -> FrameReference:
+    """R0 Exp(σ w), w = log(R0ᵀ R1), with its world angular velocity and acceleration (no position)."""
+    axis = R0 @ w
+    zero = np.zeros(3)
+    return FrameReference(R0 @ pin.exp3(sig * w), zero, np.concatenate([zero, axis * dsig]),
+                          np.concatenate([zero, axis * ddsig]))

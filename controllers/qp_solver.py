@@ -1,0 +1,142 @@
+"""One proxsuite dense QP, allocated once and re-solved every control tick, warm-started.
+
+    minimise ½ xᵀ H x + gᵀ x   subject to   A x = b,   l <= C x <= u,   l_box <= x <= u_box
+
+The call sequence is the one STACK.md found safe (a warm start with no previous result crashes
+proxsuite 0.8.0): the first `solve` runs `init` with the default initial guess and one `solve`,
+then switches to `WARM_START_WITH_PREVIOUS_RESULT`; every later call is `update` + `solve`.
+`tests/test_whole_body_qp.py` runs this sequence for thousands of ticks in a subprocess.
+
+Every answer carries proxsuite's status and the KKT residuals computed here from the problem
+data, so a caller never mistakes a failed solve for an answer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+#: proxsuite's absolute tolerance on the primal and dual residuals: 1e-6 of a newton (or m s⁻²)
+#: is far below anything a motor or a contact feels, and tighter costs iterations.
+EPS_ABS = 1e-6
+#: A warm-started tick needs a handful of iterations; a problem that needs more than this is not
+#: converging and gets its status back instead of stalling the control loop.
+MAX_ITER = 200
+#: proxsuite takes ±INFINITY as "no bound" on a box entry.
+INFINITY = 1e20
+
+
+@dataclass(frozen=True, eq=False)
+class QPSolution:
+    """One solve.
+
+    Attributes:
+        x: Shape (n,): the primal answer.
+        y: Shape (n_eq,): multipliers of A x = b.
+        z: Shape (n_in,): multipliers of l <= C x <= u (positive on an active upper bound).
+        z_box: Shape (n,) or None: multipliers of the box.
+        solved: True when proxsuite reports PROXQP_SOLVED.
+        status: proxsuite's status name (e.g. ``"PROXQP_SOLVED"``, ``"PROXQP_PRIMAL_INFEASIBLE"``).
+        iterations: proxsuite's iteration count.
+        problem: The data it solved, (H, g, A, b, C, l, u, l_box, u_box), or a function
+            returning it (built only when `kkt` is read).
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    z_box: np.ndarray | None
+    solved: bool
+    status: str
+    iterations: int
+    problem: tuple = field(repr=False, default=())
+
+    @cached_property
+    def kkt(self) -> dict:
+        """The KKT residuals, computed when first read (not in the tick).
+
+        ``{"stationarity", "equality", "inequality", "complementarity"}``, each the largest
+        absolute residual (see `kkt_residuals`).
+        """
+        H, g, A, b, C, lower, upper, l_box, u_box = self.problem() if callable(self.problem) else self.problem
+        return kkt_residuals(H, g, A, b, C, lower, upper, self.x, self.y, self.z, l_box, u_box, self.z_box)
+
+
+class DenseQP:
+    """A proxsuite dense QP of fixed dimensions.
+
+    Args:
+        n: Variables.
+        n_eq: Equality rows.
+        n_in: Inequality rows (two-sided).
+        box: Whether the variables have bounds of their own.
+    """
+
+    def __init__(self, n: int, n_eq: int, n_in: int, box: bool = False) -> None:
+        from proxsuite import proxqp
+
+        self.n, self.n_eq, self.n_in, self.box = n, n_eq, n_in, box
+        self._proxqp = proxqp
+        self._qp = proxqp.dense.QP(n, n_eq, n_in, box)
+        self._qp.settings.eps_abs = EPS_ABS
+        self._qp.settings.eps_rel = 0.0
+        self._qp.settings.max_iter = MAX_ITER
+        self._qp.settings.verbose = False
+        self._started = False
+
+    def solve(self, H, g, A, b, C, lower, upper, l_box=None, u_box=None) -> QPSolution:
+        """Solve with this tick's data (shapes as the constructor's dimensions say)."""
+        args = (H, g, _rows(A, self.n), b, _rows(C, self.n), lower, upper)
+        box = (l_box, u_box) if self.box else ()
+        qp = self._qp
+        if not self._started:
+            qp.init(*args, *box)
+            qp.solve()
+            qp.settings.initial_guess = self._proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            self._started = True
+        else:
+            qp.update(*args, *box)
+            qp.solve()
+        r = qp.results
+        x, y, z = np.array(r.x), np.array(r.y), np.array(r.z)
+        z_in, z_box = (z[: self.n_in], z[self.n_in:]) if self.box else (z, None)
+        status = r.info.status
+        return QPSolution(x, y, z_in, z_box, status == self._proxqp.QPSolverOutput.PROXQP_SOLVED, status.name,
+                          int(r.info.iter), (H, g, args[2], b, args[4], lower, upper, l_box, u_box))
+
+
+def kkt_residuals(H, g, A, b, C, lower, upper, x, y, z, l_box=None, u_box=None, z_box=None) -> dict:
+    """The largest residual of each KKT condition of the QP at (x, y, z), in proxsuite's signs.
+
+    Stationarity: H x + g + Aᵀ y + Cᵀ z (+ z_box) = 0. Feasibility: A x = b and l <= C x <= u
+    (and the box). Complementarity: a multiplier is zero unless its row is on the bound its sign
+    says (positive: upper, negative: lower); measured as |z| times the distance to that bound.
+    """
+    station = H @ x + g + A.T @ y + C.T @ z
+    violations = [np.abs(A @ x - b)]
+    comp = [_complementarity(C @ x, lower, upper, z)]
+    if z_box is not None:
+        station = station + z_box
+        violations.append(np.maximum(np.maximum(l_box - x, x - u_box), 0.0))
+        comp.append(_complementarity(x, l_box, u_box, z_box))
+    if C.shape[0]:
+        violations.append(np.maximum(np.maximum(lower - C @ x, C @ x - upper), 0.0))
+    return {"stationarity": _max(station), "equality": _max(violations[0]),
+            "inequality": max((_max(v) for v in violations[1:]), default=0.0), "complementarity": max(map(_max, comp))}
+
+
+def _complementarity(value: np.ndarray, lower: np.ndarray, upper: np.ndarray, z: np.ndarray) -> np.ndarray:
+    if not value.size:
+        return value
+    gap = np.where(z > 0, np.minimum(upper - value, INFINITY), np.minimum(value - lower, INFINITY))
+    return np.abs(z) * np.abs(gap)
+
+
+def _max(v: np.ndarray) -> float:
+    return float(np.max(np.abs(v))) if v.size else 0.0
+
+
+def _rows(M, n: int) -> np.ndarray:
+    return np.zeros((0, n)) if M is None else M
