@@ -105,10 +105,11 @@ class WholeBodyController:
         self.settings = settings or TaskSettings()
         if formulation == "wcm":
             self.qp = WholeBodyQP(robot, self.wcms, self.settings, dt)
-            self._distributors = [ForceDistributor(cs) for cs in self.contact_sets]
-            self._points = [ContactPoints(cs) for cs in self.contact_sets]
         else:
             self.qp = ForceQP(robot, self.contact_sets, self.settings, dt, torque_limits)
+        # the WCM controller's forces, and either's when its QP fails and the fallback needs them
+        self._distributors = [ForceDistributor(cs) for cs in self.contact_sets]
+        self._points = [ContactPoints(cs) for cs in self.contact_sets]
         self._phase = -1
 
     def tick(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:

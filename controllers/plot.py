@@ -35,8 +35,6 @@ def plot_plan(plan, phase_names, path, title: str = "") -> None:
             ax.plot(dense, samples[:, 3 * i + j], label=axis)
         ax.set_ylabel(label)
         ax.legend(loc="upper right", fontsize=8)
-    ends = np.cumsum(plan.durations)
-    starts = np.concatenate([[0.0], ends[:-1]])
     margins = np.where(np.isfinite(plan.knot_margins), plan.knot_margins, np.nan)
     axes[3].plot(t, margins, "o-", ms=3, color="tab:green")
     axes[3].axhline(0.0, color="k", lw=0.8)
@@ -44,15 +42,60 @@ def plot_plan(plan, phase_names, path, title: str = "") -> None:
     if not np.isfinite(plan.knot_margins).any():
         axes[3].text(0.5, 0.5, "every phase allows any wrench: no WCM row applies", transform=axes[3].transAxes, ha="center")
     axes[3].set_xlabel("time [s]")
+    _mark_phases(axes, plan.durations, phase_names)
+    stats = plan.stats
+    fig.suptitle(f"{title}  ({stats.get('formulation')}: {stats.get('iterations')} IPOPT iterations, "
+                 f"{stats.get('solve_s', 0):.2f} s, cost {plan.cost:.4g})", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def _mark_phases(axes, durations, phase_names) -> None:
+    """Dashed lines at the phase switches on every panel, the phases' numbers over the first."""
+    ends = np.cumsum(durations)
+    starts = np.concatenate([[0.0], ends[:-1]])
     for ax in axes:
         for e in ends[:-1]:
             ax.axvline(e, color="0.5", lw=0.8, ls="--")
         ax.grid(alpha=0.3)
     for s, e, name in zip(starts, ends, phase_names, strict=True):
         axes[0].annotate(name.split(":")[0], ((s + e) / 2, 1.02), xycoords=("data", "axes fraction"), ha="center", fontsize=8)
-    stats = plan.stats
-    fig.suptitle(f"{title}  ({stats.get('formulation')}: {stats.get('iterations')} IPOPT iterations, "
-                 f"{stats.get('solve_s', 0):.2f} s, cost {plan.cost:.4g})", fontsize=10)
+
+
+def plot_runs(runs, path, title: str = "") -> None:
+    """Closed-loop runs of one scenario on one page: CoM tracking, margins, torque ratios.
+
+    Args:
+        runs: `closed_loop.ClosedLoopRun` objects of the same plan (each drawn in its colour).
+        path: Output file (PNG).
+        title: Figure title.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    for run in runs:
+        log = run.log
+        t = log.times
+        axes[0].plot(t, 1e3 * log.tracking_error, label=run.label)
+        axes[1].plot(t, np.where(np.isfinite(log.wcm_margin), log.wcm_margin, np.nan), label=run.label)
+        axes[2].plot(t, np.where(np.isfinite(log.contact_margin), log.contact_margin, np.nan), label=run.label)
+        axes[3].semilogy(t, log.torque_ratio, label=run.label)
+    axes[0].set_ylabel("CoM tracking error [mm]")
+    axes[1].set_ylabel("commanded wrench:\nWCM margin [x weight]")
+    axes[2].set_ylabel("simulated contacts:\nworst cone margin [x weight]")
+    axes[3].set_ylabel("max |τ| / τ_max")
+    axes[3].axhline(1.0, color="k", lw=0.8)
+    for ax in axes[1:3]:
+        ax.axhline(0.0, color="k", lw=0.8)
+    axes[3].set_xlabel("time [s]")
+    axes[0].legend(loc="upper right", fontsize=8)
+    first = runs[0]
+    _mark_phases(axes, first.plan.durations, first.log.phase_names)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

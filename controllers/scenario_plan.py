@@ -36,6 +36,7 @@ class PlanningProblem:
         stance_coms: Shape (P, 3): each stance's CoM.
         results: The scenario's `PhaseResult` list (stances, contact sets, WCMs).
         switches: Per switch, the IK stance with both phases' contacts (None where IK found none).
+        scene: The scenario's `Scene`.
     """
 
     name: str
@@ -47,6 +48,7 @@ class PlanningProblem:
     stance_coms: np.ndarray
     results: list
     switches: list
+    scene: object = None
 
     def planner(self, options: PlannerOptions | None = None, formulation: str = "wcm") -> CoMPlanner:
         """The planner for this problem; each phase's WCM is computed about its stance's CoM."""
@@ -54,17 +56,20 @@ class PlanningProblem:
                           regions=self.regions, options=options, formulation=formulation)
 
 
-def planning_problem(name: str, duration: float = PHASE_DURATION) -> PlanningProblem:
-    """Solve the scenario's stances and build its planning problem (see the module docstring)."""
+def planning_problem(name: str, duration: float = PHASE_DURATION, with_visuals: bool = False) -> PlanningProblem:
+    """Solve the scenario's stances and build its planning problem (see the module docstring).
+
+    `with_visuals` loads the robot's visual meshes too (for a replay page).
+    """
     from mcwcm.robots.report import solve_scenario
 
-    robot, scene, results = solve_scenario(name, runs=1)
+    robot, scene, results = solve_scenario(name, runs=1, with_visuals=with_visuals)
     phases, stances = [r.phase for r in results], [r.stance for r in results]
     contact_phases = tuple(ContactPhase(duration, r.contact_set, p.name) for p, r in zip(phases, results, strict=True))
     coms = np.array([s.com for s in stances])
     switches = switch_stances(robot, scene, phases, stances)
     regions = com_regions(coms, [None if s is None else s.com for s in switches])
-    return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches)
+    return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
 
 
 def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:

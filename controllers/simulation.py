@@ -31,6 +31,8 @@ CONTACT_KP, CONTACT_KD = 100.0, 20.0
 #: the commanded ones by their drift correction (Baumgarte), tenths of a newton; a corner the
 #: controller leaves unloaded (on its pyramid's apex) sees that as a margin of about -3e-4.
 SLIP_TOL = 1e-3
+#: A joint or base speed above this (rad/s, m/s) means the run has come apart: it stops there.
+DIVERGED_SPEED = 100.0
 #: Every this many steps a frame is kept for the replay (50 Hz).
 FRAME_EVERY = 20
 
@@ -41,6 +43,7 @@ class SimulationLog:
 
     Attributes:
         times: Shape (T,), seconds.
+        q, v, qdd: Shape (T, nq), (T, nv), (T, nv): each step's state and the commanded q̈.
         phase: Shape (T,), the phase index.
         com, com_reference: Shape (T, 3).
         wcm_margin: Shape (T,): margin of the commanded wrench in the phase's WCM, units of
@@ -51,6 +54,7 @@ class SimulationLog:
         solved: Shape (T,), the QP was solved. distribution_ok: Shape (T,).
         tick_s: Shape (T,), the controller's time per tick.
         violations: (time, surface, margin) of each step with a margin below -SLIP_TOL.
+        stopped: None, or (time, reason) when the run ended early (the state diverged).
         arrivals: Per welded surface, {"time", "surface", "position_error", "speed"}.
         frames: (time, q, {surface: (origin, force)}) every FRAME_EVERY steps, for the replay.
         phase_names: The phases' names.
@@ -58,6 +62,9 @@ class SimulationLog:
     """
 
     times: list = field(default_factory=list)
+    q: list = field(default_factory=list)
+    v: list = field(default_factory=list)
+    qdd: list = field(default_factory=list)
     phase: list = field(default_factory=list)
     com: list = field(default_factory=list)
     com_reference: list = field(default_factory=list)
@@ -74,12 +81,18 @@ class SimulationLog:
     frames: list = field(default_factory=list)
     phase_names: list = field(default_factory=list)
     joint_names: list = field(default_factory=list)
+    stopped: tuple | None = None
 
     def arrays(self) -> None:
         """Turn the per-step lists into arrays (done once the run ends)."""
-        for name in ("times", "phase", "com", "com_reference", "wcm_margin", "contact_margin", "torque_ratio",
+        for name in ("times", "q", "v", "qdd", "phase", "com", "com_reference", "wcm_margin", "contact_margin", "torque_ratio",
                      "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s"):
             setattr(self, name, np.asarray(getattr(self, name)))
+
+    @property
+    def states(self) -> list:
+        """Per step, (q, v, q̈ commanded)."""
+        return list(zip(self.q, self.v, self.qdd, strict=True))
 
     @property
     def tracking_error(self) -> np.ndarray:
@@ -108,6 +121,7 @@ class SimulationLog:
                 "tracking_error_rms_m": float(np.sqrt(np.mean(self.tracking_error**2))),
                 "contact_margin_min": _finite(self.contact_margin.min()), "violations": len(self.violations),
                 "qp_failures": int((~self.solved).sum()), "tick_ms_median": float(np.median(self.tick_s) * 1e3),
+                "stopped": None if self.stopped is None else {"time": self.stopped[0], "reason": self.stopped[1]},
                 "arrivals": self.arrivals, "phases": phases}
 
 
@@ -249,6 +263,9 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
                 log.violations.append((t, s, m))
         ratios = np.abs(cmd.tau) / limits
         log.times.append(t)
+        log.q.append(q)
+        log.v.append(v)
+        log.qdd.append(cmd.qdd)
         log.phase.append(k)
         log.com.append(cmd.terms.com)
         log.com_reference.append(cmd.reference.com)
@@ -263,6 +280,10 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
             log.frames.append((t, q.copy(), {s: (welds.surfaces[s][1], w[:3]) for s, w in wrenches.items()}))
         v = v + a * DT
         q = pin.integrate(model, q, v * DT)
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))) or np.abs(v).max() > DIVERGED_SPEED:
+            log.stopped = (t, f"the state diverged (largest speed {np.abs(v).max():.3g}) after "
+                              f"{int((~np.asarray(log.solved)).sum())} failed QP ticks")
+            break
         if progress is not None and i % 100 == 0:
             progress(i / steps)
     if progress is not None:

@@ -209,5 +209,7 @@ def fallback_acceleration(terms, contacts) -> np.ndarray:
         return target
     J = np.vstack([terms.jacobians[s] for s in contacts])
     r = -np.concatenate([terms.drifts[s] for s in contacts]) - J @ target
+    if not (np.all(np.isfinite(J)) and np.all(np.isfinite(r))):  # a state gone bad: brake only
+        return np.nan_to_num(target)
     # the nearest point of the affine set {J q̈ = -drift}: target + J⁺ r (J may be rank-deficient)
     return target + np.linalg.lstsq(J, r, rcond=None)[0]

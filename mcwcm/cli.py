@@ -47,7 +47,10 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     d = sub.add_parser("demo", help="analyze every example configuration and print one table")
     d.add_argument("--json", action="store_true", help="print one JSON object instead of the tables")
-    d.add_argument("--replay", metavar="DIR", default="replay", help="where the scenarios' replay pages go (default: ./replay)")
+    d.add_argument("--replay", "--out", metavar="DIR", default="replay",
+                   help="output folder for the replay pages and plots (default: ./replay)")
+    d.add_argument("--scenario", choices=["all", "chimney", "wall-top"], default="all",
+                   help="which Talos scenario(s) to run end to end (default: both)")
     d.add_argument("--no-scenarios", action="store_true", help="only the example configurations, not the Talos scenarios")
     s = sub.add_parser("scenario", help="run one of the paper's scenarios on Talos and print its table")
     s.add_argument("name", choices=["chimney", "wall-top"], help="chimney climbing, or hanging from a wall top (Table I)")
@@ -123,24 +126,21 @@ def _plan(args) -> int:
     return 0
 
 
-def _demo_plan(replay_dir: str, log) -> dict:
-    """The wall-top traverse planned (CasADi + IPOPT), checked by the LP, plotted into replay_dir."""
-    from .controllers.scenario_plan import run_plan
+def _demo_motions(names, replay_dir: str, log) -> list[dict]:
+    """Each scenario planned, controlled in closed loop, replayed and plotted into replay_dir."""
+    from .controllers.motion_demo import motion_demo
+    from .controllers.simulation import print_progress
 
-    Path(replay_dir).mkdir(parents=True, exist_ok=True)
-    plot = str(Path(replay_dir) / "wall-top-plan.png")
-    report = run_plan("wall-top", plot=plot, log=log)
-    log(f"plan plot: {plot}")
-    return report
+    return [motion_demo(name, replay_dir, log=log, progress=print_progress(f"simulating {name}")) for name in names]
 
 
-def _demo_scenarios(replay_dir: str, log) -> list[dict]:
-    """Both Talos scenarios, each with its replay page written to replay_dir."""
-    from .robots.report import SCENARIOS, replay, run_scenario
+def _demo_scenarios(names, replay_dir: str, log) -> list[dict]:
+    """The Talos scenarios' stances, each with its replay page written to replay_dir."""
+    from .robots.report import replay, run_scenario
 
     Path(replay_dir).mkdir(parents=True, exist_ok=True)
     reports = []
-    for name in SCENARIOS:
+    for name in names:
         report = run_scenario(name, with_visuals=True)
         page = Path(replay_dir) / f"{name}.html"
         size = replay(report, page)
@@ -189,13 +189,14 @@ def _demo(args) -> int:
         result = analyze(load_configuration(path))
         rows.append((path.name, result))
     log = lambda line: sys.stderr.write(line + "\n")  # noqa: E731
-    reports = [] if args.no_scenarios else _demo_scenarios(args.replay, log)
-    plan = None if args.no_scenarios else _demo_plan(args.replay, log)
+    names = [] if args.no_scenarios else (["chimney", "wall-top"] if args.scenario == "all" else [args.scenario])
+    reports = _demo_scenarios(names, args.replay, log)
+    motions = _demo_motions(names, args.replay, log)
     if args.json:
         from .robots.report import json_ready
 
         print(json.dumps({"configurations": [{"file": n, **r.to_json()} for n, r in rows],
-                          "scenarios": [json_ready(r) for r in reports], "plan": plan}))
+                          "scenarios": [json_ready(r) for r in reports], "motions": motions}))
         return 0
     header = (f"{'configuration':<28} {'contacts':>8} {'gens':>5} {'arbitrary':>9} {'rows':>5} {'dim':>3} "
               f"{'stand':>6} {'WCM ms':>7} {'shift us':>8}")
@@ -216,11 +217,17 @@ def _demo(args) -> int:
             print()
             print(table(report))
             print(f"replay page: {report['replay_page']}")
-    if plan is not None:
+    for name, motion in zip(names, motions, strict=True):
+        from .controllers.motion_demo import motion_table
         from .controllers.scenario_plan import plan_summary
 
         print()
-        print(plan_summary(plan))
+        print(plan_summary(motion["plan"]))
+        print()
+        print(f"whole-body control of {name} in closed loop (WCM controller, pinocchio constraint dynamics):")
+        print(motion_table(motion))
+        for label, path in motion["files"].items():
+            print(f"{label.replace('_', ' ')}: {path}")
     return 0
 
 

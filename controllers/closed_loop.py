@@ -1,0 +1,153 @@
+"""A scenario from plan to closed-loop whole-body control, and what its motors would have to do.
+
+`prepare("wall-top")` solves the scenario's stances and plans its CoM; `run_closed_loop(...)`
+simulates a controller along that plan; `torque_answer(...)` answers the paper's open question
+for the motion: per phase, the largest |τ_i| / τ_i,max with the controller's forces (least total
+squared force), and the smallest largest ratio any force split inside the pyramids could give
+for the same accelerations (an LP at sampled ticks). A ratio above 1 under the LP means no split
+of the contact forces lets the motors make that motion.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from mcwcm.exceptions import SolverError
+
+from .controller import WholeBodyController
+from .motion_reference import MotionReference
+from .simulation import SimulationLog, simulate
+from .torques import ContactPoints, point_jacobians
+
+#: The LP of `torque_answer` runs at every this many control ticks (50 ms).
+TORQUE_SAMPLE_EVERY = 50
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopRun:
+    """One simulated run.
+
+    Attributes:
+        scenario: The scenario's name.
+        formulation: ``"wcm"`` or ``"forces"``; torque_limits: whether the controller had them.
+        problem, plan: What was tracked (`PlanningProblem`, `Plan`).
+        controller: The `WholeBodyController`.
+        log: The `SimulationLog`.
+        wall_s: Seconds the simulation took.
+    """
+
+    scenario: str
+    formulation: str
+    torque_limits: bool
+    problem: object
+    plan: object
+    controller: WholeBodyController
+    log: SimulationLog
+    wall_s: float
+
+    @property
+    def label(self) -> str:
+        """E.g. ``"wcm"``, ``"forces"``, ``"forces + torque limits"``."""
+        return self.formulation + (" + torque limits" if self.torque_limits else "")
+
+
+def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False):
+    """The scenario's planning problem and its CoM plan: (problem, plan)."""
+    from .com_planner import PlannerOptions
+    from .scenario_plan import planning_problem
+
+    problem = planning_problem(name, with_visuals=with_visuals)
+    plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
+    return problem, plan
+
+
+def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
+                    duration: float | None = None) -> ClosedLoopRun:
+    """Simulate a controller along `plan` from the first stance (see `simulation.simulate`)."""
+    robot = problem.results[0].stance.robot
+    stances = [r.stance for r in problem.results]
+    contact_sets = [r.contact_set for r in problem.results]
+    reference = MotionReference(robot, stances, plan)
+    controller = WholeBodyController(robot, reference, contact_sets, formulation, torque_limits)
+    t = time.perf_counter()
+    log = simulate(robot, controller, reference, contact_sets, [r.wcm for r in problem.results],
+                   [p.name for p in problem.phases], duration, progress)
+    return ClosedLoopRun(problem.name, formulation, torque_limits, problem, plan, controller, log, time.perf_counter() - t)
+
+
+def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: ContactPoints | None = None) -> float:
+    """The smallest max_i |τ_i| / τ_i,max over every force split inside the pyramids, for q̈.
+
+    An LP (HiGHS): minimise s over the contact forces f (stacked) and s with the base's
+    Newton-Euler rows M_b q̈ + h_b = J_bᵀ f, every pyramid face a · f_i >= 0, and
+    |M_j q̈ + h_j - J_jᵀ f| <= s τ_max. inf when no split balances the base at all.
+    """
+    import pinocchio as pin
+    from scipy.optimize import linprog
+
+    from .force_distribution import pyramid_faces
+    from .torques import torque_limits
+
+    model, data = robot.model, robot.data
+    weight = robot.mass * 9.81
+    tau0 = np.asarray(pin.rnea(model, data, terms.q, terms.v, qdd))  # with no contact forces
+    # forces in units of the weight, so that every column of the LP is of one scale
+    J = weight * point_jacobians(terms, points or ContactPoints(contact_set))  # Shape (3n, nv)
+    n3 = J.shape[0]
+    limits = torque_limits(robot)
+    faces = [pyramid_faces(c) for c in contact_set]
+    F = np.zeros((sum(f.shape[0] for f in faces), n3))
+    r = 0
+    for i, f in enumerate(faces):
+        F[r:r + f.shape[0], 3 * i:3 * i + 3] = f
+        r += f.shape[0]
+    # τ_j = tau0_j - J_jᵀ f; |τ_j| <= s τmax_j as two rows each: ±(tau0_j - J_jᵀ f) - s τmax_j <= 0
+    Jj = J[:, 6:].T
+    A_ub = np.vstack([np.hstack([-F, np.zeros((F.shape[0], 1))]),
+                      np.hstack([-Jj, -limits[:, None]]), np.hstack([Jj, -limits[:, None]])])
+    b_ub = np.concatenate([np.zeros(F.shape[0]), -tau0[6:], tau0[6:]])
+    A_eq = np.hstack([J[:, :6].T, np.zeros((6, 1))])
+    c = np.zeros(n3 + 1)
+    c[-1] = 1.0
+    for method in ("highs-ds", "highs-ipm"):  # the dual simplex, and when it reports trouble, the interior point
+        res = linprog(c, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=tau0[:6], bounds=[(None, None)] * n3 + [(0, None)],
+                      method=method)
+        if res.status in (0, 2):
+            break
+    if res.status == 0:
+        return float(res.x[-1])
+    if res.status == 2:  # infeasible: no split balances the base
+        return float("inf")
+    raise SolverError(f"the torque LP failed: HiGHS status {res.status} ({res.message})", solver="highs", status=res.status)
+
+
+def torque_answer(run: ClosedLoopRun, every: int = TORQUE_SAMPLE_EVERY) -> list[dict]:
+    """Per phase of a run: the largest torque ratio with its forces, and the LP's least one.
+
+    The LP replays the logged states (every `every` ticks), so it asks about the motion that
+    was simulated: its accelerations fixed, only the force split free.
+    """
+    from .dynamics_terms import dynamics_terms
+
+    log, robot = run.log, run.problem.results[0].stance.robot
+    ctl = run.controller
+    out = []
+    for k, name in enumerate(log.phase_names):
+        sel = np.flatnonzero(log.phase == k)
+        if not sel.size:
+            continue
+        ratios = log.torque_ratios_max[sel].max(axis=0)
+        j = int(np.argmax(ratios))
+        cs = run.problem.results[k].contact_set
+        points = ContactPoints(cs)
+        least = []
+        for i in sel[::every]:
+            q, v, qdd = log.states[i]
+            terms = dynamics_terms(robot, q, v, ctl.reference.contacts[k])
+            least.append(least_torque_ratio(robot, terms, qdd, cs, points))
+        out.append({"phase": name, "torque_ratio_max": float(ratios[j]), "joint": log.joint_names[j],
+                    "least_ratio_max": float(max(least)), "samples": len(least)})
+    return out

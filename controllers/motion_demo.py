@@ -1,0 +1,85 @@
+"""One scenario end to end: stances, CoM plan, whole-body control in simulation, page, plots.
+
+`motion_demo("wall-top", "replay")` writes into the folder
+- ``wall-top-plan.png``: the CoM plan (`plot.plot_plan`);
+- ``wall-top-control.png``: CoM tracking, WCM and contact margins, torque ratios (`plot.plot_runs`);
+- ``wall-top-motion.html``: the simulated motion (`robots.motion_replay.motion_page`);
+and returns the plan's report, the run's summary and the torque answer as plain data.
+`motion_table` prints them. `mcwcm demo` runs this for each scenario it is given.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .closed_loop import prepare, run_closed_loop, torque_answer
+from .plot import plot_plan, plot_runs
+from .scenario_plan import plan_report
+from .verification import verify_plan
+
+
+def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
+    """Run the scenario end to end and write its page and plots (see the module docstring).
+
+    Args:
+        name: ``"chimney"`` or ``"wall-top"``.
+        out_dir: The output folder (made if missing).
+        log: Called with progress lines (None: silent).
+        progress: Called with the simulation's fraction done (None: silent).
+    """
+    from mcwcm.robots import chimney
+    from mcwcm.robots.motion_replay import motion_page
+    from mcwcm.robots.playback import CAMERA_OFFSET
+
+    from .simulation import DT, FRAME_EVERY
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    say = log or (lambda line: None)
+    problem, plan = prepare(name, log=log, with_visuals=True)
+    check = verify_plan(plan, problem.phases, problem.mass)
+    report = {"plan": plan_report(problem, plan, check)}
+    plot_plan(plan, [p.name for p in problem.phases], out / f"{name}-plan.png", title=f"{name} CoM plan")
+    say(f"closed loop: {name}, {plan.durations.sum():.1f} s at {1 / DT:.0f} Hz")
+    run = run_closed_loop(problem, plan, progress=progress)
+    report["closed_loop"] = run.log.summary()
+    report["closed_loop"]["wall_s"] = run.wall_s
+    report["torques"] = torque_answer(run)
+    plot_runs([run], out / f"{name}-control.png", title=f"{name}: whole-body control (WCM) in simulation")
+    log_ = run.log
+    frames = [(q, forces) for _, q, forces in log_.frames]
+    phase_of_frame = [int(log_.phase[i * FRAME_EVERY]) for i in range(len(frames))]
+    camera = chimney.CAMERA_OFFSET if name == "chimney" else CAMERA_OFFSET
+    page = out / f"{name}-motion.html"
+    size = motion_page(page, problem.scene, problem.results[0].stance.robot, frames, phase_of_frame,
+                       log_.phase_names, log_.com, log_.com_reference, camera, 1.0 / (FRAME_EVERY * DT))
+    say(f"motion page: {page} ({size / 1e6:.1f} MB)")
+    report["files"] = {"motion_page": str(page), "plan_plot": str(out / f"{name}-plan.png"),
+                       "control_plot": str(out / f"{name}-control.png")}
+    return report
+
+
+def motion_table(report: dict) -> str:
+    """The closed-loop summary and the torque answer as a text table, one row per phase."""
+    s = report["closed_loop"]
+    header = (f"{'phase':<58} {'track max':>9} {'rms':>6} {'contact':>8} {'tau/max':>8} {'best':>6} "
+              f"{'joint':<18} {'QP fail':>7}")
+    lines = [header, "-" * len(header)]
+    torques = {t["phase"]: t for t in report["torques"]}
+    for p in s["phases"]:
+        t = torques[p["name"]]
+        contact = "-" if p["contact_margin_min"] is None else f"{p['contact_margin_min']:+.4f}"
+        lines.append(f"{p['name']:<58} {1e3 * p['tracking_error_max_m']:>7.1f}mm {1e3 * p['tracking_error_rms_m']:>6.1f} "
+                     f"{contact:>8} {t['torque_ratio_max']:>8.2f} {t['least_ratio_max']:>6.2f} {t['joint']:<18} "
+                     f"{p['qp_failures']:>7}")
+    stopped = s["stopped"]
+    lines.append(f"{s['steps']} steps, tick {s['tick_ms_median']:.3f} ms median, {s['violations']} contact-cone "
+                 f"violations, {s['qp_failures']} failed QP ticks, simulated in {s['wall_s']:.1f} s"
+                 + ("" if stopped is None else f"; STOPPED at {stopped['time']:.3f} s: {stopped['reason']}"))
+    lines.append("contact: worst cone margin of the simulated contact wrenches (x weight); tau/max: largest "
+                 "|τ|/τ_max with the controller's forces; best: the least any force split allows (LP)")
+    worst = np.max([a["position_error"] for a in s["arrivals"]], initial=0.0)
+    lines.append(f"contacts made: {len(s['arrivals'])}, farthest {1e3 * worst:.1f} mm from the stance they aimed at")
+    return "\n".join(lines)

@@ -1,0 +1,121 @@
+"""A simulated motion as a self-contained meshcat page: robot, contact forces, CoM path, phases.
+
+The page plays the run at its own speed: the robot as simulated (a frame every
+`simulation.FRAME_EVERY` steps), an arrow per surface in contact showing the force on the robot
+(`FORCE_SCALE` metres per newton, from the surface's origin), the simulated CoM path (blue) and
+the planned one (green), and the running phase's name on a card above the scene. meshcat is
+imported lazily, as in `playback`.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+from .playback import BACKGROUND, RobotDrawing, _aim_camera, _close, _meshcat, _pose, _viewer, draw_scene
+
+#: Arrow length per newton of contact force, metres (the robot's weight is 0.9 m).
+FORCE_SCALE = 1e-3
+ARROW_RADIUS = 0.012
+#: The phase card: width and height in metres, and how far above the highest CoM it floats.
+CARD_SIZE = (1.6, 0.2)
+CARD_LIFT = 0.9
+_COLORS = {"force": 0xD62728, "com": 0x1F77B4, "planned": 0x2CA02C}
+
+
+def _arrow_pose(origin: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """The transform of a unit cylinder (meshcat's: along y, centred) into the force's arrow."""
+    length = max(float(np.linalg.norm(force)) * FORCE_SCALE, 1e-6)
+    d = force / np.linalg.norm(force) if np.linalg.norm(force) > 0 else np.array([0.0, 0.0, 1.0])
+    y = np.array([0.0, 1.0, 0.0])
+    axis = np.cross(y, d)
+    s, c = np.linalg.norm(axis), float(y @ d)
+    if s < 1e-12:
+        R = np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    else:
+        k = axis / s
+        K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        R = np.eye(3) + s * K + (1 - c) * K @ K
+    T = _pose(R, origin + d * length / 2)
+    T[:3, 1] *= length
+    return T
+
+
+def _card(mg, text: str):
+    """A textured box showing `text` (rendered by matplotlib)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(8, 1))
+    fig.text(0.5, 0.5, text, ha="center", va="center", fontsize=20)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=64, facecolor="white")
+    plt.close(fig)
+    texture = mg.ImageTexture(image=mg.PngImage(buf.getvalue()))
+    return mg.Box([CARD_SIZE[0], CARD_SIZE[1], 0.002]), mg.MeshBasicMaterial(map=texture)
+
+
+def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, com_planned, camera_offset, fps: float) -> int:
+    """Write the page; returns its size in bytes.
+
+    Args:
+        path: Where to write it.
+        scene: The `Scene` (its blocks are drawn).
+        robot: The robot (its visual meshes if loaded, else its collision meshes).
+        frames: Per frame, (q Shape (nq,), {surface: (origin Shape (3,), force Shape (3,))}), world frame.
+        phase_of_frame: Per frame, the phase index.
+        phase_names: The phases' names.
+        com, com_planned: Shape (T, 3): the simulated and planned CoM paths.
+        camera_offset: Shape (3,): the eye relative to the mean CoM.
+        fps: Frames per second of the motion (the page plays it in real time).
+    """
+    from meshcat.animation import Animation
+
+    _, mg, _ = _meshcat()
+    vis = _viewer()
+    try:
+        vis["/Background"].set_property("top_color", list(BACKGROUND))
+        vis["/Background"].set_property("bottom_color", list(BACKGROUND))
+        vis["/Grid"].set_property("visible", False)
+        vis["/Axes"].set_property("visible", False)
+        draw_scene(vis, scene)
+        vis["com"]["simulated"].set_object(mg.Line(mg.PointsGeometry(np.asarray(com).T),
+                                                   mg.LineBasicMaterial(color=_COLORS["com"], linewidth=3)))
+        vis["com"]["planned"].set_object(mg.Line(mg.PointsGeometry(np.asarray(com_planned).T),
+                                                 mg.LineBasicMaterial(color=_COLORS["planned"], linewidth=2)))
+        centre = np.mean(com, axis=0)
+        offset = np.asarray(camera_offset, dtype=float)
+        _aim_camera(vis, centre, offset)
+        # the cards face the camera (in the horizontal plane), above the motion
+        view = -np.array([offset[0], offset[1], 0.0]) / np.linalg.norm(offset[:2])
+        up = np.array([0.0, 0.0, 1.0])
+        card_pose = _pose(np.column_stack([np.cross(up, view), up, -view]), centre + [0.0, 0.0, CARD_LIFT])
+        for k, name in enumerate(phase_names):
+            vis["phase"][str(k)].set_object(*_card(mg, name))
+            vis["phase"][str(k)].set_transform(card_pose)
+        surfaces = sorted({s for _, forces in frames for s in forces})
+        for s in surfaces:
+            vis["forces"][s].set_object(mg.Cylinder(1.0, ARROW_RADIUS), mg.MeshLambertMaterial(color=_COLORS["force"]))
+        drawing = RobotDrawing(vis, robot)
+        anim = Animation(default_framerate=fps)
+        for i, ((q, forces), k) in enumerate(zip(frames, phase_of_frame, strict=True)):
+            with anim.at_frame(vis, i) as f:
+                drawing.display(q, target=f)
+                for j in range(len(phase_names)):
+                    f["phase"][str(j)].set_property("visible", "boolean", bool(j == k))
+                for s in surfaces:
+                    f["forces"][s].set_property("visible", "boolean", s in forces)
+                    if s in forces:
+                        f["forces"][s].set_transform(_arrow_pose(*forces[s]))
+        drawing.display(frames[0][0])
+        vis.set_animation(anim, play=True, repetitions=1000)
+        html = vis.static_html()
+    finally:
+        vis.delete()
+        _close(vis)
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(html)
+    return len(html.encode("utf-8"))
