@@ -112,7 +112,8 @@ def kkt_residuals(H, g, A, b, C, lower, upper, x, y, z, l_box=None, u_box=None, 
 
     Stationarity: H x + g + Aᵀ y + Cᵀ z (+ z_box) = 0. Feasibility: A x = b and l <= C x <= u
     (and the box). Complementarity: a multiplier is zero unless its row is on the bound its sign
-    says (positive: upper, negative: lower); measured as |z| times the distance to that bound.
+    says (positive: upper, negative: lower); measured as |z| times the distance to that bound,
+    or |z| itself when that bound is ±INFINITY (absent).
     """
     station = H @ x + g + A.T @ y + C.T @ z
     violations = [np.abs(A @ x - b)]
@@ -130,8 +131,10 @@ def kkt_residuals(H, g, A, b, C, lower, upper, x, y, z, l_box=None, u_box=None, 
 def _complementarity(value: np.ndarray, lower: np.ndarray, upper: np.ndarray, z: np.ndarray) -> np.ndarray:
     if not value.size:
         return value
-    gap = np.where(z > 0, np.minimum(upper - value, INFINITY), np.minimum(value - lower, INFINITY))
-    return np.abs(z) * np.abs(gap)
+    bound = np.where(z > 0, upper, lower)
+    gap = np.abs(np.where(z > 0, upper - value, value - lower))
+    # a multiplier pushing on a bound that is not there (±INFINITY) must itself vanish
+    return np.where(np.abs(bound) >= INFINITY, np.abs(z), np.abs(z) * gap)
 
 
 def _max(v: np.ndarray) -> float:

@@ -31,6 +31,8 @@ CONTACT_KP, CONTACT_KD = 100.0, 20.0
 #: the commanded ones by their drift correction (Baumgarte), tenths of a newton; a corner the
 #: controller leaves unloaded (on its pyramid's apex) sees that as a margin of about -3e-4.
 SLIP_TOL = 1e-3
+#: The parts of a tick `SimulationLog.tick_parts` keeps, in order.
+TICK_PARTS = ("terms", "qp", "forces", "torques")
 #: A joint or base speed above this (rad/s, m/s) means the run has come apart: it stops there.
 DIVERGED_SPEED = 100.0
 #: Every this many steps a frame is kept for the replay (50 Hz).
@@ -53,6 +55,8 @@ class SimulationLog:
         torque_ratio: Shape (T,): max |τ_i| / τ_i,max. torque_joint: Shape (T,), which joint.
         solved: Shape (T,), the QP was solved. distribution_ok: Shape (T,).
         tick_s: Shape (T,), the controller's time per tick.
+        tick_parts: Shape (T, 4): its seconds on Pinocchio terms and references, the QP, the force
+            distribution and the torques (`Command.timing`).
         violations: (time, surface, margin) of each step with a margin below -SLIP_TOL.
         stopped: None, or (time, reason) when the run ended early (the state diverged).
         arrivals: Per welded surface, {"time", "surface", "position_error", "speed"}.
@@ -76,6 +80,7 @@ class SimulationLog:
     solved: list = field(default_factory=list)
     distribution_ok: list = field(default_factory=list)
     tick_s: list = field(default_factory=list)
+    tick_parts: list = field(default_factory=list)
     violations: list = field(default_factory=list)
     arrivals: list = field(default_factory=list)
     frames: list = field(default_factory=list)
@@ -86,7 +91,7 @@ class SimulationLog:
     def arrays(self) -> None:
         """Turn the per-step lists into arrays (done once the run ends)."""
         for name in ("times", "q", "v", "qdd", "phase", "com", "com_reference", "wcm_margin", "contact_margin", "torque_ratio",
-                     "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s"):
+                     "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts"):
             setattr(self, name, np.asarray(getattr(self, name)))
 
     @property
@@ -255,6 +260,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
         t0 = time.perf_counter()
         cmd = controller.tick(t, q, v)
         log.tick_s.append(time.perf_counter() - t0)
+        log.tick_parts.append([cmd.timing[p] for p in TICK_PARTS])
         a, wrenches = welds.step(q, v, np.concatenate([np.zeros(6), cmd.tau]))
         margins = {s: cones[s].margin(w) / weight for s, w in wrenches.items()}
         worst = min(margins.values(), default=np.inf)

@@ -63,8 +63,9 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
 
     Args:
         path: Where to write it.
-        scene: The `Scene` (its blocks are drawn).
-        robot: The robot (its visual meshes if loaded, else its collision meshes).
+        scene: The `Scene` (its blocks are drawn), or None.
+        robot: The robot (its visual meshes if loaded, else its collision meshes), or None to draw
+            everything but the robot.
         frames: Per frame, (q Shape (nq,), {surface: (origin Shape (3,), force Shape (3,))}), world frame.
         phase_of_frame: Per frame, the phase index.
         phase_names: The phases' names.
@@ -81,7 +82,8 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
         vis["/Background"].set_property("bottom_color", list(BACKGROUND))
         vis["/Grid"].set_property("visible", False)
         vis["/Axes"].set_property("visible", False)
-        draw_scene(vis, scene)
+        if scene is not None:
+            draw_scene(vis, scene)
         vis["com"]["simulated"].set_object(mg.Line(mg.PointsGeometry(np.asarray(com).T),
                                                    mg.LineBasicMaterial(color=_COLORS["com"], linewidth=3)))
         vis["com"]["planned"].set_object(mg.Line(mg.PointsGeometry(np.asarray(com_planned).T),
@@ -99,18 +101,20 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
         surfaces = sorted({s for _, forces in frames for s in forces})
         for s in surfaces:
             vis["forces"][s].set_object(mg.Cylinder(1.0, ARROW_RADIUS), mg.MeshLambertMaterial(color=_COLORS["force"]))
-        drawing = RobotDrawing(vis, robot)
+        drawing = None if robot is None else RobotDrawing(vis, robot)
         anim = Animation(default_framerate=fps)
         for i, ((q, forces), k) in enumerate(zip(frames, phase_of_frame, strict=True)):
             with anim.at_frame(vis, i) as f:
-                drawing.display(q, target=f)
+                if drawing is not None:
+                    drawing.display(q, target=f)
                 for j in range(len(phase_names)):
                     f["phase"][str(j)].set_property("visible", "boolean", bool(j == k))
                 for s in surfaces:
                     f["forces"][s].set_property("visible", "boolean", s in forces)
                     if s in forces:
                         f["forces"][s].set_transform(_arrow_pose(*forces[s]))
-        drawing.display(frames[0][0])
+        if drawing is not None:
+            drawing.display(frames[0][0])
         vis.set_animation(anim, play=True, repetitions=1000)
         html = vis.static_html()
     finally:

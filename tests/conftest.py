@@ -171,3 +171,33 @@ def wall_contacts(mu, tilt=0.0, per_wall=2, rng=None, width=0.6, sides=4):
             x, z = (rng.uniform(-0.3, 0.3), rng.uniform(0, 1.5)) if rng is not None else (0.1 * k, 0.4 * k)
             contacts.append(mcwcm.point_contact([x, side * width, z], n, mu, sides))
     return mcwcm.ContactSet(contacts)
+
+
+# ---- closed-loop runs, shared by the controller tests (each costs seconds: computed once) ----
+
+@pytest.fixture(scope="session")
+def chimney_problem():
+    from mcwcm.controllers.closed_loop import prepare
+
+    return prepare("chimney")
+
+
+@pytest.fixture(scope="session")
+def wall_top_problem():
+    from mcwcm.controllers.closed_loop import prepare
+
+    return prepare("wall-top")
+
+
+@pytest.fixture(scope="session")
+def chimney_run(chimney_problem):
+    from mcwcm.controllers.closed_loop import run_closed_loop
+
+    return run_closed_loop(*chimney_problem)
+
+
+@pytest.fixture(scope="session")
+def wall_top_run(wall_top_problem):
+    from mcwcm.controllers.closed_loop import run_closed_loop
+
+    return run_closed_loop(*wall_top_problem)

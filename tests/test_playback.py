@@ -62,3 +62,33 @@ def test_robot_is_drawn_in_a_real_browser(first_phase, tmp_path):
     drawn_without = _drawn_pixels(_screenshot(without, tmp_path / "without.png", tmp_path / "p2"))
     assert drawn_without > 200  # contacts, pyramids, CoM and the acceleration set
     assert drawn_with > drawn_without + 1500, (drawn_with, drawn_without)  # measured: 12164 vs 9590
+
+
+def _motion_pages(run, tmp_path):
+    """The first 0.5 s of a closed-loop run as a page with the robot and one without (no scene:
+    its walls would fill the view)."""
+    from mcwcm.robots.chimney import CAMERA_OFFSET
+    from mcwcm.robots.motion_replay import motion_page
+
+    log = run.log
+    frames = [(q, forces) for _, q, forces in log.frames[:25]]
+    args = (frames, [0] * len(frames), log.phase_names, log.com, log.com_reference, CAMERA_OFFSET, 50.0)
+    with_robot, without = tmp_path / "motion.html", tmp_path / "motion-no-robot.html"
+    size = motion_page(with_robot, None, run.problem.results[0].stance.robot, *args)
+    motion_page(without, None, None, *args)
+    return with_robot, without, size
+
+
+def test_motion_page_is_self_contained_and_draws_the_robot(chimney_run, tmp_path):
+    with_robot, without, size = _motion_pages(chimney_run, tmp_path)
+    text = with_robot.read_text(encoding="utf-8")
+    assert size == len(text.encode("utf-8")) > 1_000_000
+    assert "http://127.0.0.1" not in text.split("<script")[0]
+    if CHROMIUM is None:
+        if os.environ.get("CI"):
+            pytest.fail("Chromium is missing in CI")
+        pytest.skip("Chromium is not installed (apt-get install chromium); .ci/run installs it")
+    drawn_with = _drawn_pixels(_screenshot(with_robot, tmp_path / "with.png", tmp_path / "p1"))
+    drawn_without = _drawn_pixels(_screenshot(without, tmp_path / "without.png", tmp_path / "p2"))
+    assert drawn_without > 200  # the CoM paths, the force arrows and the phase card
+    assert drawn_with > drawn_without + 1500, (drawn_with, drawn_without)

@@ -1,0 +1,95 @@
+"""Benchmark the whole-body controllers: the WCM QP against the force-variable QP (TSID-style).
+
+Each scenario is planned once; then each controller runs the same plan in closed loop (1 kHz,
+Pinocchio constraint dynamics), in the same process, `--runs` times. Per controller: the tick's
+median and 90th percentile (Pinocchio terms and references + QP + force distribution + torques),
+its parts, the CoM tracking error, the worst contact-cone margin, and the largest distance
+between the two controllers' CoM paths. Then the force-variable controller with torque limits:
+how far it gets, and its largest torque ratio.
+
+Usage: python benchmarks/wbc.py [--runs R] [--json PATH] [--no-limits]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+
+import numpy as np
+from mcwcm.controllers.closed_loop import prepare, run_closed_loop, torque_answer
+from mcwcm.controllers.simulation import TICK_PARTS
+
+
+def _summary(runs) -> dict:
+    """Medians over repeated runs of one controller (the motion is the same every run)."""
+    ticks = np.concatenate([r.log.tick_s for r in runs])
+    parts = np.concatenate([r.log.tick_parts for r in runs])
+    s = runs[0].log.summary()
+    return {"tick_ms_median": float(np.median(ticks) * 1e3), "tick_ms_p90": float(np.percentile(ticks, 90) * 1e3),
+            "parts_ms_median": {p: float(np.median(parts[:, i]) * 1e3) for i, p in enumerate(TICK_PARTS)},
+            "tracking_error_max_mm": 1e3 * s["tracking_error_max_m"], "tracking_error_rms_mm": 1e3 * s["tracking_error_rms_m"],
+            "contact_margin_min": s["contact_margin_min"], "violations": s["violations"], "qp_failures": s["qp_failures"],
+            "stopped": s["stopped"], "steps": s["steps"], "sim_wall_s_median": float(np.median([r.wall_s for r in runs])),
+            "full_solves": getattr(runs[0].controller.qp, "full_solves", None)}
+
+
+def bench(name: str, runs: int, limits: bool) -> dict:
+    problem, plan = prepare(name)
+    out = {"scenario": name, "phases": len(problem.phases), "duration_s": float(plan.durations.sum())}
+    motions = {}
+    for formulation in ("wcm", "forces"):
+        done = [run_closed_loop(problem, plan, formulation) for _ in range(runs)]
+        out[formulation] = _summary(done)
+        motions[formulation] = done[0]
+    w, f = out["wcm"], out["forces"]
+    out["tick_ratio_forces_over_wcm"] = f["tick_ms_median"] / w["tick_ms_median"]
+    out["tracking_ratio_wcm_over_forces"] = w["tracking_error_rms_mm"] / f["tracking_error_rms_mm"]
+    out["com_path_difference_mm"] = float(1e3 * np.abs(motions["wcm"].log.com - motions["forces"].log.com).max())
+    out["torques_wcm"] = torque_answer(motions["wcm"])
+    if limits:
+        limited = run_closed_loop(problem, plan, "forces", torque_limits=True)
+        s = limited.log.summary()
+        out["forces_torque_limits"] = {
+            "stopped": s["stopped"], "steps": s["steps"], "qp_failures": s["qp_failures"],
+            "phases": [{"name": p["name"], "steps": p["steps"], "torque_ratio_max": p["torque_ratio_max"],
+                        "joint": p["torque_joint"], "qp_failures": p["qp_failures"],
+                        "tracking_error_max_mm": 1e3 * p["tracking_error_max_m"]} for p in s["phases"]],
+            "tick_ms_median": s["tick_ms_median"]}
+    return out
+
+
+def table(results: list[dict]) -> str:
+    lines = [f"{'scenario':<9} {'controller':<8} {'tick ms':>8} {'p90':>6} {'terms':>6} {'QP':>6} {'forces':>6} "
+             f"{'torques':>7} {'track max mm':>12} {'rms mm':>7} {'contact':>8} {'fails':>5}"]
+    for r in results:
+        for c in ("wcm", "forces"):
+            s, p = r[c], r[c]["parts_ms_median"]
+            lines.append(f"{r['scenario']:<9} {c:<8} {s['tick_ms_median']:>8.3f} {s['tick_ms_p90']:>6.3f} {p['terms']:>6.3f} "
+                         f"{p['qp']:>6.3f} {p['forces']:>6.3f} {p['torques']:>7.3f} {s['tracking_error_max_mm']:>12.2f} "
+                         f"{s['tracking_error_rms_mm']:>7.2f} {s['contact_margin_min']:>+8.4f} {s['qp_failures']:>5}")
+        lines.append(f"{'':<9} forces/wcm tick time {r['tick_ratio_forces_over_wcm']:.3f}; wcm/forces RMS tracking "
+                     f"{r['tracking_ratio_wcm_over_forces']:.4f}; CoM paths differ by {r['com_path_difference_mm']:.4f} mm")
+        if "forces_torque_limits" in r:
+            t = r["forces_torque_limits"]
+            how = "ran through" if t["stopped"] is None else f"stopped at {t['stopped']['time']:.3f} s"
+            lines.append(f"{'':<9} with torque limits: {how}, {t['qp_failures']} failed QP ticks")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=3, help="closed-loop runs per controller (default 3)")
+    ap.add_argument("--json", metavar="PATH", help="write the results as JSON")
+    ap.add_argument("--no-limits", action="store_true", help="skip the torque-limited runs")
+    args = ap.parse_args()
+    results = [bench(name, args.runs, not args.no_limits) for name in ("wall-top", "chimney")]
+    print(table(results))
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as fh:
+            json.dump({"machine": platform.platform(), "processor": platform.processor(), "runs": args.runs,
+                       "results": results}, fh, indent=1)
+
+
+if __name__ == "__main__":
+    main()

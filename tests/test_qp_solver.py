@@ -1,0 +1,69 @@
+"""The proxsuite wrapper: its warm-start call sequence survives thousands of ticks, and its
+answers carry a status and KKT residuals that are checked, not trusted."""
+
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+from mcwcm.controllers.qp_solver import INFINITY, DenseQP, kkt_residuals
+
+# A control loop's QP: 38 variables, 24 equalities, 300 inequalities, a box; the data drift a
+# little every tick, as a robot's do. The sequence is DenseQP's own (init + solve once, then
+# WARM_START_WITH_PREVIOUS_RESULT with update + solve), which STACK.md warns can crash.
+LOOP = textwrap.dedent("""
+    import numpy as np
+    from mcwcm.controllers.qp_solver import INFINITY, DenseQP
+    rng = np.random.default_rng(0)
+    n, ne, ni = 38, 24, 300
+    L = rng.normal(size=(n, n)); H0 = L @ L.T + n * np.eye(n)
+    A0, C0 = rng.normal(size=(ne, n)), rng.normal(size=(ni, n))
+    x0 = rng.normal(size=n)
+    qp = DenseQP(n, ne, ni, box=True)
+    worst, solved = 0.0, 0
+    for k in range(TICKS):
+        s = 1e-3 * np.sin(0.01 * k)
+        H, A, C = H0 * (1 + s), A0 + s, C0 - s
+        g = rng.normal(size=n) * 0.01 + np.cos(0.01 * k)
+        b = A @ x0
+        lower, upper = C @ x0 - 1.0 - s, np.full(ni, INFINITY)
+        sol = qp.solve(H, g, A, b, C, lower, upper, np.full(n, -5.0), np.full(n, 5.0))
+        solved += sol.solved
+        if k % 97 == 0:
+            worst = max(worst, max(sol.kkt.values()))
+    print(solved, worst)
+""")
+
+
+def test_warm_started_loop_runs_thousands_of_ticks_in_a_subprocess():
+    ticks = 5000
+    out = subprocess.run([sys.executable, "-c", LOOP.replace("TICKS", str(ticks))], capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]  # a segmentation fault would show here, not kill pytest
+    solved, worst = out.stdout.split()
+    assert int(solved) == ticks
+    assert float(worst) < 1e-4
+
+
+def test_kkt_residuals_of_a_hand_solved_qp():
+    # min ½|x|² - x₀ s.t. x₀ + x₁ = 1, x₀ <= 0.25: x = (0.25, 0.75), y = -0.75, z = 0.
+    # stationarity x + g + Aᵀy + Cᵀz: (0.25 - 1 - 0.75 + z, 0.75 - 0.75) = 0 -> z = 1.5 > 0 (upper)
+    H, g = np.eye(2), np.array([-1.0, 0.0])
+    A, b = np.array([[1.0, 1.0]]), np.array([1.0])
+    C, lo, up = np.array([[1.0, 0.0]]), np.array([-INFINITY]), np.array([0.25])
+    r = kkt_residuals(H, g, A, b, C, lo, up, np.array([0.25, 0.75]), np.array([-0.75]), np.array([1.5]))
+    assert max(r.values()) < 1e-12
+    wrong = kkt_residuals(H, g, A, b, C, lo, up, np.array([0.3, 0.7]), np.array([-0.5]), np.array([1.4]))
+    assert wrong["inequality"] > 0.04 and wrong["stationarity"] > 0.0
+    sol = DenseQP(2, 1, 1).solve(H, g, A, b, C, lo, up)
+    assert sol.solved and sol.status == "PROXQP_SOLVED"
+    np.testing.assert_allclose(sol.x, [0.25, 0.75], atol=1e-5)
+    assert max(sol.kkt.values()) < 1e-5
+
+
+def test_an_infeasible_qp_says_so():
+    # x₀ = 1 and x₀ <= 0 cannot both hold
+    sol = DenseQP(2, 1, 1).solve(np.eye(2), np.zeros(2), np.array([[1.0, 0.0]]), np.array([1.0]),
+                                 np.array([[1.0, 0.0]]), np.array([-INFINITY]), np.array([0.0]))
+    assert not sol.solved
+    assert sol.status in ("PROXQP_PRIMAL_INFEASIBLE", "PROXQP_MAX_ITER_REACHED", "PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE")
