@@ -31,6 +31,8 @@ CONTACT_KP, CONTACT_KD = 100.0, 20.0
 #: the commanded ones by their drift correction (Baumgarte), tenths of a newton; a corner the
 #: controller leaves unloaded (on its pyramid's apex) sees that as a margin of about -3e-4.
 SLIP_TOL = 1e-3
+#: Consecutive failed QP ticks after which a run stops (0.1 s at 1 kHz).
+MAX_FAILED_TICKS = 100
 #: The parts of a tick `SimulationLog.tick_parts` keeps, in order.
 TICK_PARTS = ("terms", "qp", "forces", "torques")
 #: A joint or base speed above this (rad/s, m/s) means the run has come apart: it stops there.
@@ -223,7 +225,7 @@ def surface_cones(contact_set: ContactSet, origins: dict) -> dict:
 
 
 def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=None, duration: float | None = None,
-             progress=None) -> SimulationLog:
+             progress=None, max_failed_ticks: int = MAX_FAILED_TICKS) -> SimulationLog:
     """Run the controller in closed loop from the first stance at rest.
 
     Args:
@@ -235,6 +237,8 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
         phase_names: Per phase, its name (default: its index).
         duration: Seconds (default: the whole plan).
         progress: Called with the fraction done, every 100 steps (None: silent).
+        max_failed_ticks: The run stops after this many consecutive ticks whose QP failed (the
+            controller has no answer: with torque limits, the motors cannot make the motion).
     """
     import pinocchio as pin
 
@@ -248,7 +252,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
     log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
                         joint_names=[model.names[j] for j in range(2, model.njoints)])
     limits = np.asarray(model.effortLimit[6:])
-    phase, cones = -1, {}
+    phase, cones, failed = -1, {}, 0
     for i in range(steps):
         t = i * DT
         k = reference.phase_at(t)
@@ -286,6 +290,10 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
             log.frames.append((t, q.copy(), {s: (welds.surfaces[s][1], w[:3]) for s, w in wrenches.items()}))
         v = v + a * DT
         q = pin.integrate(model, q, v * DT)
+        failed = 0 if cmd.solved else failed + 1
+        if failed >= max_failed_ticks:
+            log.stopped = (t, f"the QP failed {failed} ticks in a row ({cmd.step.status})")
+            break
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))) or np.abs(v).max() > DIVERGED_SPEED:
             log.stopped = (t, f"the state diverged (largest speed {np.abs(v).max():.3g}) after "
                               f"{int((~np.asarray(log.solved)).sum())} failed QP ticks")

@@ -13,7 +13,7 @@ import io
 
 import numpy as np
 
-from .playback import BACKGROUND, RobotDrawing, _aim_camera, _close, _meshcat, _pose, _viewer, draw_scene
+from .playback import RobotDrawing, _aim_camera, _meshcat, _pose, blank_stage, draw_scene, page_viewer, write_page
 
 #: Arrow length per newton of contact force, metres (the robot's weight is 0.9 m).
 FORCE_SCALE = 1e-3
@@ -69,19 +69,16 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
         frames: Per frame, (q Shape (nq,), {surface: (origin Shape (3,), force Shape (3,))}), world frame.
         phase_of_frame: Per frame, the phase index.
         phase_names: The phases' names.
-        com, com_planned: Shape (T, 3): the simulated and planned CoM paths.
+        com: Shape (T, 3): the simulated CoM path.
+        com_planned: Shape (T, 3): the planned one.
         camera_offset: Shape (3,): the eye relative to the mean CoM.
         fps: Frames per second of the motion (the page plays it in real time).
     """
     from meshcat.animation import Animation
 
     _, mg, _ = _meshcat()
-    vis = _viewer()
-    try:
-        vis["/Background"].set_property("top_color", list(BACKGROUND))
-        vis["/Background"].set_property("bottom_color", list(BACKGROUND))
-        vis["/Grid"].set_property("visible", False)
-        vis["/Axes"].set_property("visible", False)
+    with page_viewer() as vis:
+        blank_stage(vis)
         if scene is not None:
             draw_scene(vis, scene)
         vis["com"]["simulated"].set_object(mg.Line(mg.PointsGeometry(np.asarray(com).T),
@@ -94,7 +91,7 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
         # the cards face the camera (in the horizontal plane), above the motion
         view = -np.array([offset[0], offset[1], 0.0]) / np.linalg.norm(offset[:2])
         up = np.array([0.0, 0.0, 1.0])
-        card_pose = _pose(np.column_stack([np.cross(up, view), up, -view]), centre + [0.0, 0.0, CARD_LIFT])
+        card_pose = _pose(np.column_stack([np.cross(up, view), up, -view]), centre + np.array([0.0, 0.0, CARD_LIFT]))
         for k, name in enumerate(phase_names):
             vis["phase"][str(k)].set_object(*_card(mg, name))
             vis["phase"][str(k)].set_transform(card_pose)
@@ -115,11 +112,4 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
                         f["forces"][s].set_transform(_arrow_pose(*forces[s]))
         if drawing is not None:
             drawing.display(frames[0][0])
-        vis.set_animation(anim, play=True, repetitions=1000)
-        html = vis.static_html()
-    finally:
-        vis.delete()
-        _close(vis)
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(html)
-    return len(html.encode("utf-8"))
+        return write_page(vis, anim, path)

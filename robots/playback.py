@@ -14,6 +14,8 @@ Frames: world frame, metres. The acceleration set is drawn with its origin at th
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 
 from mcwcm.acceleration_set import feasible_accelerations
@@ -121,7 +123,6 @@ class RobotDrawing:
 
 def _viewer():
     """A meshcat viewer on its own server; meshcat's "open the visualizer" line goes to stderr."""
-    import contextlib
     import sys
 
     meshcat, _, _ = _meshcat()
@@ -129,11 +130,36 @@ def _viewer():
         return meshcat.Visualizer()
 
 
-def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot, camera_offset=None) -> RobotDrawing | None:
+def blank_stage(vis) -> None:
+    """A uniform background, no grid, no axes."""
     vis["/Background"].set_property("top_color", list(BACKGROUND))
     vis["/Background"].set_property("bottom_color", list(BACKGROUND))
     vis["/Grid"].set_property("visible", False)
     vis["/Axes"].set_property("visible", False)
+
+
+@contextlib.contextmanager
+def page_viewer():
+    """A meshcat viewer for building a page, deleted and its server stopped on exit."""
+    vis = _viewer()
+    try:
+        yield vis
+    finally:
+        vis.delete()
+        _close(vis)
+
+
+def write_page(vis, anim, path) -> int:
+    """Play `anim` in the viewer, write its self-contained page to `path`; the size in bytes."""
+    vis.set_animation(anim, play=True, repetitions=1000)
+    html = vis.static_html()
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(html)
+    return len(html.encode("utf-8"))
+
+
+def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot, camera_offset=None) -> RobotDrawing | None:
+    blank_stage(vis)
     if scene is not None:
         draw_scene(vis, scene)
     for i, r in enumerate(results):
@@ -163,8 +189,7 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
     """
     from meshcat.animation import Animation
 
-    vis = _viewer()
-    try:
+    with page_viewer() as vis:
         drawing = _setup(vis, scene, results, robot, camera_offset)
         anim = Animation(default_framerate=FPS)
         hold, blend = int(HOLD_S * FPS), int(BLEND_S * FPS)
@@ -180,14 +205,7 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
             drawing.display(results[0].stance.q)
         for j in range(1, len(results)):
             vis["phases"][str(j)].set_property("visible", False)
-        vis.set_animation(anim, play=True, repetitions=1000)
-        html = vis.static_html()
-    finally:
-        vis.delete()
-        _close(vis)
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(html)
-    return len(html.encode("utf-8"))
+        return write_page(vis, anim, path)
 
 
 def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: float = HOLD_S, cycles: int | None = 1,
