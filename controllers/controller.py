@@ -113,8 +113,17 @@ class WholeBodyController:
         self._phase = -1
 
     def tick(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:
-        """The command for the measured state (q Shape (nq,), v Shape (nv,)) at time t."""
+        """The command for the measured state (q Shape (nq,), v Shape (nv,)) at time t.
+
+        Raises:
+            InvalidContact: q or v has the wrong shape or is not finite (a bad state gets an
+                error, not a command computed from NaN).
+        """
         t0 = time.perf_counter()
+        finite = bool(np.isfinite(q).all() and np.isfinite(v).all())
+        if q.shape != (self.robot.nq,) or v.shape != (self.robot.nv,) or not finite:
+            raise InvalidContact(f"q and v must be finite arrays of shape ({self.robot.nq},) and ({self.robot.nv},), "
+                                 f"got shapes {q.shape}, {v.shape}" + ("" if finite else " with non-finite entries"))
         ref_obj = self.reference
         k = ref_obj.phase_at(t)
         terms = dynamics_terms(self.robot, q, v, ref_obj.contacts[k] + ref_obj.swing_surfaces(k))

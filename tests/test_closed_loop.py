@@ -84,3 +84,17 @@ def test_a_diverging_run_stops_and_says_why(chimney_problem):
     log = simulate(robot, Wild(), reference, [r.contact_set for r in problem.results], duration=1.0)
     assert log.stopped is not None and "diverged" in log.stopped[1]
     assert log.summary()["stopped"]["time"] < 1.0
+
+
+def test_a_bad_state_is_a_clear_error(chimney_run):
+    import mcwcm
+
+    ctl, log = chimney_run.controller, chimney_run.log
+    q, v = log.q[0].copy(), log.v[0].copy()
+    q[10] = np.nan
+    with pytest.raises(mcwcm.InvalidContact, match="non-finite"):
+        ctl.tick(0.0, q, v)
+    with pytest.raises(mcwcm.InvalidContact, match="shape"):
+        ctl.tick(0.0, log.q[0], v[:-1])
+    with pytest.raises(mcwcm.InvalidContact, match="formulation"):
+        type(ctl)(ctl.robot, ctl.reference, [r.contact_set for r in chimney_run.problem.results], formulation="tsid")
