@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -52,15 +53,21 @@ def test_demo_prints_one_table():
     assert res.stdout.splitlines()[0].startswith("configuration")
 
 
-def test_demo_runs_both_scenarios_and_writes_their_replay_pages(tmp_path):
+def test_demo_runs_both_scenarios_end_to_end_and_writes_pages_and_plots(tmp_path):
     res = run("demo", "--json", "--replay", tmp_path / "replay", timeout=600)
     assert res.returncode == 0, res.stderr
     js = json.loads(res.stdout)  # stdout is the JSON alone (meshcat's server notice goes to stderr)
     assert len(js["configurations"]) == len(EXAMPLES)
     assert [s["scenario"] for s in js["scenarios"]] == ["chimney", "wall-top"]
     assert [len(p["contacts"]) for s in js["scenarios"] for p in s["phases"]] == [4, 12, 8, 8, 12, 10, 10, 12, 12]
-    assert js["plan"]["scenario"] == "wall-top" and js["plan"]["verification"]["passed"]
-    assert (tmp_path / "replay" / "wall-top-plan.png").stat().st_size > 10_000
+    for name, motion in zip(["chimney", "wall-top"], js["motions"], strict=True):
+        assert motion["plan"]["scenario"] == name and motion["plan"]["verification"]["passed"]
+        loop = motion["closed_loop"]
+        assert loop["stopped"] is None and loop["violations"] == 0 and loop["qp_failures"] == 0
+        assert [t["phase"] for t in motion["torques"]] == [p["name"] for p in loop["phases"]]
+        assert Path(motion["files"]["motion_page"]).stat().st_size > 1_000_000
+        for plot in ("plan_plot", "control_plot"):
+            assert Path(motion["files"][plot]).stat().st_size > 10_000
     for s in js["scenarios"]:
         page = tmp_path / "replay" / f"{s['scenario']}.html"
         assert s["replay_page"] == str(page) and page.stat().st_size > 1_000_000
