@@ -150,19 +150,25 @@ class ForceDistributor:
         self._active = self._active_set(out.forces) if out.status == "ok" else None
         return out
 
-    def _active_set(self, forces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(unloaded contacts Shape (n,), active faces Shape (faces,)) of an answer.
+    def _active_set(self, forces: np.ndarray) -> tuple:
+        """An answer's active set, with the matrices `_on_active_set` needs (built once per set).
 
         A contact carrying (to rounding) nothing is unloaded: all its faces are active, and
         they are dependent, so it leaves the linear system and is checked by its dual instead.
+        Returns (loaded columns, active faces on them, inactive faces, edges of unloaded contacts
+        or None).
         """
         norms = np.linalg.norm(forces, axis=1)
         unloaded = norms <= FACE_TOL * (1.0 + norms.max())
         f = forces.ravel()
-        active = (self._faces @ f <= FACE_TOL * (1.0 + np.linalg.norm(f))) & ~unloaded[self._face_owner]
-        return unloaded, active
+        loaded_faces = ~unloaded[self._face_owner]
+        active = (self._faces @ f <= FACE_TOL * (1.0 + np.linalg.norm(f))) & loaded_faces
+        cols = ~np.repeat(unloaded, 3)
+        edges = unloaded[self._edge_owner] if unloaded.any() else None
+        return cols, self._faces[active][:, cols], self._faces[~active & loaded_faces], edges
 
-    def _on_active_set(self, A: np.ndarray, w: np.ndarray, unloaded: np.ndarray, active: np.ndarray) -> np.ndarray | None:
+    def _on_active_set(self, A: np.ndarray, w: np.ndarray, cols: np.ndarray, Fa: np.ndarray, F_inactive: np.ndarray,
+                       unloaded_edges: np.ndarray | None) -> np.ndarray | None:
         """The optimum if the last answer's active set holds; None when it does not.
 
         With the loaded contacts' columns A_L and their active faces F_a, B = [A_L; F_a], the
@@ -170,8 +176,6 @@ class ForceDistributor:
         the optimum exactly when μ_a >= 0, every inactive face holds, and each unloaded contact
         i has no descent: A_iᵀ λ · e <= 0 for each edge e of its pyramid.
         """
-        cols = ~np.repeat(unloaded, 3)
-        Fa = self._faces[active][:, cols]
         B = np.vstack([A[:, cols], Fa])
         BBt = B @ B.T
         rhs = np.concatenate([w, np.zeros(Fa.shape[0])])
@@ -188,12 +192,11 @@ class ForceDistributor:
         scale = FACE_TOL * (1.0 + np.abs(y).max())
         if y[6:].min(initial=0.0) < -scale:
             return None
-        inactive = ~active & ~unloaded[self._face_owner]
-        if (self._faces[inactive] @ f).min(initial=0.0) < -FACE_TOL * (1.0 + np.linalg.norm(f)):
+        if (F_inactive @ f).min(initial=0.0) < -FACE_TOL * (1.0 + np.linalg.norm(f)):
             return None
-        if unloaded.any():
+        if unloaded_edges is not None:
             descent = self._E.T @ (A.T @ y[:6])  # Shape (N,): each edge's A_iᵀ λ · e
-            if descent[unloaded[self._edge_owner]].max() > scale:
+            if descent[unloaded_edges].max() > scale:
                 return None
         return f
 

@@ -85,6 +85,8 @@ class DenseQP:
         self._qp.settings.max_iter = MAX_ITER
         self._qp.settings.verbose = False
         self._started = False
+        self.no_upper = np.full(n_in, INFINITY)  # for rows bounded below only
+        self.no_upper.flags.writeable = False
 
     def solve(self, H, g, A, b, C, lower, upper, l_box=None, u_box=None) -> QPSolution:
         """Solve with this tick's data (shapes as the constructor's dimensions say)."""

@@ -64,7 +64,9 @@ def cost_and_constraints(robot, limits: JointLimits, terms, ref, contacts, setti
         lower and upper bounds on q̈ (nv,) (the base unbounded).
     """
     nv = terms.v.shape[0]
-    H = settings.regularization * np.eye(nv)
+    H = np.zeros((nv, nv))
+    diagonal = H.reshape(-1)[:: nv + 1]  # a view of H's diagonal
+    diagonal += settings.regularization
     g = np.zeros(nv)
     eq_A = [terms.jacobians[s] for s in contacts]
     eq_b = [-terms.drifts[s] for s in contacts]
@@ -76,7 +78,7 @@ def cost_and_constraints(robot, limits: JointLimits, terms, ref, contacts, setti
             continue
         w, c = settings.weight(task.name), task.cols
         if task.A is None:  # the identity on its columns
-            H[c, c] += w * np.eye(task.b.shape[0])
+            diagonal[c] += w
             g[c] -= w * task.b
         elif c.start == 0 and c.stop == nv:
             dense_A.append(np.sqrt(w) * task.A)
@@ -180,9 +182,10 @@ class WholeBodyQP:
 
     def _solve(self, phase: int, n_in: int, H, g, A, b, C, l_in, lo, hi) -> QPSolution:
         key = (phase, A.shape[0], n_in)
-        if key not in self._qps:
-            self._qps[key] = DenseQP(H.shape[0], A.shape[0], n_in, box=True)
-        return self._qps[key].solve(H, g, A, b, C, l_in, np.full(n_in, INFINITY), lo, hi)
+        qp = self._qps.get(key)
+        if qp is None:
+            qp = self._qps[key] = DenseQP(H.shape[0], A.shape[0], n_in, box=True)
+        return qp.solve(H, g, A, b, C, l_in, qp.no_upper, lo, hi)
 
 
 def _moment_shift(delta: np.ndarray) -> np.ndarray:
