@@ -95,10 +95,10 @@ class Plan:
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(c, ċ, c̈, L̇) at time t, each Shape (3,) (L̇ linear between knots)."""
-        c, v, a = evaluate(self.times, self.com, self.com_velocity, self.com_acceleration, self.jerk, t)
         times, L = self.times, self.angular_momentum_rate
-        t = min(max(t, times[0]), times[-1])
+        t = min(max(float(t), times[0]), times[-1])
         k = min(int(np.searchsorted(times, t, side="right")) - 1, len(times) - 2)
+        c, v, a = evaluate(self.times, self.com, self.com_velocity, self.com_acceleration, self.jerk, t, k)
         s = (t - times[k]) / (times[k + 1] - times[k])
         return c, v, a, (1.0 - s) * L[k] + s * L[k + 1]
 

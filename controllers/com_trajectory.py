@@ -56,7 +56,7 @@ def knot_times(grid: KnotGrid, durations) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(steps)])
 
 
-def evaluate(times, c, v, a, jerk, t):
+def evaluate(times, c, v, a, jerk, t, interval: int | None = None):
     """(c, ċ, c̈) at time t on the piecewise-constant-jerk trajectory.
 
     Args:
@@ -66,9 +66,10 @@ def evaluate(times, c, v, a, jerk, t):
         a: Shape (K + 1, 3), its acceleration.
         jerk: Shape (K, 3), per interval.
         t: Time, seconds; clipped to [times[0], times[-1]].
+        interval: The interval t lies in, when the caller knows it (else it is looked up).
     """
     t = min(max(float(t), times[0]), times[-1])
-    k = min(max(int(np.searchsorted(times, t, side="right")) - 1, 0), len(jerk) - 1)
+    k = interval if interval is not None else min(max(int(np.searchsorted(times, t, side="right")) - 1, 0), len(jerk) - 1)
     tau = t - times[k]
     j = jerk[k]
     return (c[k] + tau * v[k] + tau**2 / 2 * a[k] + tau**3 / 6 * j,

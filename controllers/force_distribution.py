@@ -141,11 +141,10 @@ class ForceDistributor:
         A = self.equalities(point)
         tol = RESIDUAL_TOL * (1.0 + np.linalg.norm(w))
         if self._full_rank and self._active is not None:
-            f = self._on_active_set(A, w, *self._active)
-            if f is not None:
-                residual = float(np.linalg.norm(A @ f - w))
-                if residual <= tol:
-                    return ForceDistribution(f.reshape(-1, 3), "ok", residual, self.contact_set)
+            found = self._on_active_set(A, w, tol, *self._active)
+            if found is not None:
+                f, residual = found
+                return ForceDistribution(f.reshape(-1, 3), "ok", residual, self.contact_set)
         out = self._solve(A, w, tol)
         self._active = self._active_set(out.forces) if out.status == "ok" else None
         return out
@@ -167,9 +166,9 @@ class ForceDistributor:
         edges = unloaded[self._edge_owner] if unloaded.any() else None
         return cols, self._faces[active][:, cols], self._faces[~active & loaded_faces], edges
 
-    def _on_active_set(self, A: np.ndarray, w: np.ndarray, cols: np.ndarray, Fa: np.ndarray, F_inactive: np.ndarray,
-                       unloaded_edges: np.ndarray | None) -> np.ndarray | None:
-        """The optimum if the last answer's active set holds; None when it does not.
+    def _on_active_set(self, A: np.ndarray, w: np.ndarray, tol: float, cols: np.ndarray, Fa: np.ndarray,
+                       F_inactive: np.ndarray, unloaded_edges: np.ndarray | None) -> tuple | None:
+        """(forces, residual) if the last answer's active set holds; None when it does not.
 
         With the loaded contacts' columns A_L and their active faces F_a, B = [A_L; F_a], the
         KKT conditions on that set are f_L = Bᵀ y, B f_L = [w; 0], y = [λ; μ_a]. The answer is
@@ -184,8 +183,9 @@ class ForceDistributor:
         except np.linalg.LinAlgError:
             return None
         # y is a certificate only if it solves the system (B may have lost rank: then solve's
-        # answer can be anything, and the QP decides)
-        if not np.linalg.norm(BBt @ y - rhs) <= RESIDUAL_TOL * (1.0 + np.linalg.norm(w)):
+        # answer can be anything, and the QP decides); B f - [w; 0] is that system's residual
+        error = BBt @ y - rhs
+        if not np.linalg.norm(error) <= tol:
             return None
         f = np.zeros(A.shape[1])
         f[cols] = B.T @ y
@@ -198,7 +198,7 @@ class ForceDistributor:
             descent = self._E.T @ (A.T @ y[:6])  # Shape (N,): each edge's A_iᵀ λ · e
             if descent[unloaded_edges].max() > scale:
                 return None
-        return f
+        return f, float(np.linalg.norm(error[:6]))
 
     def _solve(self, A: np.ndarray, w: np.ndarray, tol: float) -> ForceDistribution:
         """The QP by quadprog on the edge weights α >= 0 (f = E α), or NNLS outside the cone.

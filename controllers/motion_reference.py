@@ -128,10 +128,12 @@ class MotionReference:
             n = self.normals[k + 1][name] + (self.normals[k - 1].get(name, 0.0) if k > 0 else 0.0)
             if np.linalg.norm(n) < 1e-6:  # leaves one face for the opposite one: lift off the first
                 n = self.normals[k - 1][name]
-            self._swings[name] = (R0, p0, R1, p1, n / np.linalg.norm(n), self._pin.log3(R0.T @ R1))
+            w = self._pin.log3(R0.T @ R1)
+            self._swings[name] = (R0, p0, p1 - p0, SWING_HEIGHT * n / np.linalg.norm(n), w, R0 @ w)
         nxt = min(k + 1, len(self.stances) - 1)
         B0, B1 = _base_rotation(self._pin, self.stances[k].q), _base_rotation(self._pin, self.stances[nxt].q)
-        self._base = (B0, self._pin.log3(B0.T @ B1))
+        w = self._pin.log3(B0.T @ B1)
+        self._base = (B0, w, B0 @ w)
 
     def at(self, t: float) -> Reference:
         """The references at t (call `start_phase` when a phase begins)."""
@@ -146,12 +148,11 @@ class MotionReference:
         base = _slerp(self._pin, *self._base, sig, dsig, ddsig)
         swings = {}
         beta = _bump((t - self.starts[k]) / T, T)
-        for name, (R0, p0, _, p1, n, w) in self._swings.items():
-            turn = _slerp(self._pin, R0, w, sig, dsig, ddsig)
-            lin = [p0 + (p1 - p0) * sig + SWING_HEIGHT * beta[0] * n, (p1 - p0) * dsig + SWING_HEIGHT * beta[1] * n,
-                   (p1 - p0) * ddsig + SWING_HEIGHT * beta[2] * n]
-            swings[name] = FrameReference(turn.rotation, lin[0], np.concatenate([lin[1], turn.velocity[3:]]),
-                                          np.concatenate([lin[2], turn.acceleration[3:]]))
+        for name, (R0, p0, dp, lift, w, axis) in self._swings.items():
+            velocity, acceleration = np.empty(6), np.empty(6)
+            velocity[:3], velocity[3:] = dp * dsig + beta[1] * lift, axis * dsig
+            acceleration[:3], acceleration[3:] = dp * ddsig + beta[2] * lift, axis * ddsig
+            swings[name] = FrameReference(R0 @ self._pin.exp3(sig * w), p0 + dp * sig + beta[0] * lift, velocity, acceleration)
         return Reference(k, c, cd, cdd, ld, q0[7:] + dq * sig, dq * dsig, dq * ddsig, base, swings, self.contacts[k])
 
 
@@ -159,9 +160,11 @@ def _base_rotation(pin, q: np.ndarray) -> np.ndarray:
     return pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
 
 
-def _slerp(pin, R0, w, sig, dsig, ddsig) -> FrameReference:
-    """R0 Exp(σ w), w = log(R0ᵀ R1), with its world angular velocity and acceleration (no position)."""
-    axis = R0 @ w
-    zero = np.zeros(3)
-    return FrameReference(R0 @ pin.exp3(sig * w), zero, np.concatenate([zero, axis * dsig]),
-                          np.concatenate([zero, axis * ddsig]))
+def _slerp(pin, R0, w, axis, sig, dsig, ddsig) -> FrameReference:
+    """R0 Exp(σ w) with its world angular velocity and acceleration (no position).
+
+    w = log(R0ᵀ R1) and axis = R0 w are the phase's constants.
+    """
+    velocity, acceleration = np.zeros(6), np.zeros(6)
+    velocity[3:], acceleration[3:] = axis * dsig, axis * ddsig
+    return FrameReference(R0 @ pin.exp3(sig * w), np.zeros(3), velocity, acceleration)
