@@ -1,8 +1,10 @@
 """Closed-loop simulation: Pinocchio's constrained forward dynamics at 1 kHz under the controller.
 
 Every step: the controller sees only the simulated (q, v) and returns joint torques; the active
-surfaces are rigid 6-D constraints (`pinocchio.constraintDynamics`, Baumgarte-stabilised), which
-give the accelerations and the constraint wrenches; semi-implicit Euler integrates. Contacts
+surfaces are rigid constraints (`pinocchio.constraintDynamics`, Baumgarte-stabilised; a patch 6-D,
+an edge two 3-D points, see `ContactWelds`), which give the accelerations and the constraint
+wrenches; semi-implicit Euler integrates. A run stops early, saying why, when its state diverges
+or its controller's QP fails `MAX_FAILED_TICKS` ticks in a row. Contacts
 follow the plan: at each phase switch the surfaces that leave are released and the ones that
 arrive are welded where their end effector is then (how far that is from the stance it was
 sent to is logged). Limbs that are not in contact do not collide with the scene.
