@@ -88,10 +88,11 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
         centre = np.mean(com, axis=0)
         offset = np.asarray(camera_offset, dtype=float)
         _aim_camera(vis, centre, offset)
-        # the cards face the camera (in the horizontal plane), above the motion
+        # the cards face the camera (in the horizontal plane), above the motion: their +z face
+        # (the one whose texture reads left to right) towards the eye, x to the screen's right
         view = -np.array([offset[0], offset[1], 0.0]) / np.linalg.norm(offset[:2])
         up = np.array([0.0, 0.0, 1.0])
-        card_pose = _pose(np.column_stack([np.cross(up, view), up, -view]), centre + np.array([0.0, 0.0, CARD_LIFT]))
+        card_pose = _pose(np.column_stack([np.cross(view, up), up, -view]), centre + np.array([0.0, 0.0, CARD_LIFT]))
         for k, name in enumerate(phase_names):
             vis["phase"][str(k)].set_object(*_card(mg, name))
             vis["phase"][str(k)].set_transform(card_pose)
