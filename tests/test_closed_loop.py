@@ -65,7 +65,6 @@ def test_torque_limited_controller_keeps_the_motors_within_limits(wall_top_probl
 
 def test_a_diverging_run_stops_and_says_why(chimney_problem):
     """Torques a hundred times too large: the run must stop with a reason, not raise."""
-    from mcwcm.controllers.closed_loop import ClosedLoopRun  # noqa: F401  (the run's type)
     from mcwcm.controllers.controller import WholeBodyController
     from mcwcm.controllers.motion_reference import MotionReference
 
