@@ -88,7 +88,7 @@ def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: Conta
     import pinocchio as pin
     from scipy.optimize import linprog
 
-    from .force_distribution import pyramid_faces
+    from .force_distribution import stacked_pyramid_faces
     from .torques import torque_limits
 
     model, data = robot.model, robot.data
@@ -98,12 +98,7 @@ def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: Conta
     J = weight * point_jacobians(terms, points or ContactPoints(contact_set))  # Shape (3n, nv)
     n3 = J.shape[0]
     limits = torque_limits(robot)
-    faces = [pyramid_faces(c) for c in contact_set]
-    F = np.zeros((sum(f.shape[0] for f in faces), n3))
-    r = 0
-    for i, f in enumerate(faces):
-        F[r:r + f.shape[0], 3 * i:3 * i + 3] = f
-        r += f.shape[0]
+    F = stacked_pyramid_faces(contact_set)[0]
     # τ_j = tau0_j - J_jᵀ f; |τ_j| <= s τmax_j as two rows each: ±(tau0_j - J_jᵀ f) - s τmax_j <= 0
     Jj = J[:, 6:].T
     A_ub = np.vstack([np.hstack([-F, np.zeros((F.shape[0], 1))]),

@@ -16,6 +16,7 @@ from __future__ import annotations
 import sys
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -102,10 +103,15 @@ class Plan:
         s = (t - times[k]) / (times[k + 1] - times[k])
         return c, v, a, (1.0 - s) * L[k] + s * L[k + 1]
 
+    @cached_property
+    def phase_ends(self) -> np.ndarray:
+        """Shape (P,): the time each phase ends, seconds."""
+        return np.cumsum(self.durations)
+
     def phase_at(self, t: float) -> int:
         """The phase running at time t."""
-        ends = np.cumsum(self.durations)
-        return int(min(np.searchsorted(ends, t, side="right"), len(ends) - 1))
+        ends = self.phase_ends
+        return min(int(np.searchsorted(ends, t, side="right")), len(ends) - 1)
 
 
 class CoMPlanner:

@@ -28,6 +28,7 @@ from scipy.optimize import nnls
 
 from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import InvalidWrench
+from mcwcm.linalg import skew
 from mcwcm.validation import real_array
 
 #: ε of the edge-weight form's objective (quadprog's cold solve), relative to the force term.
@@ -50,6 +51,21 @@ def pyramid_faces(contact) -> np.ndarray:
     faces = np.cross(E, np.roll(E, -1, axis=0))
     faces *= np.sign(faces @ contact.normal)[:, None]
     return faces / np.linalg.norm(faces, axis=1, keepdims=True)
+
+
+def stacked_pyramid_faces(contact_set: ContactSet) -> tuple[np.ndarray, np.ndarray]:
+    """Every pyramid's faces on the stacked contact forces: (F Shape (faces, 3n), owner Shape (faces,)).
+
+    F f >= 0 exactly when every force f_i (f = [f_1; ...; f_n], world frame) is in its pyramid;
+    owner[j] is the contact face j belongs to.
+    """
+    faces = [pyramid_faces(c) for c in contact_set]
+    F = np.zeros((sum(f.shape[0] for f in faces), 3 * len(faces)))
+    r = 0
+    for i, f in enumerate(faces):
+        F[r:r + f.shape[0], 3 * i:3 * i + 3] = f
+        r += f.shape[0]
+    return F, np.repeat(np.arange(len(faces)), [f.shape[0] for f in faces])
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,16 +117,9 @@ class ForceDistributor:
         n = len(contacts)
         P = np.array([c.position for c in contacts])
         self._sum = np.tile(np.eye(3), n)  # Shape (3, 3n): Σ f_i
-        # Σ p_i x f_i, moments about the world origin, Shape (3, 3n)
-        self._moment0 = np.hstack([np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]]) for p in P])
-        faces = [pyramid_faces(c) for c in contacts]
-        self._faces = np.zeros((sum(f.shape[0] for f in faces), 3 * n))
-        self._face_owner = np.repeat(np.arange(n), [f.shape[0] for f in faces])
+        self._moment0 = np.hstack([skew(p) for p in P])  # Σ p_i x f_i, about the world origin, Shape (3, 3n)
+        self._faces, self._face_owner = stacked_pyramid_faces(contact_set)
         self._edge_owner = contact_set.generator_owner
-        r = 0
-        for i, f in enumerate(faces):
-            self._faces[r:r + f.shape[0], 3 * i:3 * i + 3] = f
-            r += f.shape[0]
         # moving the moment point is an invertible map of wrench space, so the rank is the same
         # about every point: the range needs an SVD per call only for degenerate contacts
         s = np.linalg.svd(self.equalities(np.zeros(3)), compute_uv=False)

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .force_distribution import pyramid_faces
+from .force_distribution import stacked_pyramid_faces
 from .qp_solver import INFINITY, DenseQP
 from .tasks import JointLimits, TaskSettings
 from .torques import ContactPoints, point_jacobians
@@ -48,7 +48,7 @@ class ForceQP:
         self.dt, self.torque_limits = dt, torque_limits
         self.weight = robot.mass * 9.81
         self._points = [ContactPoints(cs) for cs in self.contact_sets]
-        self._faces = [_block_diagonal([pyramid_faces(c) for c in cs]) for cs in self.contact_sets]
+        self._faces = [stacked_pyramid_faces(cs)[0] for cs in self.contact_sets]
         self._tau_max = effort_limits(robot)
         self.limits = JointLimits(robot)
         self._qps: dict = {}
@@ -92,12 +92,3 @@ class ForceQP:
         tau = M[6:] @ qdd + h[6:] - JcT[6:] @ phi
         return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), self.weight * phi.reshape(-1, 3), sol, tau)
 
-
-def _block_diagonal(blocks) -> np.ndarray:
-    rows = sum(b.shape[0] for b in blocks)
-    out = np.zeros((rows, 3 * len(blocks)))
-    r = 0
-    for i, b in enumerate(blocks):
-        out[r:r + b.shape[0], 3 * i:3 * i + 3] = b
-        r += b.shape[0]
-    return out

@@ -98,8 +98,7 @@ class MotionReference:
         self.stances = list(stances)
         self.contacts = [tuple(t.surface.name for t in s.targets) for s in self.stances]
         self.normals = [{t.surface.name: np.array(t.normal) for t in s.targets} for s in self.stances]
-        self.starts = np.concatenate([[0.0], np.cumsum(plan.durations)])
-        self._ends = self.starts[1:]
+        self.starts = np.concatenate([[0.0], plan.phase_ends])
         self._swings: dict = {}
         self._phase = -1
 
@@ -109,8 +108,8 @@ class MotionReference:
         return float(self.starts[-1])
 
     def phase_at(self, t: float) -> int:
-        """The phase running at t (the plan's `phase_at`, on the switch times kept here)."""
-        return min(int(np.searchsorted(self._ends, t, side="right")), len(self._ends) - 1)
+        """The phase running at t."""
+        return self.plan.phase_at(t)
 
     def swing_surfaces(self, k: int) -> tuple:
         """The surfaces that swing in phase k: free in it and in contact in phase k + 1."""

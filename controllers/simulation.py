@@ -24,6 +24,8 @@ import numpy as np
 
 from mcwcm.contact_set import ContactSet
 
+from .torques import torque_limits
+
 #: Control and simulation period, seconds (1 kHz).
 DT = 1e-3
 #: Baumgarte gains of the simulated contacts (s⁻², s⁻¹): pull drift of a welded surface back.
@@ -253,7 +255,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
     weight = robot.mass * 9.81
     log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
                         joint_names=[model.names[j] for j in range(2, model.njoints)])
-    limits = np.asarray(model.effortLimit[6:])
+    limits = torque_limits(robot)
     phase, cones, failed = -1, {}, 0
     for i in range(steps):
         t = i * DT

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from mcwcm.exceptions import InvalidContact
+from mcwcm.linalg import skew
 
 
 def torque_limits(robot) -> np.ndarray:
@@ -88,7 +89,7 @@ class ContactPoints:
         for gi, (_, positions) in enumerate(self.groups):
             for p in positions:
                 self.wrench_map[6 * gi:6 * gi + 3, 3 * i:3 * i + 3] = np.eye(3)
-                self.wrench_map[6 * gi + 3:6 * gi + 6, 3 * i:3 * i + 3] = [[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]]
+                self.wrench_map[6 * gi + 3:6 * gi + 6, 3 * i:3 * i + 3] = skew(p)
                 i += 1
 
 

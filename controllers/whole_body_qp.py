@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mcwcm.wcm import GRAVITY
+from mcwcm.wcm import GRAVITY, moment_transfer
 
 from .qp_solver import INFINITY, DenseQP, QPSolution
 from .tasks import JointLimits, TaskSettings, task_rows
@@ -153,7 +153,7 @@ class WholeBodyQP:
         # eq. 14 without renormalising: W T(Δ) acts on wrenches about the CoM, Δ = c - W's point,
         # and W T(Δ) w = W (T(Δ) w), so only the 6-row products T A_g and T (Ȧ_g v - [m g; 0])
         # are formed, never the k rows of W T(Δ)
-        T = _moment_shift(terms.com - wcm.point)
+        T = moment_transfer(*(terms.com - wcm.point))
         TA = T @ terms.centroidal_map
         Td = T @ (terms.centroidal_drift - self._gravity)  # W (TA q̈ + Td) >= ROW_MARGIN
         k = W.shape[0]
@@ -186,14 +186,6 @@ class WholeBodyQP:
         if qp is None:
             qp = self._qps[key] = DenseQP(H.shape[0], A.shape[0], n_in, box=True)
         return qp.solve(H, g, A, b, C, l_in, qp.no_upper, lo, hi)
-
-
-def _moment_shift(delta: np.ndarray) -> np.ndarray:
-    """T(Δ) = [[I, 0], [[Δ]x, I]], Shape (6, 6): [F; M about p] -> [F; M about p - Δ]."""
-    T = np.eye(6)
-    x, y, z = delta
-    T[3, 1], T[3, 2], T[4, 0], T[4, 2], T[5, 0], T[5, 1] = -z, y, z, -x, -y, x
-    return T
 
 
 #: The fallback brakes every joint with this damping, s⁻¹.

@@ -16,6 +16,17 @@ _INF = float("inf")
 _IDENTITY6 = np.eye(6)
 
 
+def moment_transfer(x: float, y: float, z: float) -> np.ndarray:
+    """T(Δ) = [[I, 0], [[Δ]x, I]], Shape (6, 6), for Δ = (x, y, z) in metres (world frame).
+
+    T maps a wrench with moments about p + Δ to the same wrench with moments about p, so
+    W T(Δ) is a WCM written at p moved to p + Δ (eq. 14).
+    """
+    T = _IDENTITY6.copy()
+    T[3, 1], T[3, 2], T[4, 0], T[4, 2], T[5, 0], T[5, 1] = -z, y, z, -x, -y, x
+    return T
+
+
 @dataclass(frozen=True, eq=False)
 class WCM:
     """The cone of feasible contact wrenches as W @ [F; M] >= 0.
@@ -86,8 +97,7 @@ class WCM:
         x, y, z = d.tolist()
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             real_array(delta, (3,), "delta", InvalidWrench)  # raises, naming the field
-        T = _IDENTITY6.copy()  # [[I, 0], [[delta]x, I]]
-        T[3, 1], T[3, 2], T[4, 0], T[4, 2], T[5, 0], T[5, 1] = -z, y, z, -x, -y, x
+        T = moment_transfer(x, y, z)
         monomials = np.array([1.0, x, y, z, x * x + y * y + z * z, x * x, y * y, z * z, x * y, x * z, y * z])
         norms = self._row_norm_coefficients() @ monomials
         np.sqrt(norms, out=norms)
