@@ -11,9 +11,10 @@ from .cone import cone_facets
 from .contacts import Contact
 from .exceptions import InvalidContact, InvalidWrench
 from .force_cone import ForceCone, classify_force_cone
+from .limits import MAX_CONTACTS, MAX_COORDINATE, MAX_GENERATORS
 from .linalg import rotation_from_z
 from .lp import paper_lp
-from .validation import cheap_array, real_array, rotation_matrix, sequence_of
+from .validation import cheap_array, coordinates, real_array, rotation_matrix, sequence_of
 from .wcm import WCM
 
 
@@ -30,19 +31,23 @@ class ContactSet:
     def __init__(self, contacts: Iterable[Contact]) -> None:
         if isinstance(contacts, Contact):
             contacts = [contacts]
-        items = sequence_of(contacts, Contact, "contacts", "contact", InvalidContact)
-        object.__setattr__(self, "contacts", items)
+        items = sequence_of(contacts, Contact, "contacts", "contact", InvalidContact, MAX_CONTACTS)
+        sides = [c.sides for c in items]
+        if sum(sides) > MAX_GENERATORS:
+            raise InvalidContact(
+                f"contacts have {sum(sides)} pyramid edges in all, more than the {MAX_GENERATORS} mcwcm answers for in "
+                f"bounded time (see mcwcm.limits): use fewer sides or fewer contacts"
+            )
         U = np.hstack([c.force_generators() for c in items])
-        owner = np.repeat(np.arange(len(items)), [c.sides for c in items])
-        P = np.stack([c.position for c in items], axis=1)[:, owner]
+        owner = np.repeat(np.arange(len(items)), sides)
+        positions = np.stack([c.position for c in items], axis=1)
+        P = positions[:, owner]
         normals = np.stack([c.normal for c in items], axis=1)
-        for arr in (U, P, owner, normals):
+        centroid = positions.mean(axis=1)
+        for arr in (U, P, owner, normals, centroid):
             arr.flags.writeable = False
-        object.__setattr__(self, "_U", U)
-        object.__setattr__(self, "_P", P)
-        object.__setattr__(self, "generator_owner", owner)
-        object.__setattr__(self, "_normals", normals)
-        object.__setattr__(self, "_force_cone", None)
+        d = self.__dict__  # a frozen dataclass's fields, set once here
+        d.update(contacts=items, _U=U, _P=P, generator_owner=owner, _normals=normals, _centroid=centroid, _force_cone=None)
 
     def __len__(self) -> int:
         return len(self.contacts)
@@ -54,6 +59,16 @@ class ContactSet:
     def n_generators(self) -> int:
         """N, the total number of pyramid edges."""
         return self._U.shape[1]
+
+    @property
+    def centroid(self) -> np.ndarray:
+        """The mean of the contact positions. Shape (3,), world frame, metres, read-only.
+
+        The WCM is computed with moments about this point and then shifted (eq. 14) to the point
+        asked for: near the contacts, forces and moments are of comparable size and the hull is
+        well conditioned however far away that point is.
+        """
+        return self._centroid
 
     @property
     def normals(self) -> np.ndarray:
@@ -71,8 +86,8 @@ class ContactSet:
             point: Shape (3,), world frame, metres.
         """
         p = cheap_array(point, (3,), "point", InvalidWrench)
-        if not np.isfinite(p).all():
-            p = real_array(point, (3,), "point", InvalidWrench)  # raises, naming the field
+        if not float(np.abs(p).max()) <= MAX_COORDINATE:
+            coordinates(point, "point", InvalidWrench, MAX_COORDINATE)  # raises, naming the field
         r = self._P - p[:, None]
         U = self._U
         G = np.empty((6, U.shape[1]))
@@ -109,14 +124,17 @@ class ContactSet:
 
         Returns:
             A WCM, exact and minimal: one unit row per facet of the contact wrench cone, plus
-            equality pairs when the cone is lower-dimensional.
+            equality pairs when the cone is lower-dimensional. The rows are computed about the
+            contacts' `centroid` and shifted to `point` by eq. 14.
 
         Raises:
+            InvalidWrench: point is not finite or lies outside ±MAX_COORDINATE (`mcwcm.limits`).
             SolverError: Qhull or HiGHS failed, or the rows failed the generator check.
         """
-        p = real_array(point, (3,), "point", InvalidWrench)
+        p = coordinates(point, "point", InvalidWrench, MAX_COORDINATE)
+        c = self.centroid
         fc = self.force_cone()
-        G = self.wrench_generators(p)
+        G = self.wrench_generators(c)
         y = frame = None
         if fc.v is not None:
             y = np.concatenate([fc.v, np.zeros(3)])
@@ -127,7 +145,7 @@ class ContactSet:
         W = facets.inequalities
         if facets.equalities.shape[0]:
             W = np.vstack([W, facets.equalities, -facets.equalities])
-        return WCM._trusted(W, p.copy(), facets.equalities.shape[0], facets.lineality, fc)
+        return WCM._trusted(W, c.copy(), facets.equalities.shape[0], facets.lineality, fc).shift(p - c)
 
     def transformed(self, rotation, translation) -> ContactSet:
         """The same contacts moved rigidly: x -> rotation @ x + translation (world frame).

@@ -13,9 +13,13 @@ from functools import lru_cache
 import numpy as np
 
 from .exceptions import InvalidContact
+from .limits import MAX_COORDINATE, MAX_LENGTH, MAX_MU, MAX_SIDES, MAX_VERTICES, MIN_MU
 from .linalg import rotation_from_z
 from .tolerances import MIN_NORMAL_NORM
-from .validation import positive_number, real_array, rotation_matrix, unit_vector, whole_number
+from .validation import bounded_number, coordinates, positive_number, real_array, rotation_matrix, show, unit_vector, whole_number
+
+#: What the friction range is for, said where mu is refused.
+_MU_RANGE = " (the range where a pyramid is resolved exactly; see mcwcm.limits)"
 
 
 @lru_cache(maxsize=1024)
@@ -34,6 +38,19 @@ def pyramid_generators_local(mu: float, sides: int) -> np.ndarray:
     """
     angles = 2.0 * np.pi * (np.arange(1, sides + 1) - 0.5) / sides
     U = np.vstack([mu * np.cos(angles), mu * np.sin(angles), np.ones(sides)])
+    U.flags.writeable = False
+    return U
+
+
+def check_friction(mu: object, sides: object, field_prefix: str) -> tuple[float, int]:
+    """Mu and sides checked against the stated range (`mcwcm.limits`), named `{field_prefix}.mu` and `.sides`."""
+    return (bounded_number(mu, f"{field_prefix}.mu", InvalidContact, MIN_MU, MAX_MU, _MU_RANGE),
+            whole_number(sides, f"{field_prefix}.sides", InvalidContact, 3, MAX_SIDES))
+
+
+def _rotated_generators(R: np.ndarray, mu: float, sides: int) -> np.ndarray:
+    """R @ U: a pyramid's edges in the world frame. Shape (3, sides), read-only."""
+    U = R @ pyramid_generators_local(mu, sides)
     U.flags.writeable = False
     return U
 
@@ -59,15 +76,26 @@ class Contact:
 
     def __post_init__(self) -> None:
         p = self.field_prefix
-        object.__setattr__(self, "position", real_array(self.position, (3,), f"{p}.position", InvalidContact))
-        object.__setattr__(self, "rotation", rotation_matrix(self.rotation, f"{p}.rotation", InvalidContact))
-        object.__setattr__(self, "mu", positive_number(self.mu, f"{p}.mu", InvalidContact))
-        object.__setattr__(self, "sides", whole_number(self.sides, f"{p}.sides", InvalidContact, 3))
+        R = rotation_matrix(self.rotation, f"{p}.rotation", InvalidContact)
+        mu, sides = check_friction(self.mu, self.sides, p)
+        position = coordinates(self.position, f"{p}.position", InvalidContact, MAX_COORDINATE)
+        self._set(position, R, mu, sides, _rotated_generators(R, mu, sides))
+
+    @classmethod
+    def _trusted(cls, position: np.ndarray, rotation: np.ndarray, mu: float, sides: int, name: str, field_prefix: str,
+                 generators: np.ndarray) -> Contact:
+        """A contact from values this module has already checked (a surface's corners share them)."""
+        out = object.__new__(cls)
+        object.__setattr__(out, "name", name)
+        object.__setattr__(out, "field_prefix", field_prefix)
+        out._set(position, rotation, mu, sides, generators)
+        return out
+
+    def _set(self, position: np.ndarray, rotation: np.ndarray, mu: float, sides: int, generators: np.ndarray) -> None:
         if not isinstance(self.name, str):
-            raise InvalidContact(f"{p}.name must be a string, got {self.name!r}")
-        U = self.rotation @ pyramid_generators_local(self.mu, self.sides)
-        U.flags.writeable = False
-        object.__setattr__(self, "_force_generators", U)
+            raise InvalidContact(f"{self.field_prefix}.name must be a string, got {show(self.name)}")
+        d = self.__dict__  # a frozen dataclass's fields, set once here
+        d["position"], d["rotation"], d["mu"], d["sides"], d["_force_generators"] = position, rotation, mu, sides, generators
 
     @property
     def normal(self) -> np.ndarray:
@@ -100,7 +128,11 @@ def point_contact(position, normal, mu: float, sides: int = 4, name: str = "", *
         field_prefix: How messages name this contact (e.g. ``contacts[2]``).
     """
     n = unit_vector(normal, f"{field_prefix}.normal", InvalidContact, MIN_NORMAL_NORM)
-    return Contact(position, rotation_from_z(n), mu, sides, name, field_prefix)
+    R = rotation_from_z(n)  # orthonormal by construction: no check needed
+    R.flags.writeable = False
+    mu, sides = check_friction(mu, sides, field_prefix)
+    position = coordinates(position, f"{field_prefix}.position", InvalidContact, MAX_COORDINATE)
+    return Contact._trusted(position, R, mu, sides, name, field_prefix, _rotated_generators(R, mu, sides))
 
 
 def polygon(
@@ -108,11 +140,14 @@ def polygon(
 ) -> list[Contact]:
     """A flat convex surface contact: one point contact at each vertex, all with the surface's frame.
 
+    The frame, mu and sides are checked once for the whole surface, and its corners share one
+    array of rotated pyramid edges.
+
     Args:
         center: Shape (3,), world frame: the origin of the polygon's own coordinates.
         rotation: Shape (3, 3): columns are the polygon's x and y axes and its normal.
-        vertices: Shape (V, 2), V >= 3, polygon coordinates in metres, in order around the polygon
-            (either sense); the polygon must be convex with non-zero area.
+        vertices: Shape (V, 2), 3 <= V <= MAX_VERTICES, polygon coordinates in metres, in order
+            around the polygon (either sense); the polygon must be convex with non-zero area.
         mu: Friction coefficient, > 0.
         sides: Number of pyramid sides, >= 3.
         name: The vertices are named ``{name}[i]``.
@@ -121,17 +156,36 @@ def polygon(
     Returns:
         V contacts.
     """
-    c = real_array(center, (3,), f"{field_prefix}.center", InvalidContact)
+    c = coordinates(center, f"{field_prefix}.center", InvalidContact, MAX_COORDINATE)
     R = rotation_matrix(rotation, f"{field_prefix}.rotation", InvalidContact)
-    V = np.asarray(vertices, dtype=float) if not isinstance(vertices, str) else None
-    if V is None or V.ndim != 2 or V.shape[1] != 2 or V.shape[0] < 3:
-        raise InvalidContact(f"{field_prefix}.vertices must have shape (V, 2) with V >= 3, got {vertices!r}")
-    V = real_array(V, V.shape, f"{field_prefix}.vertices", InvalidContact)
-    _check_convex(V, f"{field_prefix}.vertices")
-    return [
-        Contact(c + R[:, :2] @ v, R, mu, sides, f"{name}[{i}]", f"{field_prefix}.vertices[{i}]")
-        for i, v in enumerate(V)
-    ]
+    V = _vertices(vertices, f"{field_prefix}.vertices")
+    return _surface(c, R, V, mu, sides, name, field_prefix)
+
+
+def _surface(c: np.ndarray, R: np.ndarray, V: np.ndarray, mu: object, sides: object, name: str, field_prefix: str) -> list[Contact]:
+    """The corner contacts of a checked surface frame (c, R) and convex vertices V (shape (V, 2))."""
+    mu, sides = check_friction(mu, sides, field_prefix)
+    P = (c[:, None] + R[:, :2] @ V.T).T  # corner positions, one per row
+    if not float(np.max(np.abs(P))) <= MAX_COORDINATE:
+        raise InvalidContact(f"{field_prefix}.vertices must keep every corner within ±{MAX_COORDINATE:g} m, got {show(P)}")
+    P.flags.writeable = False
+    U = _rotated_generators(R, mu, sides)
+    return [Contact._trusted(P[i], R, mu, sides, f"{name}[{i}]", f"{field_prefix}.vertices[{i}]", U) for i in range(len(V))]
+
+
+def _vertices(vertices: object, field_name: str) -> np.ndarray:
+    """Polygon vertices: shape (V, 2), 3 <= V <= MAX_VERTICES, within ±MAX_LENGTH, convex."""
+    if isinstance(vertices, np.ndarray) and vertices.ndim == 2:
+        count = vertices.shape[0]
+    elif isinstance(vertices, (list, tuple)):
+        count = len(vertices)
+    else:
+        raise InvalidContact(f"{field_name} must have shape (V, 2) with V >= 3, got {show(vertices)}")
+    if not 3 <= count <= MAX_VERTICES:
+        raise InvalidContact(f"{field_name} must hold 3 to {MAX_VERTICES} vertices, got {count}")
+    V = real_array(vertices, (count, 2), field_name, InvalidContact, MAX_LENGTH, " m")
+    _check_convex(V, field_name)
+    return V
 
 
 def rectangle(
@@ -152,10 +206,12 @@ def rectangle(
         name: Prefix of the corner names.
         field_prefix: How messages name this surface.
     """
-    a = positive_number(length, f"{field_prefix}.length", InvalidContact) / 2.0
-    b = positive_number(width, f"{field_prefix}.width", InvalidContact) / 2.0
-    corners = [(a, b), (-a, b), (-a, -b), (a, -b)]
-    return polygon(center, rotation, corners, mu, sides, name, field_prefix=field_prefix)
+    a = positive_number(length, f"{field_prefix}.length", InvalidContact, MAX_LENGTH, " m") / 2.0
+    b = positive_number(width, f"{field_prefix}.width", InvalidContact, MAX_LENGTH, " m") / 2.0
+    c = coordinates(center, f"{field_prefix}.center", InvalidContact, MAX_COORDINATE)
+    R = rotation_matrix(rotation, f"{field_prefix}.rotation", InvalidContact)
+    corners = np.array([(a, b), (-a, b), (-a, -b), (a, -b)])  # convex by construction
+    return _surface(c, R, corners, mu, sides, name, field_prefix)
 
 
 def _check_convex(V: np.ndarray, field_name: str) -> None:

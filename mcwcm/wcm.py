@@ -2,18 +2,22 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from .exceptions import InvalidWrench
 from .force_cone import ForceCone
-from .validation import cheap_array, positive_number, real_array
+from .limits import MAX_COORDINATE, MAX_MASS
+from .validation import cheap_array, coordinates, positive_number, real_array, show, tolerance, whole_number
 
 GRAVITY = (0.0, 0.0, -9.81)
 _INF = float("inf")
 _IDENTITY6 = np.eye(6)
+
+#: Equality pairs (e, -e) of a user-built W must cancel to this (unit rows): what rounding of a
+#: normalised row typed with 12 digits leaves, far below any real difference.
+_EQUALITY_PAIR_TOL = 1e-9
 
 
 def moment_transfer(x: float, y: float, z: float) -> np.ndarray:
@@ -25,6 +29,20 @@ def moment_transfer(x: float, y: float, z: float) -> np.ndarray:
     T = _IDENTITY6.copy()
     T[3, 1], T[3, 2], T[4, 0], T[4, 2], T[5, 0], T[5, 1] = -z, y, z, -x, -y, x
     return T
+
+
+def _canonical_rows(W: np.ndarray, n_equalities: int) -> np.ndarray:
+    """[A; E; -E] of a lower-dimensional cone with E orthonormal and A's unit rows orthogonal to E.
+
+    A row is defined only up to the equality rows; this is the form `mcwcm.cone` returns, which a
+    shift (a non-orthogonal map) does not keep by itself.
+    """
+    k = W.shape[0]
+    A = W[: k - 2 * n_equalities]
+    E = np.linalg.qr(W[k - 2 * n_equalities : k - n_equalities].T)[0].T  # orthonormal, same span
+    A = A - (A @ E.T) @ E
+    A /= np.sqrt(np.einsum("ij,ij->i", A, A))[:, None]
+    return np.vstack([A, E, -E])
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,12 +68,32 @@ class WCM:
     force_cone: ForceCone | None = None
 
     def __post_init__(self) -> None:
-        W = np.asarray(self.W, dtype=float)
-        if W.ndim != 2 or W.shape[1] != 6:
-            raise InvalidWrench(f"W must have shape (k, 6), got shape {W.shape}")
-        W = real_array(W, W.shape, "W", InvalidWrench)
-        object.__setattr__(self, "W", W)
-        object.__setattr__(self, "point", real_array(self.point, (3,), "point", InvalidWrench))
+        W = self.W
+        if isinstance(W, np.ndarray) and W.ndim == 2:
+            k = W.shape[0]
+        elif isinstance(W, (list, tuple)):
+            k = len(W)
+        else:
+            raise InvalidWrench(f"W must be rows of 6 numbers, shape (k, 6), got {show(W)}")
+        W = np.array(real_array(W, (k, 6), "W", InvalidWrench)).reshape(k, 6)
+        norms = np.sqrt(np.einsum("ij,ij->i", W, W))
+        if k and not float(norms.min()) > 0.0:
+            raise InvalidWrench(f"W[{int(np.argmin(norms))}] is a zero row, which constrains nothing: leave it out")
+        if k and not np.isfinite(norms).all():
+            raise InvalidWrench("W has rows too large to normalise (their norm overflows a float)")
+        W /= norms[:, None]  # unit rows: the same cone, and margins in wrench units
+        n_eq = whole_number(self.n_equalities, "n_equalities", InvalidWrench, 0, 6)
+        if 2 * n_eq > k:
+            raise InvalidWrench(f"n_equalities = {n_eq} needs {2 * n_eq} rows at the end of W, got {k} rows")
+        if n_eq and not np.allclose(W[k - 2 * n_eq : k - n_eq], -W[k - n_eq :], rtol=0.0, atol=_EQUALITY_PAIR_TOL):
+            raise InvalidWrench(f"the last {2 * n_eq} rows of W must be pairs (e, -e) for n_equalities = {n_eq}")
+        lineality = whole_number(self.lineality, "lineality", InvalidWrench, 0, 6)
+        if self.force_cone is not None and not isinstance(self.force_cone, ForceCone):
+            raise InvalidWrench(f"force_cone must be a ForceCone or None, got {type(self.force_cone).__name__}")
+        W.flags.writeable = False
+        d = self.__dict__  # a frozen dataclass's fields, set once here
+        d["W"], d["n_equalities"], d["lineality"] = W, n_eq, lineality
+        d["point"] = coordinates(self.point, "point", InvalidWrench, MAX_COORDINATE)
 
     @classmethod
     def _trusted(cls, W: np.ndarray, point: np.ndarray, n_equalities: int, lineality: int, force_cone: ForceCone | None) -> WCM:
@@ -87,59 +125,53 @@ class WCM:
 
         Nothing is recomputed from the contacts: [F; M_A] = T [F; M_B] with T as above, so
         W T [F; M_B] >= 0 is the same cone written with moments about B = A + delta. The new row
-        norms are a quadratic polynomial in delta whose coefficients are computed once per WCM
-        (`_row_norm_coefficients`), so a shift is two small matrix products.
+        norms are taken from the shifted rows themselves (a polynomial in delta would cancel
+        catastrophically far away).
 
         Args:
             delta: Shape (3,), world frame, metres.
+
+        Raises:
+            InvalidWrench: delta is not finite, or moves the point outside ±MAX_COORDINATE
+                (`mcwcm.limits`), where the answers are no longer guaranteed.
         """
         d = cheap_array(delta, (3,), "delta", InvalidWrench)
         x, y, z = d.tolist()
-        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-            real_array(delta, (3,), "delta", InvalidWrench)  # raises, naming the field
-        T = moment_transfer(x, y, z)
-        monomials = np.array([1.0, x, y, z, x * x + y * y + z * z, x * x, y * y, z * z, x * y, x * z, y * z])
-        norms = self._row_norm_coefficients() @ monomials
-        np.sqrt(norms, out=norms)
-        shifted = self.W @ T
-        shifted /= norms[:, None]
+        px, py, pz = self.point.tolist()
+        L = MAX_COORDINATE
+        if not (-L <= px + x <= L and -L <= py + y <= L and -L <= pz + z <= L):
+            self._refuse_shift(d)
+        shifted = self.W @ moment_transfer(x, y, z)
+        if self.n_equalities:
+            shifted = _canonical_rows(shifted, self.n_equalities)
+        else:
+            shifted /= np.sqrt(np.einsum("ij,ij->i", shifted, shifted))[:, None]
         return WCM._trusted(shifted, self.point + d, self.n_equalities, self.lineality, self.force_cone)
 
-    def _row_norm_coefficients(self) -> np.ndarray:
-        """C with |row_i of W T(delta)|^2 = C[i] . monomials(delta). Shape (k, 11), cached.
-
-        For a row (f, m): f' = f + m x delta, so |f'|^2 + |m|^2 = |f|^2 + |m|^2 + 2 (f x m) . delta
-        + |m|^2 |delta|^2 - (m . delta)^2.
-        """
-        cached = self.__dict__.get("_norm_coefficients")
-        if cached is None:
-            f, m = self.W[:, :3], self.W[:, 3:]
-            fxm = np.cross(f, m)
-            mm = np.einsum("ij,ij->i", m, m)
-            ff = np.einsum("ij,ij->i", f, f)
-            mx, my, mz = m.T
-            cached = np.column_stack(
-                [ff + mm, 2.0 * fxm, mm, -mx * mx, -my * my, -mz * mz, -2 * mx * my, -2 * mx * mz, -2 * my * mz]
-            )
-            object.__setattr__(self, "_norm_coefficients", cached)
-        return cached
+    def _refuse_shift(self, d: np.ndarray) -> None:
+        real_array(d, (3,), "delta", InvalidWrench)  # raises when delta itself is not finite
+        raise InvalidWrench(
+            f"delta moves the WCM's point to {show(self.point + d)}, outside ±{MAX_COORDINATE:g} m, where mcwcm's answers "
+            f"are guaranteed (see mcwcm.limits)"
+        )
 
     def at(self, point) -> WCM:
         """The WCM with moments about another point (world frame, metres), by `shift`."""
-        p = real_array(point, (3,), "point", InvalidWrench)
+        p = coordinates(point, "point", InvalidWrench, MAX_COORDINATE)
         return self.shift(p - self.point)
 
     def margin(self, wrench) -> float:
         """The smallest row value min(W @ wrench); +inf when W has no rows.
 
         Rows are unit vectors, so the margin is in wrench units and is >= 0 exactly for feasible
-        wrenches.
+        wrenches. It is always a number or +inf: a NaN is never passed on as an answer.
 
         Args:
             wrench: Shape (6,), [F; M] about `point`, world frame.
 
         Raises:
-            InvalidWrench: the wrench is not 6 finite numbers.
+            InvalidWrench: the wrench is not 6 finite real numbers, or so large that a row value
+                overflows.
         """
         w = cheap_array(wrench, (6,), "wrench", InvalidWrench)
         if self.W.shape[0]:
@@ -147,6 +179,8 @@ class WCM:
             if -_INF < m < _INF:  # W is finite, so a non-finite wrench always shows up here
                 return m
         real_array(w, (6,), "wrench", InvalidWrench)  # raises for a non-finite wrench
+        if self.W.shape[0]:
+            raise InvalidWrench(f"wrench is too large: its row values overflow a float, got {show(w)}")
         return _INF
 
     def contains(self, wrench, tol: float = 1e-9) -> bool:
@@ -156,6 +190,8 @@ class WCM:
             wrench: Shape (6,), [F; M] about `point`, world frame.
             tol: Allowed violation of a row, >= 0.
         """
+        if not (type(tol) is float and 0.0 <= tol < _INF):
+            tol = tolerance(tol, "tol", InvalidWrench)
         return self.margin(wrench) >= -tol
 
     def com_acceleration_feasible(
@@ -180,11 +216,14 @@ class WCM:
     @staticmethod
     def centroidal_wrench(mass: float, acceleration, angular_momentum_rate=(0.0, 0.0, 0.0), gravity=GRAVITY) -> np.ndarray:
         """The contact wrench [m (a - g); L_dot] that a CoM motion needs (eq. 1). Shape (6,)."""
-        m = positive_number(mass, "mass", InvalidWrench)
+        m = positive_number(mass, "mass", InvalidWrench, MAX_MASS, " kg")
         a = real_array(acceleration, (3,), "acceleration", InvalidWrench)
         ldot = real_array(angular_momentum_rate, (3,), "angular_momentum_rate", InvalidWrench)
         g = real_array(gravity, (3,), "gravity", InvalidWrench)
-        return np.concatenate([m * (a - g), ldot])
+        out = np.concatenate([m * (a - g), ldot])
+        if not np.isfinite(out).all():
+            raise InvalidWrench(f"mass {m:g} kg times acceleration {show(a)} m/s^2 overflows a float")
+        return out
 
     def __repr__(self) -> str:
         point = np.array2string(self.point, precision=4)
