@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -55,7 +56,8 @@ class Analysis:
         }
         if self.mass is not None:
             out["mass"] = self.mass
-            out["static_margin"] = self.static_margin
+            m = self.static_margin
+            out["static_margin"] = m if math.isfinite(m) else None  # None: no rows, every wrench is feasible
         return out
 
 
@@ -63,12 +65,16 @@ class Analysis:
 #: for warming caches, which a controller calling it every tick does not).
 TIMING_REPEATS = 7
 
+#: A timed step stops repeating once its runs have taken this long (s): a set at the generator
+#: limit takes about 2 s a run, and an analysis must answer within seconds, not minutes.
+TIMING_BUDGET_S = 1.0
+
 
 def analyze(configuration: Configuration, point=None) -> Analysis:
     """Classify a configuration and compute its WCM about `point` (default: the file's com, else 0).
 
     Each step is timed on a fresh ContactSet (nothing reused from an earlier call), as the median of
-    TIMING_REPEATS runs.
+    TIMING_REPEATS runs (fewer when they exceed TIMING_BUDGET_S).
     """
     p = np.zeros(3) if point is None and configuration.com is None else (configuration.com if point is None else point)
     contacts = configuration.contact_set.contacts
@@ -82,10 +88,10 @@ def analyze(configuration: Configuration, point=None) -> Analysis:
     return Analysis(fresh, wcm, configuration.mass, timing)
 
 
-def median_ms(step, repeats: int = TIMING_REPEATS) -> float:
-    """Median wall-clock time of `step()` in milliseconds."""
-    times = []
-    for _ in range(repeats):
+def median_ms(step, repeats: int = TIMING_REPEATS, budget_s: float = TIMING_BUDGET_S) -> float:
+    """Median wall-clock time of `step()` in milliseconds, over `repeats` runs or `budget_s` seconds."""
+    times: list[float] = []
+    while len(times) < repeats and sum(times) < budget_s:
         t0 = time.perf_counter()
         step()
         times.append(time.perf_counter() - t0)

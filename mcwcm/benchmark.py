@@ -5,7 +5,11 @@ around vertical, so that the paper's second case applies):
 
 * ``lp``: the exact first-case decision of `ContactSet.force_cone` (fresh set each run), and
   ``lp_linprog``: the paper's LP (eq. 5) through scipy's linprog/HiGHS, the baseline.
-* ``wcm``: everything from the contacts to W (`ContactSet(contacts).wcm(point)`).
+* ``contacts``: building the contacts from arrays (positions, normals, mu, sides) with
+  `point_contact`, every input check included.
+* ``wcm``: everything from those arrays to W: the contacts built and checked, the set, the force
+  cone and the rows (`ContactSet([point_contact(...) ...]).wcm(point)`); ``contacts_over_wcm`` is
+  the share of it that building the contacts takes.
 * ``shift``: one `WCM.shift`; ``contains``: one `WCM.contains`.
 * ``cdd``: pycddlib (double description, span to face) on the same generators, the paper's
   comparison; ``cdd_over_wcm`` is the ratio of medians.
@@ -48,7 +52,6 @@ class Stat:
 
     @classmethod
     def of(cls, seconds: list[float], unit: float) -> Stat:
-        """The statistics of durations in seconds, expressed in `unit` seconds."""
         """The statistics of durations in seconds, expressed in `unit` seconds."""
         a = np.asarray(seconds) / unit
         return cls(float(np.median(a)), float(np.percentile(a, 10)), float(np.percentile(a, 90)), len(a))
@@ -95,7 +98,7 @@ def cdd_span_to_face(G: np.ndarray):
 def bench_size(n: int, m: int, configs: int, runs: int, seed: int) -> dict:
     """Time every column on `configs` seeded configurations of one size."""
     rng = np.random.default_rng(seed)
-    series: dict[str, list[float]] = {k: [] for k in ("lp", "lp_linprog", "wcm", "shift", "contains", "cdd")}
+    series: dict[str, list[float]] = {k: [] for k in ("lp", "lp_linprog", "contacts", "wcm", "shift", "contains", "cdd")}
     rows, cdd_rows = [], []
     for _ in range(configs):
         timings, k, k_cdd = _bench_configuration(random_configuration(rng, n, m), rng, runs)
@@ -112,6 +115,7 @@ def bench_size(n: int, m: int, configs: int, runs: int, seed: int) -> dict:
         "configurations": configs,
         **{f"{k}_{'us' if k in ('shift', 'contains') else 'ms'}": asdict(s) for k, s in stats.items()},
         "cdd_over_wcm": stats["cdd"].median / stats["wcm"].median,
+        "contacts_over_wcm": stats["contacts"].median / stats["wcm"].median,
         "linprog_over_lp": stats["lp_linprog"].median / stats["lp"].median,
         "rows": rows,
         "cdd_rows": cdd_rows,
@@ -121,6 +125,8 @@ def bench_size(n: int, m: int, configs: int, runs: int, seed: int) -> dict:
 def _bench_configuration(contacts: list, rng: np.random.Generator, runs: int) -> tuple[dict, int, int]:
     """Every column's durations on one configuration, and the row counts (ours, cdd's)."""
     point = np.zeros(3)
+    specs = [(c.position.copy(), c.normal.copy(), c.mu, c.sides) for c in contacts]
+    build = lambda: [point_contact(p, n, mu, m) for p, n, mu, m in specs]  # noqa: E731
     cs = ContactSet(contacts)
     U, normals = cs.force_generators(), cs.normals
     wcm = cs.wcm(point)
@@ -131,7 +137,8 @@ def _bench_configuration(contacts: list, rng: np.random.Generator, runs: int) ->
     timings = {
         "lp": time_call(lambda: classify_force_cone(U, normals), runs),
         "lp_linprog": time_call(lambda: paper_lp(U), max(5, runs // 4)),
-        "wcm": time_call(lambda: ContactSet(contacts).wcm(point), runs),
+        "contacts": time_call(build, runs),
+        "wcm": time_call(lambda: ContactSet(build()).wcm(point), runs),
         "shift": time_call(lambda: wcm.shift(delta), 10 * runs),
         "contains": time_call(lambda: wcm.contains(wrench), 10 * runs),
         "cdd": time_call(lambda: cdd_span_to_face(G), 20 if one_cdd < 0.02 else 3, warmup=0),
@@ -230,15 +237,16 @@ def run(quick: bool = False, seed: int = 2026, progress=print) -> dict:
 
 def table(result: dict) -> str:
     """The benchmark as a Markdown table (medians)."""
-    head = ("| contacts x sides | LP ours [ms] | LP linprog [ms] | WCM [ms] | shift [us] | contains [us] "
-            "| cdd [ms] | cdd / WCM | rows (ours / cdd) |")
-    lines = [head, "|" + "---|" * 9]
+    head = ("| contacts x sides | LP ours [ms] | LP linprog [ms] | contacts to W [ms] | of which contacts | shift [us] "
+            "| contains [us] | cdd [ms] | cdd / WCM | rows (ours / cdd) |")
+    lines = [head, "|" + "---|" * 10]
     for r in result["sizes"]:
         rows = "/".join(str(x) for x in r["rows"])
         cdd_rows = "/".join(str(x) for x in r["cdd_rows"])
         lines.append(
             f"| {r['contacts']} x {r['sides']} | {r['lp_ms']['median']:.3f} | {r['lp_linprog_ms']['median']:.2f} "
-            f"| {r['wcm_ms']['median']:.3f} | {r['shift_us']['median']:.1f} | {r['contains_us']['median']:.1f} "
+            f"| {r['wcm_ms']['median']:.3f} | {r['contacts_over_wcm']:.0%} | {r['shift_us']['median']:.1f} "
+            f"| {r['contains_us']['median']:.1f} "
             f"| {r['cdd_ms']['median']:.1f} | {r['cdd_over_wcm']:.1f}x | {rows} / {cdd_rows} |"
         )
     lines.append("")

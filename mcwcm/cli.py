@@ -14,19 +14,30 @@ import sys
 from importlib import resources
 from pathlib import Path
 
+from . import limits
 from .analysis import Analysis, analyze
 from .config import load_configuration
 from .exceptions import ConfigError, InvalidContact, InvalidWrench, McwcmError, MissingDependency, SolverError
+from .output_paths import writable_file, writable_folder
+from .validation import coordinates, one_line
 
 EXIT_BAD_INPUT = 2
 EXIT_SOLVER = 3
+
+#: Knots per phase the planner accepts: 2 is the least that has an interval, and past 100 a plan
+#: of six phases takes minutes for a trajectory no smoother than the controller can follow.
+MAX_KNOTS = 100
+
+#: The output files each command writes, by the attribute argparse gives their flag, checked
+#: before the work starts (`mcwcm.output_paths`).
+_OUTPUT_FILES = {"scenario": ("html",), "plan": ("plot",), "bench": ("json", "plot")}
 
 
 class _Parser(argparse.ArgumentParser):
     """argparse, but a usage mistake is one line on stderr and status 2."""
 
     def error(self, message: str) -> None:
-        sys.stderr.write(f"error: {message} (see '{self.prog} --help')\n")
+        sys.stderr.write(f"error: {one_line(message)} (see '{self.prog} --help')\n")
         sys.exit(EXIT_BAD_INPUT)
 
 
@@ -41,7 +52,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``mcwcm``."""
     parser = _Parser(prog="mcwcm", description="Wrench constraint matrices for multi-contact motion.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    a = sub.add_parser("analyze", help="classify a contact configuration and print its WCM")
+    a = sub.add_parser("analyze", help="classify a contact configuration and print its WCM", epilog=_limits_text(),
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     a.add_argument("file", help="configuration file (YAML or JSON)")
     a.add_argument("--com", nargs=3, type=_finite, metavar=("X", "Y", "Z"), help="point for the WCM (overrides the file's com)")
     a.add_argument("--json", action="store_true", help="print one JSON object instead of text")
@@ -61,7 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("name", choices=["chimney", "wall-top"], help="the scenario")
     pl.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
     pl.add_argument("--plot", metavar="PNG", help="write the CoM trajectory and margins as a figure")
-    pl.add_argument("--knots", type=int, default=20, metavar="N", help="intervals per phase (default 20, at least 2)")
+    pl.add_argument("--knots", type=int, default=20, metavar="N", help=f"intervals per phase (default 20, 2 to {MAX_KNOTS})")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
     b.add_argument("--json", metavar="PATH", help="write the results as JSON")
     b.add_argument("--plot", metavar="PNG", help="write a log-log plot of time against generators")
@@ -69,10 +81,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _limits_text() -> str:
+    rows = limits.describe()
+    width = max(len(what) for what, _ in rows)
+    return "input limits (see mcwcm.limits for the reasons):\n" + "\n".join(f"  {what:<{width}}  {rng}" for what, rng in rows)
+
+
+def _check_outputs(args) -> None:
+    """Every output path of the command, checked before any work (one line naming the flag)."""
+    for attr in _OUTPUT_FILES.get(args.command, ()):
+        if getattr(args, attr, None):
+            writable_file(getattr(args, attr), f"--{attr}")
+    if args.command == "demo":
+        writable_folder(args.replay, "--out")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run ``mcwcm`` with the given arguments; returns the exit status (0, 2 bad input, 3 solver)."""
     args = build_parser().parse_args(argv)
     try:
+        _check_outputs(args)
         if args.command == "analyze":
             return _analyze(args)
         if args.command == "demo":
@@ -85,19 +113,20 @@ def main(argv: list[str] | None = None) -> int:
 
         return run_cli(args)
     except (ConfigError, InvalidContact, InvalidWrench, MissingDependency) as exc:
-        sys.stderr.write(f"error: {exc}\n")
+        sys.stderr.write(f"error: {one_line(exc)}\n")
         return EXIT_BAD_INPUT
     except SolverError as exc:
-        sys.stderr.write(f"error: {exc} (solver {exc.solver}, status {exc.status!r:.80})\n")
+        sys.stderr.write(f"error: {one_line(exc)} (solver {exc.solver}, status {one_line(repr(exc.status), 80)})\n")
         return EXIT_SOLVER
     except McwcmError as exc:
-        sys.stderr.write(f"error: {exc}\n")
+        sys.stderr.write(f"error: {one_line(exc)}\n")
         return EXIT_SOLVER
 
 
 def _analyze(args) -> int:
     config = load_configuration(args.file)
-    result = analyze(config, args.com)
+    com = None if args.com is None else coordinates(args.com, "--com", ConfigError, limits.MAX_COORDINATE)
+    result = analyze(config, com)
     if args.json:
         print(json.dumps({"file": args.file, **result.to_json()}))
     else:
@@ -119,8 +148,8 @@ def _scenario(args) -> int:
 def _plan(args) -> int:
     from .controllers.scenario_plan import plan_summary, run_plan
 
-    if args.knots < 2:
-        raise InvalidContact(f"--knots must be at least 2, got {args.knots}")
+    if not 2 <= args.knots <= MAX_KNOTS:
+        raise ConfigError(f"--knots must be 2 to {MAX_KNOTS}, got {args.knots}")
     report = run_plan(args.name, args.knots, plot=args.plot)
     print(json.dumps(report) if args.json else plan_summary(report))
     return 0

@@ -27,19 +27,19 @@ Top-level ``name`` and ``description`` strings are allowed and ignored.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from .contact_set import ContactSet
-from .contacts import Contact, polygon, rectangle
+from .contacts import Contact, check_friction, polygon, rectangle
+from .documents import parse_document, read_text
 from .exceptions import ConfigError, InvalidContact
+from .limits import MAX_CONTACTS, MAX_COORDINATE, MAX_MASS
 from .linalg import rotation_from_z
 from .tolerances import MIN_NORMAL_NORM
-from .validation import positive_number, real_array, rotation_matrix, unit_vector, whole_number
+from .validation import coordinates, positive_number, rotation_matrix, show, unit_vector
 
 TOP_KEYS = {"com", "mass", "contacts", "name", "description"}
 CONTACT_KEYS = {"name", "position", "rectangle", "polygon", "normal", "rotation", "mu", "sides"}
@@ -65,23 +65,6 @@ class Configuration:
     source: str = ""
 
 
-class _StrictLoader(yaml.SafeLoader):
-    """A safe YAML loader that refuses duplicate keys instead of keeping the last one."""
-
-
-def _mapping_without_duplicates(loader, node, deep=False):
-    seen = set()
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node, deep=deep)
-        if key in seen:
-            raise ConfigError(f"duplicate key {key!r} (line {key_node.start_mark.line + 1})")
-        seen.add(key)
-    return loader.construct_mapping(node, deep=deep)
-
-
-_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_duplicates)
-
-
 def load_configuration(path) -> Configuration:
     """Read a configuration file (``.json`` as JSON, anything else as YAML).
 
@@ -89,29 +72,12 @@ def load_configuration(path) -> Configuration:
         ConfigError: the file is missing or unreadable, or anything in it is malformed.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{p}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{p}: cannot be read ({exc.__class__.__name__}: {exc})") from None
-    return parse_configuration(text, json_format=p.suffix.lower() == ".json", source=str(p))
+    return parse_configuration(read_text(p), json_format=p.suffix.lower() == ".json", source=str(p))
 
 
 def parse_configuration(text: str, json_format: bool = False, source: str = "<string>") -> Configuration:
-    """Parse configuration text; see `load_configuration`."""
-    try:
-        doc = json.loads(text) if json_format else yaml.load(text, Loader=_StrictLoader)
-    except json.JSONDecodeError as exc:
-        raise ConfigError(f"{source}: not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ConfigError(f"{source}: not valid YAML: {problem}{where}") from None
-    except RecursionError:
-        raise ConfigError(f"{source}: nested too deeply") from None
-    return configuration_from_document(doc, source)
+    """Parse configuration text (YAML 1.2 or JSON, read by `mcwcm.documents`); see `load_configuration`."""
+    return configuration_from_document(parse_document(text, json_format, source), source)
 
 
 def configuration_from_document(doc: object, source: str = "<document>") -> Configuration:
@@ -121,9 +87,9 @@ def configuration_from_document(doc: object, source: str = "<document>") -> Conf
     _check_mapping(doc, TOP_KEYS, "the top level")
     for key in ("name", "description"):
         if key in doc and not isinstance(doc[key], str):
-            raise ConfigError(f"{key} must be a string, got {doc[key]!r}")
-    com = real_array(doc["com"], (3,), "com", ConfigError) if doc.get("com") is not None else None
-    mass = positive_number(doc["mass"], "mass", ConfigError) if doc.get("mass") is not None else None
+            raise ConfigError(f"{key} must be a string, got {show(doc[key])}")
+    com = coordinates(doc["com"], "com", ConfigError, MAX_COORDINATE) if doc.get("com") is not None else None
+    mass = positive_number(doc["mass"], "mass", ConfigError, MAX_MASS, " kg") if doc.get("mass") is not None else None
     if "contacts" not in doc:
         raise ConfigError("contacts is missing: a configuration needs at least one contact")
     entries = doc["contacts"]
@@ -131,10 +97,16 @@ def configuration_from_document(doc: object, source: str = "<document>") -> Conf
         raise ConfigError(f"contacts must be a list, got {type(entries).__name__}")
     if not entries:
         raise ConfigError("contacts must hold at least one contact, got an empty list")
+    if len(entries) > MAX_CONTACTS:
+        raise ConfigError(f"contacts must hold at most {MAX_CONTACTS} entries (see mcwcm.limits), got {len(entries)}")
     contacts: list[Contact] = []
-    for i, entry in enumerate(entries):
-        contacts.extend(_contacts_of_entry(entry, f"contacts[{i}]"))
-    return Configuration(ContactSet(contacts), com, mass, source)
+    try:
+        for i, entry in enumerate(entries):
+            contacts.extend(_contacts_of_entry(entry, f"contacts[{i}]"))
+        contact_set = ContactSet(contacts)
+    except InvalidContact as exc:
+        raise ConfigError(str(exc)) from None
+    return Configuration(contact_set, com, mass, source)
 
 
 def _check_mapping(value: object, allowed: set[str], field: str) -> None:
@@ -142,7 +114,7 @@ def _check_mapping(value: object, allowed: set[str], field: str) -> None:
         raise ConfigError(f"{field} must be a mapping, got {type(value).__name__}")
     for key in value:
         if not isinstance(key, str) or key not in allowed:
-            raise ConfigError(f"{field} has an unknown key {key!r} (allowed: {', '.join(sorted(allowed))})")
+            raise ConfigError(f"{field} has an unknown key {show(key)} (allowed: {', '.join(sorted(allowed))})")
 
 
 def _contacts_of_entry(entry: object, f: str) -> list[Contact]:
@@ -157,29 +129,27 @@ def _contacts_of_entry(entry: object, f: str) -> list[Contact]:
         raise ConfigError(f"{f}.mu is missing")
     name = entry.get("name", f)
     if not isinstance(name, str):
-        raise ConfigError(f"{f}.name must be a string, got {name!r}")
-    mu = positive_number(entry["mu"], f"{f}.mu", ConfigError)
-    sides = whole_number(entry.get("sides", 4), f"{f}.sides", ConfigError, 3)
+        raise ConfigError(f"{f}.name must be a string, got {show(name)}")
+    mu, sides = check_friction(entry["mu"], entry.get("sides", 4), f)
     if "normal" in entry:
-        R = rotation_from_z(unit_vector(entry["normal"], f"{f}.normal", ConfigError, MIN_NORMAL_NORM))
+        frame = rotation_from_z(unit_vector(entry["normal"], f"{f}.normal", InvalidContact, MIN_NORMAL_NORM))
     else:
-        R = rotation_matrix(entry["rotation"], f"{f}.rotation", ConfigError)
-    try:
-        if "position" in entry:
-            return [Contact(real_array(entry["position"], (3,), f"{f}.position", ConfigError), R, mu, sides, name, f)]
-        if "rectangle" in entry:
-            rect = entry["rectangle"]
-            _check_mapping(rect, RECTANGLE_KEYS, f"{f}.rectangle")
-            for key in sorted(RECTANGLE_KEYS - set(rect)):
-                raise ConfigError(f"{f}.rectangle.{key} is missing")
-            return rectangle(rect["center"], R, rect["length"], rect["width"], mu, sides, name, field_prefix=f"{f}.rectangle")
-        poly = entry["polygon"]
-        _check_mapping(poly, POLYGON_KEYS, f"{f}.polygon")
-        for key in sorted(POLYGON_KEYS - set(poly)):
-            raise ConfigError(f"{f}.polygon.{key} is missing")
-        return polygon(poly["center"], R, poly["vertices"], mu, sides, name, field_prefix=f"{f}.polygon")
-    except InvalidContact as exc:
-        raise ConfigError(str(exc)) from None
+        frame = rotation_matrix(entry["rotation"], f"{f}.rotation", InvalidContact)
+    if "position" in entry:
+        return [Contact(entry["position"], frame, mu, sides, name, f)]
+    if "rectangle" in entry:
+        rect = _fields(entry["rectangle"], RECTANGLE_KEYS, f"{f}.rectangle")
+        return rectangle(rect["center"], frame, rect["length"], rect["width"], mu, sides, name, field_prefix=f"{f}.rectangle")
+    poly = _fields(entry["polygon"], POLYGON_KEYS, f"{f}.polygon")
+    return polygon(poly["center"], frame, poly["vertices"], mu, sides, name, field_prefix=f"{f}.polygon")
+
+
+def _fields(value: object, required: set[str], field: str) -> dict:
+    """A mapping with exactly the keys in `required`."""
+    _check_mapping(value, required, field)
+    for key in sorted(required - set(value)):
+        raise ConfigError(f"{field}.{key} is missing")
+    return value
 
 
 __all__ = ["Configuration", "configuration_from_document", "load_configuration", "parse_configuration"]

@@ -110,7 +110,7 @@ def test_plan_json_has_knots_and_phases(capsys, tmp_path):
 
 def test_plan_with_too_few_knots_is_a_usage_error():
     res = run("plan", "chimney", "--knots", "1")
-    assert res.returncode == 2 and "error: --knots must be at least 2, got 1" in res.stderr
+    assert res.returncode == 2 and "error: --knots must be 2 to 100, got 1" in res.stderr
 
 
 def test_unknown_scenario_is_a_usage_error():
