@@ -15,7 +15,7 @@ from .exceptions import (
     UnknownName,
     UnreachableStance,
 )
-from .feasibility import wrench_feasible_lp, wrench_residual_lp
+from .feasibility import wrench_feasible_lp, wrench_relative_residual_lp, wrench_residual_lp
 from .force_cone import ForceCone
 from .phases import ContactPhase
 from .wcm import GRAVITY, WCM
@@ -42,5 +42,6 @@ __all__ = [
     "pyramid_generators_local",
     "rectangle",
     "wrench_feasible_lp",
+    "wrench_relative_residual_lp",
     "wrench_residual_lp",
 ]

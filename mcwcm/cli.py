@@ -10,6 +10,7 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 from importlib import resources
 from pathlib import Path
@@ -34,17 +35,31 @@ _OUTPUT_FILES = {"scenario": ("html",), "plan": ("plot",), "bench": ("json", "pl
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage mistake is one line on stderr and status 2."""
+    """argparse, but a usage mistake is one line on stderr and status 2.
+
+    Negative numbers in any spelling (``--com -1e-3 0 0.9``) are values, not options: argparse's
+    own pattern only knows ``-1`` and ``-.5``.
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str) -> None:
         sys.stderr.write(f"error: {one_line(message)} (see '{self.prog} --help')\n")
         sys.exit(EXIT_BAD_INPUT)
 
 
+_NEGATIVE_NUMBER = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^-(?:inf|nan)$", re.IGNORECASE)
+
+
 def _finite(text: str) -> float:
-    x = float(text)
+    try:
+        x = float(text)
+    except ValueError:
+        x = math.nan
     if not math.isfinite(x):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {one_line(repr(text), 60)}")
     return x
 
 

@@ -30,8 +30,8 @@ import numpy as np
 from .exceptions import SolverError
 from .hull import hull_facets
 from .linalg import complement_of_direction, positive_null_combination, span_and_complement
-from .lp import max_support_direction
-from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, RANK_RTOL
+from .lp import centred_direction, max_support_direction
+from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, RANK_RTOL, WELL_CENTRED_MARGIN
 
 
 @dataclass(frozen=True)
@@ -78,7 +78,7 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
         span, complement = span_and_complement(Gs, RANK_RTOL)
     r = d if span is None else span.shape[1]
     if r == d and y_ok:
-        A = _pointed_facets(Gs, y, frame)
+        A = _centred_facets(Gs, y, frame)
         result = ConeFacets(A, np.zeros((0, d)), d, 0, used_lp=False)
     else:
         H = span.T @ Gs  # coordinates in the span, shape (r, N)
@@ -97,7 +97,7 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
         else:
             Q = lin_complement if lineality else np.eye(r)  # (r, r - l)
             Hp = Q.T @ H[:, ~inside_lineality]
-            A = _pointed_facets(Hp, Q.T @ yr, None) @ Q.T @ span.T  # orthonormal maps: rows stay unit
+            A = _centred_facets(Hp, Q.T @ yr, None) @ Q.T @ span.T  # orthonormal maps: rows stay unit
         result = ConeFacets(A, complement.T.copy(), r, lineality, used_lp=used_lp)
     _check_generators(result, Gs)
     return result
@@ -112,6 +112,24 @@ def _clearly_full_rank(Gs: np.ndarray) -> bool:
     """
     eig = np.linalg.eigvalsh(Gs @ Gs.T)
     return bool(eig[0] > CLEAR_RANK_RTOL * eig[-1])
+
+
+def _centred_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> np.ndarray:
+    """`_pointed_facets` with y when y is well centred, else (or when Qhull fails) with the best-centred y.
+
+    Each generator is scaled by 1 / (y_hat . h): a y nearly orthogonal to some generator spreads the
+    projected points over a factor 1 / margin, and Qhull's merging then loses facets of nearly
+    coplanar points (seen: margin 2.6e-4, points 440 apart, a duplicated-ridge error; with the
+    centred y, margin 0.107 and the exact 619 facets cdd finds). The cone and its facets do not
+    depend on y, only the conditioning does.
+    """
+    margin = float(np.min((y / np.linalg.norm(y)) @ H))
+    if margin >= WELL_CENTRED_MARGIN:
+        try:
+            return _pointed_facets(H, y, frame)
+        except SolverError:
+            pass
+    return _pointed_facets(H, centred_direction(H), None)
 
 
 def _pointed_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> np.ndarray:

@@ -11,7 +11,18 @@ except ImportError:  # pragma: no cover - a scipy without it uses the public Con
     _Qhull = None
 
 from .exceptions import SolverError
-from .tolerances import ROW_MERGE_TOL
+from .tolerances import FACET_TIGHTNESS_TOL, ROW_MERGE_TOL
+
+#: Qhull's options, in the order tried. 'Qx' (exact pre-merges, what ConvexHull passes in 5-D and
+#: up) first. Nearly coplanar points, such as the corners of one surface that share a frame, can
+#: make it stop on a duplicated ridge (QH6271, seen on a valid 14-contact configuration found by
+#: fuzzing); then 'Q14' merges the pinched vertices that create the duplicated ridge, and 'Q12'
+#: accepts the wide merge. None of them joggles the input; the answer of a retry is checked.
+_OPTIONS_5D = (b"Qx", b"Qx Q14", b"Qx Q12")
+_OPTIONS_LOW = (b"", b"Q14", b"Q12")
+
+#: Qhull's message for a duplicated ridge, the one failure a retry with other options can mend.
+_DUPRIDGE = "QH6271"
 
 
 def hull_facets(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -35,21 +46,37 @@ def hull_facets(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if e == 1:
         q = points[:, 0]
         return np.array([[-1.0], [1.0]]), np.array([q.min(), -q.max()])
-    try:
-        eq = _merged_facets(points)
-        if eq is None:
-            eq = merge_rows(ConvexHull(points).equations)
-    except QhullError as exc:
-        first = str(exc).strip().splitlines()[0]
-        raise SolverError(f"qhull failed on {n} points in {e}-D: {first}", solver="qhull", status=str(exc)) from None
-    return eq[:, :e], eq[:, e]
+    for attempt, options in enumerate(_OPTIONS_5D if e > 4 else _OPTIONS_LOW):
+        try:
+            eq = _merged_facets(points, options)
+            if eq is None:
+                eq = merge_rows(ConvexHull(points, qhull_options=options.decode() or None).equations)
+        except QhullError as exc:
+            message = str(exc).strip()
+            if _DUPRIDGE in message and options != (_OPTIONS_5D if e > 4 else _OPTIONS_LOW)[-1]:
+                continue
+            first = message.splitlines()[0]
+            raise SolverError(f"qhull failed on {n} points in {e}-D: {first}", solver="qhull", status=message) from None
+        if attempt:
+            _check_tight(points, eq, options)
+        return eq[:, :e], eq[:, e]
+    raise AssertionError("unreachable: the last options either answer or raise")  # pragma: no cover
 
 
-def _merged_facets(points: np.ndarray) -> np.ndarray | None:
+def _check_tight(points: np.ndarray, eq: np.ndarray, options: bytes) -> None:
+    """After a retry: every facet holds every point and touches at least e of them (a facet of a hull in R^e)."""
+    e = points.shape[1]
+    dist = points @ eq[:, :e].T + eq[:, e]
+    on_facet = (np.abs(dist) <= FACET_TIGHTNESS_TOL).sum(axis=0)
+    if float(dist.max()) > FACET_TIGHTNESS_TOL or int(on_facet.min()) < e:
+        raise SolverError(f"qhull with options '{options.decode()}' gave facets that are not tight (a wide merge)",
+                          solver="qhull", status="facet check failed")
+
+
+def _merged_facets(points: np.ndarray, options: bytes) -> np.ndarray | None:
     """Qhull's facet hyperplanes without triangulation, or None when the interface is not there."""
     if _Qhull is None:
         return None
-    options = b"Qx" if points.shape[1] > 4 else b""  # what ConvexHull passes, less 'Qt'
     try:
         qhull = _Qhull(b"i", np.ascontiguousarray(points, dtype=float), options)
     except (TypeError, AttributeError):  # pragma: no cover - a changed private interface

@@ -61,7 +61,7 @@ MAX_DOCUMENT_DEPTH = 32
 def describe() -> list[tuple[str, str]]:
     """The limits as (what, range) pairs, for the README and ``mcwcm analyze --help``."""
     return [
-        ("coordinates (positions, points, CoM)", f"|x| <= {MAX_COORDINATE:g} m"),
+        ("coordinates (positions, points, CoM)", f"each within ±{MAX_COORDINATE:g} m"),
         ("surface lengths, widths, vertex coordinates", f"<= {MAX_LENGTH:g} m"),
         ("mu", f"{MIN_MU:g} to {MAX_MU:g}"),
         ("pyramid sides", f"3 to {MAX_SIDES}"),

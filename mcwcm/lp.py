@@ -2,6 +2,7 @@
 
 * `paper_lp`: the paper's eq. 5, kept so that its (v, s) can be compared with the exact decision.
 * `max_support_direction`: splits a cone's generators into its lineality space and the rest.
+* `centred_direction`: the direction best centred in a pointed cone, for a well-conditioned hull.
 * `residual_to_cone`: the ground truth of feasibility, min |G a - w|_1 over a >= 0.
 """
 
@@ -63,6 +64,30 @@ def max_support_direction(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     bounds = [(None, None)] * r + [(0.0, 1.0)] * N
     res = _solve(c, A_ub=A_ub, b_ub=np.zeros(N), bounds=bounds)
     return res.x[:r], res.x[r:] < LINEALITY_SUPPORT_THRESHOLD
+
+
+def centred_direction(H: np.ndarray) -> np.ndarray:
+    """The unit y that maximises min_j y . h_j: the direction best centred in a pointed cone.
+
+    Solved as max t subject to H^T y >= t 1, |y_i| <= 1 (the box keeps the LP bounded; the optimum
+    direction is then normalised).
+
+    Args:
+        H: Shape (e, N), unit columns spanning a pointed, full-dimensional cone.
+
+    Returns:
+        Shape (e,), unit norm.
+
+    Raises:
+        SolverError: HiGHS failed, or the cone has no interior direction (t <= 0).
+    """
+    e, N = H.shape
+    c = np.concatenate([np.zeros(e), [-1.0]])
+    A_ub = np.hstack([-H.T, np.ones((N, 1))])
+    res = _solve(c, A_ub=A_ub, b_ub=np.zeros(N), bounds=[(-1.0, 1.0)] * e + [(None, None)])
+    if res.x[e] <= 0.0:
+        raise SolverError("the cone has no interior direction: it is not pointed", solver="highs", status="t <= 0")
+    return res.x[:e] / np.linalg.norm(res.x[:e])
 
 
 def residual_to_cone(G: np.ndarray, w: np.ndarray) -> float:

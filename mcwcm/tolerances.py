@@ -45,6 +45,16 @@ CLEAR_RANK_RTOL = 1e-8
 #: differ by far more than 1e-8.
 ROW_MERGE_TOL = 1e-8
 
+#: The hull of a pointed cone is taken with a given central direction y only when every unit
+#: generator has y . g >= this; below it the projected points spread over more than 100 times the
+#: unit and the best-centred direction is worth its LP (about 2 ms).
+WELL_CENTRED_MARGIN = 1e-2
+
+#: After Qhull retried with other options, a facet must hold every point and touch at least e of
+#: them within this distance (points are unit-scale projections of unit generators): exact facets
+#: meet their points to about 1e-15, a wide merge misses them by far more than 1e-9.
+FACET_TIGHTNESS_TOL = 1e-9
+
 #: Every generator must satisfy every computed row up to this (rows are unit, generators are
 #: scaled to unit force part): the post-condition that catches a wrong facet before it is used.
 GENERATOR_CHECK_TOL = 1e-7

@@ -191,3 +191,98 @@ def test_a_closed_pipe_ends_quietly(tmp_path):
     proc.stdout.close()
     proc.wait(timeout=120)
     assert proc.returncode == 141 and "Traceback" not in proc.stderr.read().decode()
+
+
+# --- bad input found by hand and by fuzzing: one line, status 2, no traceback ---------------------
+
+def _point(position="[0, 0, 0]", mu=0.5, sides=4, extra=""):
+    return f"contacts:\n  - {{position: {position}, normal: [0, 0, 1], mu: {mu}, sides: {sides}}}\n{extra}"
+
+
+BAD_FILES = {
+    "non-scalar key": ("? [1, 2]\n: 3\n" + _point(), "mapping key must be a plain name"),
+    "300-digit mass": (_point(extra="mass: " + "9" * 300), "mass must be at most 1e+06 kg"),
+    "300-digit position": (_point(position="[" + "1" * 300 + ", 0, 0]"), "contacts[0].position must lie within"),
+    "300-digit mu": (_point(mu="9" * 300), "contacts[0].mu must lie within [1e-06, 1000]"),
+    "5000-digit mu": (_point(mu="9" * 5000), "contacts[0].mu must be finite"),
+    "sides 1e13": (_point(sides=10**13), "contacts[0].sides must be at most 64"),
+    "sides 20000": (_point(sides=20000), "contacts[0].sides must be at most 64"),
+    "ragged vertices": ("contacts:\n  - {polygon: {center: [0, 0, 0], vertices: [[0, 0], [1], [0, 1]]}, normal: [0, 0, 1], mu: 0.5}\n",
+                        "contacts[0].polygon.vertices must have shape (3, 2), got a ragged value"),
+    "alias bomb": ("a0: &a0 [0, 0, 0, 0, 0, 0, 0, 0, 0]\n"
+                   + "".join(f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 9) + "]\n" for i in range(1, 10))
+                   + "com: *a9\ncontacts: []\n", "expands to more than"),
+    "rotation with NaN": ("contacts:\n  - {position: [0, 0, 0], rotation: [[.nan, 0, 0], [0, 1, 0], [0, 0, 1]], mu: 0.5}\n",
+                          "contacts[0].rotation must be finite"),
+    "polygon with NaN": ("contacts:\n  - {polygon: {center: [0, 0, 0], vertices: [[0, 0], [.nan, 0], [0, 1]]}, "
+                         "normal: [0, 0, 1], mu: 0.5}\n", "contacts[0].polygon.vertices must be finite"),
+    "1e200 m rectangle": ("contacts:\n  - {rectangle: {center: [0, 0, 0], length: 1e200, width: 1e200}, "
+                          "normal: [0, 0, 1], mu: 0.5}\n", "contacts[0].rectangle.length must be at most 1e+06 m"),
+    "duplicate JSON key": ('{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1], "mu": -5, "mu": 0.8}]}', "duplicate key 'mu'"),
+    "YAML 1.1 yes": (_point(mu="yes"), "contacts[0].mu must be a number, got 'yes'"),
+}
+
+
+@pytest.mark.parametrize("name", BAD_FILES)
+def test_bad_files_are_one_line_and_status_2(name, tmp_path):
+    text, message = BAD_FILES[name]
+    path = tmp_path / ("bad.json" if text.startswith("{") else "bad.yaml")
+    path.write_text(text)
+    res = run("analyze", path, "--json")
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and res.stdout == "" and "Traceback" not in res.stderr and "Warning" not in res.stderr, res.stderr
+    assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], res.stderr
+
+
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["analyze", "{flat}", "--com", "1e300", "0", "0"], "error: --com must lie within ±1e+06 m"),
+        (["analyze", "{flat}", "--com", "0x10", "0", "0"], "error: argument --com: must be a finite number, got '0x10'"),
+        (["analyze", "/dev/zero"], "error: /dev/zero: larger than 16 MiB"),
+        (["analyze", "{newline}"], "a\\nb.yaml: no such file"),
+        (["plan", "wall-top", "--knots", "100000"], "error: --knots must be 2 to 100, got 100000"),
+    ],
+)
+def test_bad_arguments_are_one_line_and_status_2(args, message, tmp_path):
+    paths = {"flat": EXAMPLES["flat_ground.yaml"], "newline": tmp_path / "a\nb.yaml"}
+    res = run(*[a.format(**paths) for a in args])
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and len(lines) == 1 and message in lines[0] and "Traceback" not in res.stderr, res.stderr
+
+
+def test_negative_numbers_in_any_spelling_are_values():
+    assert cli.main(["analyze", str(EXAMPLES["flat_ground.yaml"]), "--com", "-1e-3", "-.5", "0.9"]) == 0
+
+
+def _unwritable(tmp_path) -> dict:
+    (tmp_path / "a_file").write_text("")
+    return {"missing": str(tmp_path / "no" / "such" / "x.png"), "under_a_file": str(tmp_path / "a_file" / "x.png"),
+            "read_only": "/proc/mcwcm-cannot-write-here.png", "a_folder": str(tmp_path)}
+
+
+@pytest.mark.parametrize("where", ["missing", "under_a_file", "read_only", "a_folder"])
+@pytest.mark.parametrize("command", [["plan", "wall-top", "--plot"], ["scenario", "chimney", "--html"], ["bench", "--quick", "--json"],
+                                     ["bench", "--quick", "--plot"], ["demo", "--out"]])
+def test_outputs_that_cannot_be_written_fail_before_any_work(command, where, tmp_path, monkeypatch, capsys):
+    from mcwcm.controllers import scenario_plan
+    from mcwcm.robots import report
+
+    import mcwcm.benchmark
+
+    def work(*args, **kwargs):
+        raise AssertionError("the work started before the output was checked")
+
+    for module, name in [(scenario_plan, "run_plan"), (report, "run_scenario"), (mcwcm.benchmark, "run"), (cli, "analyze")]:
+        monkeypatch.setattr(module, name, work)
+    target = _unwritable(tmp_path)[where]
+    if command[0] == "demo" and where == "a_folder":
+        target = str(tmp_path / "a_file")  # a folder is what --out wants; a file is not
+    if command[0] == "demo" and where == "missing":  # an output folder that is missing is made
+        with pytest.raises(AssertionError, match="the work started"):
+            cli.main([*command, target])
+        assert Path(target).is_dir()
+        return
+    assert cli.main([*command, target]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"error: --{command[-1].lstrip('-')} "), err

@@ -24,3 +24,11 @@ def test_readme_starts_with_the_two_commands_that_ci_runs():
     assert len(commands) == 2 and commands[0].endswith("mcwcm demo")
     ci = (README.parent / ".ci" / "run").read_text()
     assert commands[1] in ci
+
+
+def test_readme_states_the_input_limits_the_code_enforces():
+    from mcwcm import limits
+
+    text = README.read_text()
+    for what, allowed in limits.describe():
+        assert f"| {what} | {allowed} |" in text, f"README's input limits miss or misstate: {what}"
