@@ -30,6 +30,12 @@ from .exceptions import ConfigError
 from .limits import MAX_DOCUMENT_DEPTH, MAX_DOCUMENT_VALUES, MAX_FILE_BYTES
 from .validation import one_line, shown_path
 
+#: Texts longer than this are first counted event by event, stopping at MAX_DOCUMENT_VALUES: libyaml
+#: composes the whole node graph before the count below can see it, which for a 15 MB file of
+#: 200,000 contacts takes 27 s, while counting its first million events takes 0.75 s. Smaller texts
+#: hold too few values for the difference to matter.
+_EVENT_COUNT_BYTES = 1024 * 1024
+
 #: Python refuses to convert integers of more than 4300 digits to or from text; longer integer
 #: literals are read as floats (so they overflow to inf, which every numeric field refuses).
 _MAX_INT_DIGITS = 4000
@@ -187,6 +193,8 @@ def _parse_json(text: str) -> object:
 
 
 def _parse_yaml(text: str) -> object:
+    if len(text) > _EVENT_COUNT_BYTES:
+        _count_events(text)
     loader = _Yaml12Loader(text)
     try:
         node = loader.get_single_node()
@@ -196,6 +204,23 @@ def _parse_yaml(text: str) -> object:
         return loader.construct_document(node)
     finally:
         loader.dispose()
+
+
+def _count_events(text: str) -> None:
+    """Refuse a text with more than MAX_DOCUMENT_VALUES values, counting the parser's events (no nodes built)."""
+    loader = _Yaml12Loader(text)
+    count = 0
+    try:
+        while loader.check_event():
+            if isinstance(loader.get_event(), _NODE_EVENTS):
+                count += 1
+                if count > MAX_DOCUMENT_VALUES:
+                    raise ConfigError(f"the document has more than {MAX_DOCUMENT_VALUES:,} values")
+    finally:
+        loader.dispose()
+
+
+_NODE_EVENTS = (yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent, yaml.AliasEvent)
 
 
 def _check_nodes(root) -> None:

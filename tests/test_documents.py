@@ -204,3 +204,14 @@ def test_a_document_of_the_largest_allowed_size_still_loads_quickly_enough_to_ch
     n = min(MAX_DOCUMENT_VALUES // 4, 200_000)
     doc = parse_document(json.dumps({"x": list(range(n))}), json_format=True)
     assert len(doc["x"]) == n and isinstance(np.asarray(doc["x"]).sum(), np.integer)
+
+
+def test_a_large_text_with_too_many_values_is_refused_by_counting_events(monkeypatch):
+    built = []
+    monkeypatch.setattr(documents, "_check_nodes", lambda node: built.append(node))
+    line = "  - {position: [0.1, 0.2, 0.3], normal: [0, 0, 1], mu: 0.5}\n"
+    text = "contacts:\n" + line * (MAX_DOCUMENT_VALUES // 8)
+    assert len(text) > documents._EVENT_COUNT_BYTES
+    with pytest.raises(mcwcm.ConfigError, match="more than 1,000,000 values"):
+        parse_document(text)
+    assert not built, "the node graph was composed before the count refused it"
