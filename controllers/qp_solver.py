@@ -2,7 +2,7 @@
 
     minimise ½ xᵀ H x + gᵀ x   subject to   A x = b,   l <= C x <= u,   l_box <= x <= u_box
 
-The call sequence is the one STACK.md found safe (a warm start with no previous result crashes
+The call sequence is the one found safe (docs/solvers.md, proxsuite) (a warm start with no previous result crashes
 proxsuite 0.8.0): the first `solve` runs `init` with the default initial guess and one `solve`,
 then switches to `WARM_START_WITH_PREVIOUS_RESULT`; every later call is `update` + `solve`.
 `tests/test_whole_body_qp.py` runs this sequence for thousands of ticks in a subprocess.

@@ -6,7 +6,7 @@
                W_c (A_g q̈ + Ȧ_g v - [m g; 0]) >= 0     the phase's WCM shifted to the CoM c
                q̈_min <= q̈_j <= q̈_max                    joints (`tasks.JointLimits`)
 
-A_g q̈ + Ȧ_g v = ḣ is the centroidal momentum rate (PAPER.md §5), so the last block says the
+A_g q̈ + Ȧ_g v = ḣ is the centroidal momentum rate (the paper's section 5; docs/equations.md), so the last block says the
 contact wrench the motion needs, [m c̈ - m g; L̇] about the CoM, lies in the contacts' cone. The
 WCM is computed once per phase and shifted every tick (eq. 14); a phase whose contacts allow any
 CoM acceleration has no rows at all.

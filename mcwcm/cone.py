@@ -5,7 +5,7 @@ For generators g_j (columns of G, shape (d, N)) the cone C = {G a : a >= 0} is w
     E x = 0        (equality rows: C lies in a proper subspace when G has rank < d)
     A x >= 0       (one unit row per facet of C, none redundant)
 
-Case by case (PAPER.md, section 3):
+Case by case (the paper's section 3 and the cases it leaves open; docs/equations.md):
 
 * Fast path, the paper's second case: G has full rank and a y with y . g_j > 0 for all j is known
   (y = (v, 0) from the force cone). Every generator is scaled to y . g = 1, the points are written

@@ -3,7 +3,7 @@
 Every mistake is a ConfigError whose message names the field, e.g.
 ``contacts[1].mu must be > 0, got -0.5``.
 
-Format (DESIGN.md)::
+Format (also in the README)::
 
     com: [0.0, 0.0, 0.9]          # optional, world frame, m: the point for the WCM
     mass: 90.0                    # optional, kg

@@ -27,7 +27,7 @@ def paper_lp(U: np.ndarray) -> tuple[np.ndarray, float]:
 
     The optimum is s = -1 when some v has v . u_j > 0 for every generator (v is then scaled up to
     reach it), and s = 0 otherwise; s = 0 alone does not prove that every force is feasible
-    (PAPER.md, section 2). The paper's free v is boxed to |v_i| <= 1e6 so that HiGHS returns a
+    (a line of forces plus forces on one side of it; docs/equations.md). The paper's free v is boxed to |v_i| <= 1e6 so that HiGHS returns a
     bounded vertex; this changes nothing, since any valid v can be scaled into that box.
 
     Args:

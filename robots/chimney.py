@@ -1,4 +1,4 @@
-"""Scenario 1 of the paper: climbing between two vertical walls (PAPER.md §6).
+"""Scenario 1 of the paper: climbing between two vertical walls (the paper's section 6).
 
 The scene (`chimney_scene`): two parallel walls, inner faces at y = ±spacing/2, no ground. Only
 the hands (palm patches) and the soles' front edges touch the walls. The cycle's three stances:

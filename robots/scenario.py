@@ -111,7 +111,7 @@ def _median_ms(step, runs: int) -> float:
 def _cdd(G: np.ndarray) -> int | None:
     """Cdd's row count for cone(G), or None when pycddlib is missing or fails.
 
-    Its float mode can report a "numerical inconsistency" on these cones (see STACK.md).
+    Its float mode can report a "numerical inconsistency" on these cones (docs/solvers.md, cdd).
     """
     try:
         return cdd_span_to_face(G)

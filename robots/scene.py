@@ -190,7 +190,7 @@ def ground_block(size: float = 8.0, thickness: float = 0.2) -> Block:
 
 
 def chimney_scene(spacing: float, mu: float = 0.8, height: float = 3.0, length: float = 2.0, thickness: float = 0.3) -> Scene:
-    """Two parallel vertical walls, their inner faces at y = ±spacing/2, no ground (PAPER.md §6).
+    """Two parallel vertical walls, their inner faces at y = ±spacing/2, no ground (the paper's section 6).
 
     The walls run along x for `length` and from z = 0 to z = `height`.
     """

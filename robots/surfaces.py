@@ -3,7 +3,7 @@
 A surface is a frame fixed to one link of the robot, whose z axis is the surface's *outward*
 normal (out of the robot, into the scene), with the contact points ("corners") lying in its
 x-y plane. A contact on a surface has the opposite normal: the scene's normal, pointing into the
-robot (DESIGN.md's contact convention).
+robot (the contact convention of docs/architecture.md).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Configuration files: the format of DESIGN.md, every bad input, and a fuzzer."""
+"""Configuration files: the format of the README, every bad input, and a fuzzer."""
 
 from __future__ import annotations
 

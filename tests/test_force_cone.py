@@ -95,7 +95,7 @@ def test_separating_direction_is_valid_and_matches_the_paper_lp(rng):
 
 def test_dual_cone_without_interior_is_not_arbitrary():
     # a line of forces (+-x) and forces that only push up: s = 0 in the paper's LP, yet -z is not
-    # available, so the acceleration is not arbitrary (PAPER.md section 2)
+    # available, so the acceleration is not arbitrary (docs/equations.md, the case s = 0)
     U = np.array([[1.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, -1.0], [0.0, 0.0, 1.0, 1.0]])
     fc = classify_force_cone(U)
     assert not fc.arbitrary and fc.v is None and fc.margin == 0.0

@@ -10,7 +10,7 @@ from mcwcm.controllers.qp_solver import INFINITY, DenseQP, kkt_residuals
 
 # A control loop's QP: 38 variables, 24 equalities, 300 inequalities, a box; the data drift a
 # little every tick, as a robot's do. The sequence is DenseQP's own (init + solve once, then
-# WARM_START_WITH_PREVIOUS_RESULT with update + solve), which STACK.md warns can crash.
+# WARM_START_WITH_PREVIOUS_RESULT with update + solve), which docs/solvers.md warns can crash.
 LOOP = textwrap.dedent("""
     import numpy as np
     from mcwcm.controllers.qp_solver import INFINITY, DenseQP

@@ -1,4 +1,4 @@
-"""Each degenerate family of cones (PAPER.md section 3) has its own test against the LP."""
+"""Each degenerate family of cones (docs/equations.md) has its own test against the LP."""
 
 from __future__ import annotations
 
