@@ -92,7 +92,7 @@ def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: Conta
     from .torques import torque_limits
 
     model, data = robot.model, robot.data
-    weight = robot.mass * 9.81
+    weight = robot.weight
     tau0 = np.asarray(pin.rnea(model, data, terms.q, terms.v, qdd))  # with no contact forces
     # forces in units of the weight, so that every column of the LP is of one scale
     J = weight * point_jacobians(terms, points or ContactPoints(contact_set))  # Shape (3n, nv)

@@ -20,7 +20,7 @@ from functools import cached_property
 
 import numpy as np
 
-from mcwcm.exceptions import InvalidContact, MissingDependency, SolverError
+from mcwcm.exceptions import InvalidArgument, MissingDependency, SolverError
 from mcwcm.phases import ContactPhase, check_sequence
 from mcwcm.validation import positive_number, real_array, whole_number
 from mcwcm.wcm import GRAVITY
@@ -132,22 +132,22 @@ class CoMPlanner:
     def __init__(self, phases, mass: float, start, goal, references=None, regions=None,
                  options: PlannerOptions | None = None, formulation: str = "wcm") -> None:
         self.phases: tuple[ContactPhase, ...] = check_sequence(phases)
-        self.mass = positive_number(mass, "mass", InvalidContact)
-        self.start = real_array(start, (3,), "start", InvalidContact)
-        self.goal = real_array(goal, (3,), "goal", InvalidContact)
+        self.mass = positive_number(mass, "mass", InvalidArgument)
+        self.start = real_array(start, (3,), "start", InvalidArgument)
+        self.goal = real_array(goal, (3,), "goal", InvalidArgument)
         self.options = options or PlannerOptions()
-        whole_number(self.options.knots_per_phase, "knots_per_phase", InvalidContact, 2)
+        whole_number(self.options.knots_per_phase, "knots_per_phase", InvalidArgument, 2)
         if formulation not in FORMULATIONS:
-            raise InvalidContact(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
+            raise InvalidArgument(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
         self.formulation = formulation
         P = len(self.phases)
-        self.regions = [None] * P if regions is None else [None if r is None else real_array(r, (2, 3), f"regions[{i}]", InvalidContact)
+        self.regions = [None] * P if regions is None else [None if r is None else real_array(r, (2, 3), f"regions[{i}]", InvalidArgument)
                                                            for i, r in enumerate(regions)]
         if len(self.regions) != P:
-            raise InvalidContact(f"regions must have one entry per phase ({P}), got {len(self.regions)}")
+            raise InvalidArgument(f"regions must have one entry per phase ({P}), got {len(self.regions)}")
         if references is None:
             references = [0.5 * (self.start + self.goal) if r is None else r.mean(axis=0) for r in self.regions]
-        self.references = real_array(references, (P, 3), "references", InvalidContact)
+        self.references = real_array(references, (P, 3), "references", InvalidArgument)
         # the WCM of each phase, computed once (the planner shifts it to every knot)
         self.wcms = [p.contact_set.wcm(r) for p, r in zip(self.phases, self.references, strict=True)]
         if self.options.prune_tol is not None:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mcwcm.contact_set import ContactSet
-from mcwcm.exceptions import InvalidContact
+from mcwcm.exceptions import InvalidArgument
 
 from .dynamics_terms import DynamicsTerms, dynamics_terms
 from .force_distribution import ForceDistributor
@@ -93,11 +93,11 @@ class WholeBodyController:
                  torque_limits: bool = False, settings: TaskSettings | None = None, dt: float = 1e-3,
                  friction_safety: float = FRICTION_SAFETY) -> None:
         if formulation not in FORMULATIONS:
-            raise InvalidContact(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
+            raise InvalidArgument(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
         if torque_limits and formulation != "forces":
-            raise InvalidContact("torque_limits needs the force variables: use formulation='forces'")
+            raise InvalidArgument("torque_limits needs the force variables: use formulation='forces'")
         if not 0.0 < friction_safety <= 1.0:
-            raise InvalidContact(f"friction_safety must be in (0, 1], got {friction_safety!r}")
+            raise InvalidArgument(f"friction_safety must be in (0, 1], got {friction_safety!r}")
         self.robot, self.reference, self.formulation = robot, reference, formulation
         self.contact_sets = [ContactSet(dataclasses.replace(c, mu=c.mu * friction_safety) for c in cs)
                              for cs in contact_sets]
@@ -116,13 +116,13 @@ class WholeBodyController:
         """The command for the measured state (q Shape (nq,), v Shape (nv,)) at time t.
 
         Raises:
-            InvalidContact: q or v has the wrong shape or is not finite (a bad state gets an
+            InvalidArgument: q or v has the wrong shape or is not finite (a bad state gets an
                 error, not a command computed from NaN).
         """
         t0 = time.perf_counter()
         finite = bool(np.isfinite(q).all() and np.isfinite(v).all())
         if q.shape != (self.robot.nq,) or v.shape != (self.robot.nv,) or not finite:
-            raise InvalidContact(f"q and v must be finite arrays of shape ({self.robot.nq},) and ({self.robot.nv},), "
+            raise InvalidArgument(f"q and v must be finite arrays of shape ({self.robot.nq},) and ({self.robot.nv},), "
                                  f"got shapes {q.shape}, {v.shape}" + ("" if finite else " with non-finite entries"))
         ref_obj = self.reference
         k = ref_obj.phase_at(t)

@@ -37,9 +37,9 @@ EDGE_DAMPING = 1e-9
 RANGE_RTOL = 1e-10
 #: The answer's residual |Σ wrench - w| accepted as exact, relative to 1 + |w|.
 RESIDUAL_TOL = 1e-9
-#: A face value a · f above -FACE_TOL (1 + |f|) counts as inside the pyramid (rounding); a face
+#: A face value a · f above -PYRAMID_FACE_TOL (1 + |f|) counts as inside the pyramid (rounding); a face
 #: at most this far from zero is active. Likewise for the active faces' multipliers.
-FACE_TOL = 1e-10
+PYRAMID_FACE_TOL = 1e-10
 
 
 def pyramid_faces(contact) -> np.ndarray:
@@ -167,10 +167,10 @@ class ForceDistributor:
         or None).
         """
         norms = np.linalg.norm(forces, axis=1)
-        unloaded = norms <= FACE_TOL * (1.0 + norms.max())
+        unloaded = norms <= PYRAMID_FACE_TOL * (1.0 + norms.max())
         f = forces.ravel()
         loaded_faces = ~unloaded[self._face_owner]
-        active = (self._faces @ f <= FACE_TOL * (1.0 + np.linalg.norm(f))) & loaded_faces
+        active = (self._faces @ f <= PYRAMID_FACE_TOL * (1.0 + np.linalg.norm(f))) & loaded_faces
         cols = ~np.repeat(unloaded, 3)
         edges = unloaded[self._edge_owner] if unloaded.any() else None
         return cols, self._faces[active][:, cols], self._faces[~active & loaded_faces], edges
@@ -198,10 +198,10 @@ class ForceDistributor:
             return None
         f = np.zeros(A.shape[1])
         f[cols] = B.T @ y
-        scale = FACE_TOL * (1.0 + np.abs(y).max())
+        scale = PYRAMID_FACE_TOL * (1.0 + np.abs(y).max())
         if y[6:].min(initial=0.0) < -scale:
             return None
-        if (F_inactive @ f).min(initial=0.0) < -FACE_TOL * (1.0 + np.linalg.norm(f)):
+        if (F_inactive @ f).min(initial=0.0) < -PYRAMID_FACE_TOL * (1.0 + np.linalg.norm(f)):
             return None
         if unloaded_edges is not None:
             descent = self._E.T @ (A.T @ y[:6])  # Shape (N,): each edge's A_iᵀ λ · e

@@ -46,7 +46,7 @@ class ForceQP:
         self.robot, self.contact_sets = robot, list(contact_sets)
         self.settings = settings or TaskSettings()
         self.dt, self.torque_limits = dt, torque_limits
-        self.weight = robot.mass * 9.81
+        self.weight = robot.weight
         self._points = [ContactPoints(cs) for cs in self.contact_sets]
         self._faces = [stacked_pyramid_faces(cs)[0] for cs in self.contact_sets]
         self._tau_max = effort_limits(robot)

@@ -223,7 +223,7 @@ def surface_cones(contact_set: ContactSet, origins: dict) -> dict:
     """Per surface, the WCM of its own contacts about `origins[surface]` (Shape (3,))."""
     out = {}
     for s, origin in origins.items():
-        own = [c for c in contact_set if c.name.split("[")[0] == s]
+        own = [c for c in contact_set if c.surface == s]
         out[s] = ContactSet(own).wcm(origin)
     return out
 
@@ -252,7 +252,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
     q, v = reference.stances[0].q.copy(), np.zeros(model.nv)
     T = reference.duration if duration is None else duration
     steps = round(T / DT)
-    weight = robot.mass * 9.81
+    weight = robot.weight
     log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
                         joint_names=[model.names[j] for j in range(2, model.njoints)])
     limits = torque_limits(robot)

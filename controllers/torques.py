@@ -41,9 +41,9 @@ def joint_torques(robot, q, v, a, contacts, forces) -> np.ndarray:
     pin.forwardKinematics(model, data, q, v, a)
     fext = [pin.Force.Zero() for _ in range(model.njoints)]
     for c, f in zip(contacts, np.asarray(forces, dtype=float), strict=True):
-        surface = c.name.split("[")[0]
+        surface = c.surface
         if not surface:
-            raise InvalidContact(f"contact {c.name!r} does not name a robot surface")
+            raise InvalidContact(f"contact {c.name!r} belongs to no robot surface (its surface is empty)")
         joint = model.frames[robot.frame_id(surface)].parentJoint
         M = data.oMi[joint]
         f_local = M.rotation.T @ f
@@ -75,9 +75,9 @@ class ContactPoints:
     def __init__(self, contact_set) -> None:
         groups: list = []
         for c in contact_set:
-            surface = c.name.split("[")[0]
+            surface = c.surface
             if not surface:
-                raise InvalidContact(f"contact {c.name!r} does not name a robot surface")
+                raise InvalidContact(f"contact {c.name!r} belongs to no robot surface (its surface is empty)")
             if groups and groups[-1][0] == surface:
                 groups[-1][1].append(c.position)
             else:

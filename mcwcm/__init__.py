@@ -7,6 +7,7 @@ from .contact_set import ContactSet
 from .contacts import Contact, point_contact, polygon, pyramid_generators_local, rectangle
 from .exceptions import (
     ConfigError,
+    InvalidArgument,
     InvalidContact,
     InvalidWrench,
     McwcmError,
@@ -30,6 +31,7 @@ __all__ = [
     "ContactPhase",
     "ContactSet",
     "ForceCone",
+    "InvalidArgument",
     "InvalidContact",
     "InvalidWrench",
     "McwcmError",

@@ -15,7 +15,7 @@ import numpy as np
 from scipy.optimize import linprog
 from scipy.spatial import ConvexHull, HalfspaceIntersection
 
-from .exceptions import SolverError
+from .exceptions import InvalidArgument, SolverError
 from .validation import positive_number
 from .wcm import GRAVITY, WCM
 
@@ -52,7 +52,7 @@ def feasible_accelerations(wcm: WCM, bound: float = DEFAULT_BOUND, gravity=GRAVI
         bound: Box half-width, m/s², > 0.
         gravity: Shape (3,), world frame, m/s².
     """
-    bound = positive_number(bound, "bound", ValueError)
+    bound = positive_number(bound, "bound", InvalidArgument)
     g = np.asarray(gravity, dtype=float).reshape(3)
     WF = wcm.W[:, :3]
     keep = np.linalg.norm(WF, axis=1) > 1e-12  # rows on moments only say nothing at L̇ = 0

@@ -18,7 +18,7 @@ from pathlib import Path
 from . import limits
 from .analysis import Analysis, analyze
 from .config import load_configuration
-from .exceptions import ConfigError, InvalidContact, InvalidWrench, McwcmError, MissingDependency, SolverError
+from .exceptions import ConfigError, InvalidArgument, McwcmError, MissingDependency, SolverError
 from .output_paths import writable_file, writable_folder
 from .validation import coordinates, one_line
 
@@ -127,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
         from .benchmark import run_cli
 
         return run_cli(args)
-    except (ConfigError, InvalidContact, InvalidWrench, MissingDependency) as exc:
+    except (ConfigError, InvalidArgument, MissingDependency) as exc:
         sys.stderr.write(f"error: {one_line(exc)}\n")
         return EXIT_BAD_INPUT
     except SolverError as exc:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
@@ -156,7 +157,7 @@ class ContactSet:
         """
         R = rotation_matrix(rotation, "rotation", InvalidContact)
         t = real_array(translation, (3,), "translation", InvalidContact)
-        return ContactSet(Contact(R @ c.position + t, R @ c.rotation, c.mu, c.sides, c.name) for c in self.contacts)
+        return ContactSet(dataclasses.replace(c, position=R @ c.position + t, rotation=R @ c.rotation) for c in self.contacts)
 
     def __repr__(self) -> str:
         return f"ContactSet({len(self.contacts)} contacts, {self.n_generators} generators)"

@@ -65,6 +65,9 @@ class Contact:
         mu: Friction coefficient, > 0.
         sides: Number of pyramid sides, >= 3.
         name: Free text, used in messages and outputs.
+        field_prefix: How messages name this contact (e.g. ``contacts[2]``).
+        surface: The name of the surface this contact is a corner of (a sole, a plate), ``""`` for
+            a contact of its own. The surface builders set it; consumers group corners by it.
     """
 
     position: np.ndarray
@@ -73,6 +76,7 @@ class Contact:
     sides: int = 4
     name: str = ""
     field_prefix: str = field(default="contact", repr=False, compare=False)
+    surface: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         p = self.field_prefix
@@ -83,17 +87,18 @@ class Contact:
 
     @classmethod
     def _trusted(cls, position: np.ndarray, rotation: np.ndarray, mu: float, sides: int, name: str, field_prefix: str,
-                 generators: np.ndarray) -> Contact:
+                 generators: np.ndarray, surface: str = "") -> Contact:
         """A contact from values this module has already checked (a surface's corners share them)."""
         out = object.__new__(cls)
-        object.__setattr__(out, "name", name)
-        object.__setattr__(out, "field_prefix", field_prefix)
+        out.__dict__.update(name=name, field_prefix=field_prefix, surface=surface)
         out._set(position, rotation, mu, sides, generators)
         return out
 
     def _set(self, position: np.ndarray, rotation: np.ndarray, mu: float, sides: int, generators: np.ndarray) -> None:
         if not isinstance(self.name, str):
             raise InvalidContact(f"{self.field_prefix}.name must be a string, got {show(self.name)}")
+        if not isinstance(self.surface, str):
+            raise InvalidContact(f"{self.field_prefix}.surface must be a string, got {show(self.surface)}")
         d = self.__dict__  # a frozen dataclass's fields, set once here
         d["position"], d["rotation"], d["mu"], d["sides"], d["_force_generators"] = position, rotation, mu, sides, generators
 
@@ -150,7 +155,7 @@ def polygon(
             around the polygon (either sense); the polygon must be convex with non-zero area.
         mu: Friction coefficient, > 0.
         sides: Number of pyramid sides, >= 3.
-        name: The vertices are named ``{name}[i]``.
+        name: The surface's name: its corners are named ``{name}[i]`` and have ``surface == name``.
         field_prefix: How messages name this surface.
 
     Returns:
@@ -170,7 +175,7 @@ def _surface(c: np.ndarray, R: np.ndarray, V: np.ndarray, mu: object, sides: obj
         raise InvalidContact(f"{field_prefix}.vertices must keep every corner within ±{MAX_COORDINATE:g} m, got {show(P)}")
     P.flags.writeable = False
     U = _rotated_generators(R, mu, sides)
-    return [Contact._trusted(P[i], R, mu, sides, f"{name}[{i}]", f"{field_prefix}.vertices[{i}]", U) for i in range(len(V))]
+    return [Contact._trusted(P[i], R, mu, sides, f"{name}[{i}]", f"{field_prefix}.vertices[{i}]", U, name) for i in range(len(V))]
 
 
 def _vertices(vertices: object, field_name: str) -> np.ndarray:
@@ -203,7 +208,7 @@ def rectangle(
         width: Extent along the second column, metres, > 0.
         mu: Friction coefficient, > 0.
         sides: Number of pyramid sides, >= 3.
-        name: Prefix of the corner names.
+        name: The surface's name: its corners are named ``{name}[0]`` to ``{name}[3]`` and have ``surface == name``.
         field_prefix: How messages name this surface.
     """
     a = positive_number(length, f"{field_prefix}.length", InvalidContact, MAX_LENGTH, " m") / 2.0

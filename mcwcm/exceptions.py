@@ -5,7 +5,15 @@ class McwcmError(Exception):
     """Base class of every error that mcwcm raises on purpose."""
 
 
-class InvalidContact(McwcmError, ValueError):
+class InvalidArgument(McwcmError, ValueError):
+    """An argument of a function or constructor is malformed (the base of the two kinds below).
+
+    Used directly for arguments that are neither contacts nor wrenches: a planner's knot count, a
+    controller's formulation, a bound.
+    """
+
+
+class InvalidContact(InvalidArgument):
     """A contact, a contact set or a contact-building argument is malformed.
 
     The message names the field and shows the value, e.g.
@@ -13,7 +21,7 @@ class InvalidContact(McwcmError, ValueError):
     """
 
 
-class InvalidWrench(McwcmError, ValueError):
+class InvalidWrench(InvalidArgument):
     """A wrench, point, mass or acceleration given to a query is malformed."""
 
 

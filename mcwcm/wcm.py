@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,6 +19,12 @@ _IDENTITY6 = np.eye(6)
 #: Equality pairs (e, -e) of a user-built W must cancel to this (unit rows): what rounding of a
 #: normalised row typed with 12 digits leaves, far below any real difference.
 _EQUALITY_PAIR_TOL = 1e-9
+
+
+def weight(mass: float, gravity=GRAVITY) -> float:
+    """The robot's weight m |g|, newtons: the unit this project states contact margins in."""
+    gx, gy, gz = gravity
+    return mass * math.sqrt(gx * gx + gy * gy + gz * gz)
 
 
 def moment_transfer(x: float, y: float, z: float) -> np.ndarray:

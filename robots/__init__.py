@@ -5,7 +5,7 @@ Installed as `mcwcm.robots`. Pinocchio is imported when a robot is loaded, not b
 
 from .placement import Placement, Target
 from .robot import Robot
-from .scenario import Phase, PhaseResult, analyse, solve_phases
+from .scenario import Phase, PhaseResult, analyze_phase, solve_phases
 from .scene import Block, Scene, SceneSurface, chimney_scene, wall_top_scene
 from .stance import Stance, solve_stance
 from .surfaces import RobotSurface
@@ -23,9 +23,13 @@ __all__ = [
     "Stance",
     "Target",
     "analyse",
+    "analyze_phase",
     "chimney_scene",
     "load_talos",
     "solve_phases",
     "solve_stance",
     "wall_top_scene",
 ]
+
+#: The earlier, British spelling, kept so that scripts written against it still run.
+analyse = analyze_phase

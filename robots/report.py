@@ -14,7 +14,7 @@ from mcwcm.exceptions import UnknownName
 from mcwcm.friction_threshold import friction_threshold
 
 from . import chimney, wall_top
-from .scenario import TIMING_RUNS, PhaseResult, analyse, solve_phases
+from .scenario import TIMING_RUNS, PhaseResult, analyze_phase, solve_phases
 from .scene import Scene
 from .talos import load_talos
 
@@ -44,7 +44,7 @@ def solve_scenario(name: str, runs: int = TIMING_RUNS, with_visuals: bool = Fals
     robot = load_talos(with_visuals=with_visuals)
     scene, phases = module.scene(), module.phases()
     stances = solve_phases(robot, scene, phases)
-    return robot, scene, [analyse(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
+    return robot, scene, [analyze_phase(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
 
 
 def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True, with_visuals: bool = False) -> dict:

@@ -8,6 +8,7 @@ from mcwcm.contact_set import ContactSet
 from mcwcm.contacts import Contact
 from mcwcm.exceptions import InvalidContact, UnknownName
 from mcwcm.validation import real_array
+from mcwcm.wcm import weight
 
 from .surfaces import SURFACE_TO_CONTACT, RobotSurface
 
@@ -48,6 +49,7 @@ class Robot:
         self.q_reference = self.configuration(q_reference)
         self.q_reference.flags.writeable = False
         self.mass = float(pin.computeTotalMass(model))
+        self.weight = weight(self.mass)  # N: the unit contact margins are stated in
         self._pin = pin
 
     @property
@@ -153,7 +155,7 @@ class Robot:
             sides: Pyramid sides of every contact.
 
         Returns:
-            One contact per corner, named ``surface[i]``. Its rotation has the normal as third
+            One contact per corner, named ``surface[i]``, with the surface's name as `Contact.surface`. Its rotation has the normal as third
             column and the robot surface's x axis, projected onto the contact plane, as first.
         """
         self._update(q)
@@ -165,7 +167,7 @@ class Robot:
             if normal is not None:
                 R = _frame_with_normal(R[:, 0], normal, R[:, 1], f"{name}.normal")
             for i, corner in enumerate(surface.corners @ M.rotation.T + M.translation):
-                out.append(Contact(corner, R, mu, sides, f"{name}[{i}]", field_prefix=f"{name}[{i}]"))
+                out.append(Contact(corner, R, mu, sides, f"{name}[{i}]", field_prefix=f"{name}[{i}]", surface=name))
         return out
 
     def contact_set(self, q, surfaces: dict, sides: int = 4) -> ContactSet:

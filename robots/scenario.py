@@ -119,7 +119,7 @@ def _cdd(G: np.ndarray) -> int | None:
         return None
 
 
-def analyse(phase: Phase, stance: Stance, sides: int = 4, mu: float | None = None, runs: int = TIMING_RUNS) -> PhaseResult:
+def analyze_phase(phase: Phase, stance: Stance, sides: int = 4, mu: float | None = None, runs: int = TIMING_RUNS) -> PhaseResult:
     """The phase's contact set and WCM about the CoM, with timings (medians of `runs`)."""
     contacts = stance.contacts(sides, mu)
     cs = ContactSet(contacts)

@@ -24,12 +24,6 @@ def rotation_about_y(angle: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def rotation_about_z(angle: float) -> np.ndarray:
-    """The rotation by `angle` (rad) about the z axis. Shape (3, 3)."""
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 @dataclass(frozen=True, eq=False)
 class Block:
     """A solid box.

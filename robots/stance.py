@@ -5,7 +5,7 @@ every contact surface's frame on its target (position, and orientation up to the
 placement leaves free). Level 2, in the null space of level 1: the CoM over a wanted point
 (optional) and a pull towards a reference posture. Hard, on both levels: joint limits, a bounded
 step, and every robot mesh vertex near the scene kept out of its blocks (`CLEARANCE`). The answer
-is accepted only if the contacts are met to `POSITION_TOL` and `ROTATION_TOL` and nothing
+is accepted only if the contacts are met to `POSITION_TOL` and `ORIENTATION_TOL` and nothing
 penetrates more than `PENETRATION_TOL`; otherwise `UnreachableStance` reports the best residuals
 found.
 """
@@ -31,7 +31,7 @@ from .scene import Scene
 #: contact normals are the scene's, exactly, whatever this residual.)
 POSITION_TOL = 1e-6
 #: Contact orientation error accepted, radians (see POSITION_TOL).
-ROTATION_TOL = 1e-6
+ORIENTATION_TOL = 1e-6
 #: Deepest accepted penetration of a robot mesh vertex into a scene block, metres: the soles'
 #: meshes are flat to about 1e-5 m, and 1 mm is below what a physical contact deforms.
 PENETRATION_TOL = 1e-3
@@ -264,7 +264,7 @@ def solve_stance(
     radius = MAX_STEP
     for iteration in range(max_iterations + 1):
         s = state
-        met = s.pos_res < POSITION_TOL and s.rot_res < ROTATION_TOL and s.penetration < PENETRATION_TOL
+        met = s.pos_res < POSITION_TOL and s.rot_res < ORIENTATION_TOL and s.penetration < PENETRATION_TOL
         if met and (iteration >= min_iterations or radius < MIN_STEP):
             return Stance(robot, s.q, targets, s.pos_res, s.rot_res, s.penetration, iteration)
         if iteration == max_iterations or radius < MIN_STEP:

@@ -46,7 +46,7 @@ _INSTALL_HINT = "pip install example-robot-data pin"
 
 #: Vertices within this distance of a face's plane belong to the face. The meshes' flat faces are
 #: flat to about 1e-5 m; the next feature behind a face is centimetres away.
-FACE_TOL = 1e-3
+MESH_FACE_TOL = 1e-3
 
 
 def data_directory() -> Path:
@@ -69,7 +69,7 @@ def data_directory() -> Path:
 def _face_vertices(points: np.ndarray, axis: int, side: int) -> np.ndarray:
     """The vertices on the extreme face of a mesh along ±axis. Shape (p, 3)."""
     extreme = side * np.max(side * points[:, axis])
-    return points[np.abs(points[:, axis] - extreme) < FACE_TOL]
+    return points[np.abs(points[:, axis] - extreme) < MESH_FACE_TOL]
 
 
 def measure_surfaces(model, collision_model, q_reference) -> list[RobotSurface]:
@@ -112,7 +112,7 @@ def measure_surfaces(model, collision_model, q_reference) -> list[RobotSurface]:
         # the front edge: where the mesh leads when the foot meets a wall with its sole at 45°
         edge_out = np.array([1.0, 0.0, -1.0]) / np.sqrt(2.0)
         support = foot @ edge_out
-        edge = foot[support > support.max() - FACE_TOL]
+        edge = foot[support > support.max() - MESH_FACE_TOL]
         middle = edge.mean(axis=0)
         middle += (support.max() - middle @ edge_out) * edge_out  # onto the supporting plane
         middle[1] = (edge[:, 1].min() + edge[:, 1].max()) / 2

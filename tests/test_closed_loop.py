@@ -95,5 +95,5 @@ def test_a_bad_state_is_a_clear_error(chimney_run):
         ctl.tick(0.0, q, v)
     with pytest.raises(mcwcm.InvalidContact, match="shape"):
         ctl.tick(0.0, log.q[0], v[:-1])
-    with pytest.raises(mcwcm.InvalidContact, match="formulation"):
+    with pytest.raises(mcwcm.InvalidArgument, match="formulation"):
         type(ctl)(ctl.robot, ctl.reference, [r.contact_set for r in chimney_run.problem.results], formulation="tsid")

@@ -161,3 +161,15 @@ def test_bad_point_for_wrench_generators_names_the_field(bad):
     cs = mcwcm.ContactSet([mcwcm.point_contact([0, 0, 0], [0, 0, 1], 0.5)])
     with pytest.raises(mcwcm.InvalidWrench, match="point"):
         cs.wrench_generators(bad)
+
+
+def test_a_contact_knows_its_surface_as_data():
+    corners = mcwcm.rectangle([0, 0, 0], np.eye(3), 0.2, 0.1, 0.8, name="left_sole[x]")  # brackets in a name parse nothing
+    assert {c.surface for c in corners} == {"left_sole[x]"} and corners[2].name == "left_sole[x][2]"
+    plate = mcwcm.polygon([0, 0, 0], np.eye(3), [[0.1, 0], [0, 0.1], [-0.1, 0]], 0.5, name="plate")
+    assert [c.surface for c in plate] == ["plate"] * 3
+    assert mcwcm.point_contact([0, 0, 0], [0, 0, 1], 0.5, name="hand").surface == ""
+    moved = mcwcm.ContactSet(corners).transformed(np.eye(3), [1.0, 0, 0])
+    assert {c.surface for c in moved} == {"left_sole[x]"}
+    with pytest.raises(mcwcm.InvalidContact, match=r"contact\.surface must be a string"):
+        mcwcm.Contact([0, 0, 0], np.eye(3), 0.5, surface=3)

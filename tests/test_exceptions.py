@@ -21,6 +21,16 @@ def test_invalid_contact():
     assert isinstance(err.value, mcwcm.McwcmError) and isinstance(err.value, ValueError)
 
 
+def test_invalid_argument_is_the_base_of_contact_and_wrench_errors():
+    from mcwcm.acceleration_set import feasible_accelerations
+
+    wcm = mcwcm.ContactSet([mcwcm.point_contact([0, 0, 0], [0, 0, 1], 0.5)]).wcm([0, 0, 1])
+    with pytest.raises(mcwcm.InvalidArgument, match="bound must be > 0") as err:
+        feasible_accelerations(wcm, bound=-1.0)
+    assert type(err.value) is mcwcm.InvalidArgument and isinstance(err.value, ValueError)
+    assert issubclass(mcwcm.InvalidContact, mcwcm.InvalidArgument) and issubclass(mcwcm.InvalidWrench, mcwcm.InvalidArgument)
+
+
 def test_invalid_wrench():
     wcm = mcwcm.ContactSet([mcwcm.point_contact([0, 0, 0], [0, 0, 1], 0.5)]).wcm([0, 0, 1])
     with pytest.raises(mcwcm.InvalidWrench) as err:

@@ -96,9 +96,9 @@ def test_too_little_friction_fails_naming_the_phase(wall_top):
 def test_bad_planner_input():
     cs = mcwcm.ContactSet(mcwcm.rectangle([0, 0, 0], np.eye(3), 0.2, 0.1, 0.8))
     phases = [mcwcm.ContactPhase(1.0, cs, "stand")]
-    with pytest.raises(mcwcm.InvalidContact, match="formulation"):
+    with pytest.raises(mcwcm.InvalidArgument, match="formulation"):
         CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], formulation="magic")
-    with pytest.raises(mcwcm.InvalidContact, match="knots_per_phase"):
+    with pytest.raises(mcwcm.InvalidArgument, match="knots_per_phase"):
         CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], options=PlannerOptions(knots_per_phase=1))
     with pytest.raises(mcwcm.InvalidContact, match="mass"):
         CoMPlanner(phases, -1.0, [0, 0, 0.9], [0, 0, 0.9])

@@ -6,7 +6,7 @@ import subprocess
 
 import numpy as np
 import pytest
-from mcwcm.robots import analyse, load_talos, solve_phases, wall_top
+from mcwcm.robots import analyze_phase, load_talos, solve_phases, wall_top
 from mcwcm.robots.playback import BACKGROUND, replay_page
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -17,7 +17,7 @@ def first_phase():
     robot = load_talos(with_visuals=True)
     phases = wall_top.phases()[:1]
     stances = solve_phases(robot, wall_top.scene(), phases)
-    return robot, [analyse(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
+    return robot, [analyze_phase(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
 
 
 def _screenshot(page, png, profile):

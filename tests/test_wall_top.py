@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from conftest import compare_with_lp, sample_wrenches
 from mcwcm.robots import load_talos, wall_top
-from mcwcm.robots.scenario import analyse, solve_phases
+from mcwcm.robots.scenario import analyze_phase, solve_phases
 
 
 @pytest.fixture(scope="module")
@@ -15,7 +15,7 @@ def results():
     robot = load_talos()
     phases = wall_top.phases()
     stances = solve_phases(robot, wall_top.scene(), phases)
-    return [analyse(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
+    return [analyze_phase(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
 
 
 def test_contact_counts_are_table_one(results):
