@@ -16,8 +16,9 @@ import platform
 import time
 
 import numpy as np
+
 from mcwcm.controllers import PlannerOptions, verify_plan
-from mcwcm.controllers.scenario_plan import planning_problem
+from mcwcm.controllers.pipeline.scenario_plan import planning_problem
 
 
 def bench(name: str, knots: int, runs: int) -> dict:

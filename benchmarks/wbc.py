@@ -17,8 +17,9 @@ import json
 import platform
 
 import numpy as np
-from mcwcm.controllers.closed_loop import prepare, run_closed_loop, torque_answer
-from mcwcm.controllers.simulation import TICK_PARTS
+
+from mcwcm.controllers.pipeline.closed_loop import prepare, run_closed_loop, torque_answer
+from mcwcm.controllers.simulation.welded import TICK_PARTS
 
 
 def _summary(runs) -> dict:

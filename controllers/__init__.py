@@ -1,22 +1,30 @@
-"""Controllers: CoM planning, whole-body QPs, and the closed-loop simulation.
+"""Controllers by concern: CoM planning, whole-body control, closed-loop simulation, and the experiments pipeline.
 
-The CoM planner through contact phases (CasADi), the whole-body QP with the WCM (proxsuite), its
-force-variable baseline, and the closed-loop simulation (Pinocchio).
+Subpackages, each importing only those before it (docs/architecture.md): `planning` (the CoM
+planner through contact phases, CasADi), `control` (the whole-body QP with the WCM, proxsuite, its
+force-variable baseline, forces and torques), `simulation` (the closed loop in Pinocchio) and
+`pipeline` (scenarios as planning problems, closed-loop runs, the demo, plots).
 
 Installed as `mcwcm.controllers`. CasADi, proxsuite and Pinocchio are imported when a plan is
 solved or a controller is built, not before.
 """
 
-from .closed_loop import ClosedLoopRun, least_torque_ratio, prepare, run_closed_loop, torque_answer
-from .com_planner import CoMPlanner, Plan, PlannerOptions
-from .controller import Command, WholeBodyController
-from .force_distribution import ForceDistribution, ForceDistributor, distribute
-from .force_qp import ForceQP
-from .motion_reference import MotionReference, Reference
+from .control import (
+    Command,
+    ForceDistribution,
+    ForceDistributor,
+    ForceQP,
+    MotionReference,
+    QPStep,
+    Reference,
+    TaskSettings,
+    WholeBodyController,
+    WholeBodyQP,
+    distribute,
+)
+from .pipeline.closed_loop import ClosedLoopRun, least_torque_ratio, prepare, run_closed_loop, torque_answer
+from .planning import CoMPlanner, Plan, PlanCheck, PlannerOptions, verify_plan
 from .simulation import SimulationLog, simulate
-from .tasks import TaskSettings
-from .verification import PlanCheck, verify_plan
-from .whole_body_qp import QPStep, WholeBodyQP
 
 __all__ = [
     "ClosedLoopRun",

@@ -11,6 +11,7 @@ reaches both walls. Every phase's W is then checked against the LP on sampled wr
 import sys
 
 from _run import arguments, finish
+
 from mcwcm.robots.report import run_scenario
 
 if __name__ == "__main__":

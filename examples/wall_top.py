@@ -11,6 +11,7 @@ skipped (phase 6: only parallel planes). Every phase's W is then checked against
 import sys
 
 from _run import arguments, finish
+
 from mcwcm.robots.report import run_scenario
 
 if __name__ == "__main__":

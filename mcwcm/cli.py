@@ -161,7 +161,7 @@ def _scenario(args) -> int:
 
 
 def _plan(args) -> int:
-    from .controllers.scenario_plan import plan_summary, run_plan
+    from .controllers.pipeline.scenario_plan import plan_summary, run_plan
 
     if not 2 <= args.knots <= MAX_KNOTS:
         raise ConfigError(f"--knots must be 2 to {MAX_KNOTS}, got {args.knots}")
@@ -172,8 +172,8 @@ def _plan(args) -> int:
 
 def _demo_motions(names, replay_dir: str, log) -> list[dict]:
     """Each scenario planned, controlled in closed loop, replayed and plotted into replay_dir."""
-    from .controllers.motion_demo import motion_demo
-    from .controllers.simulation import print_progress
+    from .controllers.pipeline.motion_demo import motion_demo
+    from .controllers.simulation.welded import print_progress
 
     return [motion_demo(name, replay_dir, log=log, progress=print_progress(f"simulating {name}")) for name in names]
 
@@ -262,8 +262,8 @@ def _demo(args) -> int:
             print(table(report))
             print(f"replay page: {report['replay_page']}")
     for name, motion in zip(names, motions, strict=True):
-        from .controllers.motion_demo import motion_table
-        from .controllers.scenario_plan import plan_summary
+        from .controllers.pipeline.motion_demo import motion_table
+        from .controllers.pipeline.scenario_plan import plan_summary
 
         print()
         print(plan_summary(motion["plan"]))

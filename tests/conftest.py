@@ -177,27 +177,27 @@ def wall_contacts(mu, tilt=0.0, per_wall=2, rng=None, width=0.6, sides=4):
 
 @pytest.fixture(scope="session")
 def chimney_problem():
-    from mcwcm.controllers.closed_loop import prepare
+    from mcwcm.controllers.pipeline.closed_loop import prepare
 
     return prepare("chimney")
 
 
 @pytest.fixture(scope="session")
 def wall_top_problem():
-    from mcwcm.controllers.closed_loop import prepare
+    from mcwcm.controllers.pipeline.closed_loop import prepare
 
     return prepare("wall-top")
 
 
 @pytest.fixture(scope="session")
 def chimney_run(chimney_problem):
-    from mcwcm.controllers.closed_loop import run_closed_loop
+    from mcwcm.controllers.pipeline.closed_loop import run_closed_loop
 
     return run_closed_loop(*chimney_problem)
 
 
 @pytest.fixture(scope="session")
 def wall_top_run(wall_top_problem):
-    from mcwcm.controllers.closed_loop import run_closed_loop
+    from mcwcm.controllers.pipeline.closed_loop import run_closed_loop
 
     return run_closed_loop(*wall_top_problem)

@@ -3,10 +3,12 @@
 import numpy as np
 import pytest
 from conftest import compare_with_lp, positively_spans, sample_wrenches
+
+from mcwcm.friction_threshold import with_mu
 from mcwcm.robots import chimney, load_talos
 from mcwcm.robots.report import run_scenario
 
-from mcwcm.friction_threshold import with_mu
+pytestmark = pytest.mark.slow  # Pinocchio (Talos stances by IK)
 
 
 @pytest.fixture(scope="module")

@@ -53,6 +53,7 @@ def test_demo_prints_one_table():
     assert res.stdout.splitlines()[0].startswith("configuration")
 
 
+@pytest.mark.slow  # Pinocchio, IPOPT or the closed loop
 def test_demo_runs_both_scenarios_end_to_end_and_writes_pages_and_plots(tmp_path):
     res = run("demo", "--json", "--replay", tmp_path / "replay", timeout=600)
     assert res.returncode == 0, res.stderr
@@ -77,6 +78,7 @@ def test_demo_runs_both_scenarios_end_to_end_and_writes_pages_and_plots(tmp_path
 REQUIRED_PHASE_FIELDS = {"name", "contacts", "com", "mass", "arbitrary_com_acceleration", "W", "timing_ms"}
 
 
+@pytest.mark.slow  # Pinocchio, IPOPT or the closed loop
 def test_scenario_chimney_json(capsys):
     assert cli.main(["scenario", "chimney", "--json", "--no-spacing-search"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -88,6 +90,7 @@ def test_scenario_chimney_json(capsys):
         assert p["mass"] == pytest.approx(90.272, abs=1e-3)
 
 
+@pytest.mark.slow  # Pinocchio, IPOPT or the closed loop
 def test_scenario_wall_top_prints_the_paper_beside_ours(capsys):
     assert cli.main(["scenario", "wall-top"]) == 0
     lines = capsys.readouterr().out.splitlines()
@@ -97,6 +100,7 @@ def test_scenario_wall_top_prints_the_paper_beside_ours(capsys):
     assert "2.34" in rows[0] and "0.038" in rows[0] and rows[5].split()[-2] == "yes"  # paper's figures; phase 6 skips the LP
 
 
+@pytest.mark.slow  # Pinocchio, IPOPT or the closed loop
 def test_plan_json_has_knots_and_phases(capsys, tmp_path):
     assert cli.main(["plan", "wall-top", "--json", "--knots", "4", "--plot", str(tmp_path / "p.png")]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -265,10 +269,9 @@ def _unwritable(tmp_path) -> dict:
 @pytest.mark.parametrize("command", [["plan", "wall-top", "--plot"], ["scenario", "chimney", "--html"], ["bench", "--quick", "--json"],
                                      ["bench", "--quick", "--plot"], ["demo", "--out"]])
 def test_outputs_that_cannot_be_written_fail_before_any_work(command, where, tmp_path, monkeypatch, capsys):
-    from mcwcm.controllers import scenario_plan
-    from mcwcm.robots import report
-
     import mcwcm.benchmark
+    from mcwcm.controllers.pipeline import scenario_plan
+    from mcwcm.robots import report
 
     def work(*args, **kwargs):
         raise AssertionError("the work started before the output was checked")

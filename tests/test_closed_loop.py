@@ -4,9 +4,12 @@ and the torque answer."""
 
 import numpy as np
 import pytest
-from mcwcm.controllers.closed_loop import least_torque_ratio, run_closed_loop, torque_answer
-from mcwcm.controllers.dynamics_terms import dynamics_terms
-from mcwcm.controllers.simulation import DT, SLIP_TOL, simulate
+
+from mcwcm.controllers.control.dynamics_terms import dynamics_terms
+from mcwcm.controllers.pipeline.closed_loop import least_torque_ratio, run_closed_loop, torque_answer
+from mcwcm.controllers.simulation.welded import DT, SLIP_TOL, simulate
+
+pytestmark = pytest.mark.slow  # closed loop in simulation
 
 #: CoM tracking error allowed, metres (measured: wall top 16.8 mm, chimney 47.1 mm; the chimney's
 #: stances hold several leg joints at their limits, and its hands swing at the arms' speed limits).
@@ -65,8 +68,8 @@ def test_torque_limited_controller_keeps_the_motors_within_limits(wall_top_probl
 
 def test_a_diverging_run_stops_and_says_why(chimney_problem):
     """Torques a hundred times too large: the run must stop with a reason, not raise."""
-    from mcwcm.controllers.controller import WholeBodyController
-    from mcwcm.controllers.motion_reference import MotionReference
+    from mcwcm.controllers.control.controller import WholeBodyController
+    from mcwcm.controllers.control.motion_reference import MotionReference
 
     problem, plan = chimney_problem
     robot = problem.results[0].stance.robot
@@ -91,9 +94,9 @@ def test_a_bad_state_is_a_clear_error(chimney_run):
     ctl, log = chimney_run.controller, chimney_run.log
     q, v = log.q[0].copy(), log.v[0].copy()
     q[10] = np.nan
-    with pytest.raises(mcwcm.InvalidContact, match="non-finite"):
+    with pytest.raises(mcwcm.InvalidArgument, match="non-finite"):
         ctl.tick(0.0, q, v)
-    with pytest.raises(mcwcm.InvalidContact, match="shape"):
+    with pytest.raises(mcwcm.InvalidArgument, match="shape"):
         ctl.tick(0.0, log.q[0], v[:-1])
     with pytest.raises(mcwcm.InvalidArgument, match="formulation"):
         type(ctl)(ctl.robot, ctl.reference, [r.contact_set for r in chimney_run.problem.results], formulation="tsid")

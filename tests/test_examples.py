@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow  # the example scripts on Talos
+
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 

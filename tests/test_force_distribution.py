@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 from conftest import FAMILIES, random_contact_set
-from mcwcm.controllers.force_distribution import distribute
 
 import mcwcm
+from mcwcm.controllers.control.force_distribution import distribute
 
 
 def _objective(cs, alpha):

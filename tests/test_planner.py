@@ -3,13 +3,15 @@
 import numpy as np
 import pytest
 from conftest import sample_wrenches
-from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
-from mcwcm.controllers.contact_constraints import wcm_rows_numeric
-from mcwcm.controllers.scenario_plan import planning_problem
 
 import mcwcm
+from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
+from mcwcm.controllers.pipeline.scenario_plan import planning_problem
+from mcwcm.controllers.planning.contact_constraints import wcm_rows_numeric
 from mcwcm.friction_threshold import with_mu
 from mcwcm.wcm import GRAVITY
+
+pytestmark = pytest.mark.slow  # IPOPT and Pinocchio
 
 OPTIONS = PlannerOptions(knots_per_phase=10)
 
@@ -100,7 +102,7 @@ def test_bad_planner_input():
         CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], formulation="magic")
     with pytest.raises(mcwcm.InvalidArgument, match="knots_per_phase"):
         CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], options=PlannerOptions(knots_per_phase=1))
-    with pytest.raises(mcwcm.InvalidContact, match="mass"):
+    with pytest.raises(mcwcm.InvalidArgument, match="mass"):
         CoMPlanner(phases, -1.0, [0, 0, 0.9], [0, 0, 0.9])
 
 
@@ -116,7 +118,7 @@ def test_switch_stances_exist_and_ik_reaches_the_plan_on_the_feet(wall_top):
     """Every switch of the wall-top sequence has an IK stance with both phases' contacts, and IK
     puts the CoM exactly where the plan does at knots it reaches (measured: 43 of 61; see the
     README for the others)."""
-    from mcwcm.controllers.reachability import ik_check
+    from mcwcm.controllers.planning.reachability import ik_check
     from mcwcm.robots import load_talos
     from mcwcm.robots import wall_top as scenario
 

@@ -6,8 +6,11 @@ import subprocess
 
 import numpy as np
 import pytest
+
 from mcwcm.robots import analyze_phase, load_talos, solve_phases, wall_top
 from mcwcm.robots.playback import BACKGROUND, replay_page
+
+pytestmark = pytest.mark.slow  # a real browser and Pinocchio
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 

@@ -6,14 +6,15 @@ import sys
 import textwrap
 
 import numpy as np
-from mcwcm.controllers.qp_solver import INFINITY, DenseQP, kkt_residuals
+
+from mcwcm.controllers.control.qp_solver import INFINITY, DenseQP, kkt_residuals
 
 # A control loop's QP: 38 variables, 24 equalities, 300 inequalities, a box; the data drift a
 # little every tick, as a robot's do. The sequence is DenseQP's own (init + solve once, then
 # WARM_START_WITH_PREVIOUS_RESULT with update + solve), which docs/solvers.md warns can crash.
 LOOP = textwrap.dedent("""
     import numpy as np
-    from mcwcm.controllers.qp_solver import INFINITY, DenseQP
+    from mcwcm.controllers.control.qp_solver import INFINITY, DenseQP
     rng = np.random.default_rng(0)
     n, ne, ni = 38, 24, 300
     L = rng.normal(size=(n, n)); H0 = L @ L.T + n * np.eye(n)

@@ -4,10 +4,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import assert_close
+
+from mcwcm import InvalidContact, UnknownName
 from mcwcm.robots import load_talos
 from mcwcm.robots.talos import data_directory
 
-from mcwcm import InvalidContact, UnknownName
+pytestmark = pytest.mark.slow  # Pinocchio (Talos)
 
 
 @pytest.fixture(scope="module")

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 from conftest import assert_close
-from mcwcm.robots.scene import Block, Scene, SceneSurface, chimney_scene, wall_top_scene
 
 from mcwcm import InvalidContact, UnknownName
+from mcwcm.robots.scene import Block, Scene, SceneSurface, chimney_scene, wall_top_scene
 
 
 def test_wall_top_scene_surfaces():

@@ -2,12 +2,14 @@
 
 import numpy as np
 import pytest
+
+from mcwcm import InvalidContact, UnknownName, UnreachableStance
 from mcwcm.robots import load_talos
 from mcwcm.robots.placement import Placement
 from mcwcm.robots.scene import wall_top_scene
 from mcwcm.robots.stance import PENETRATION_TOL, solve_stance
 
-from mcwcm import InvalidContact, UnknownName, UnreachableStance
+pytestmark = pytest.mark.slow  # Pinocchio (IK)
 
 FORWARD = (1.0, 0.0, 0.0)
 

@@ -2,11 +2,13 @@
 
 import numpy as np
 import pytest
-from mcwcm.controllers.force_distribution import distribute
-from mcwcm.controllers.torques import joint_torques, torque_limits, torque_ratios
-from mcwcm.robots import load_talos, solve_phases, wall_top
 
+from mcwcm.controllers.control.force_distribution import distribute
+from mcwcm.controllers.control.torques import joint_torques, torque_limits, torque_ratios
+from mcwcm.robots import load_talos, solve_phases, wall_top
 from mcwcm.wcm import GRAVITY
+
+pytestmark = pytest.mark.slow  # Pinocchio (RNEA on Talos)
 
 
 @pytest.fixture(scope="module")

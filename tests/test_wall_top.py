@@ -6,8 +6,11 @@ import itertools
 import numpy as np
 import pytest
 from conftest import compare_with_lp, sample_wrenches
+
 from mcwcm.robots import load_talos, wall_top
 from mcwcm.robots.scenario import analyze_phase, solve_phases
+
+pytestmark = pytest.mark.slow  # Pinocchio (Talos stances by IK)
 
 
 @pytest.fixture(scope="module")

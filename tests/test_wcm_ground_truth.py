@@ -16,7 +16,7 @@ CHUNKS = 20
 CONFIGS_PER_CHUNK = 100  # 2,000 configurations in all
 
 
-@pytest.mark.parametrize("chunk", range(CHUNKS))
+@pytest.mark.parametrize("chunk", [0, *(pytest.param(c, marks=pytest.mark.slow) for c in range(1, CHUNKS))])  # one chunk in the fast tier
 def test_contains_agrees_with_lp(chunk):
     rng = np.random.default_rng(1000 + chunk)
     disagreements, checked, kinds = [], 0, set()

@@ -5,14 +5,16 @@ import dataclasses
 
 import numpy as np
 import pytest
-from mcwcm.controllers.dynamics_terms import dynamics_terms
-from mcwcm.controllers.force_distribution import ForceDistributor, distribute
-from mcwcm.controllers.force_qp import ForceQP
-from mcwcm.controllers.tasks import TaskSettings
-from mcwcm.controllers.torques import ContactPoints, inverse_dynamics, joint_torques
-from mcwcm.controllers.whole_body_qp import ROW_TOL, WholeBodyQP
 
 import mcwcm
+from mcwcm.controllers.control.dynamics_terms import dynamics_terms
+from mcwcm.controllers.control.force_distribution import ForceDistributor, distribute
+from mcwcm.controllers.control.force_qp import ForceQP
+from mcwcm.controllers.control.tasks import TaskSettings
+from mcwcm.controllers.control.torques import ContactPoints, inverse_dynamics, joint_torques
+from mcwcm.controllers.control.whole_body_qp import ROW_TOL, WholeBodyQP
+
+pytestmark = pytest.mark.slow  # closed-loop runs and Pinocchio
 
 #: KKT residuals accepted: proxsuite's tolerance is 1e-6 (absolute, on its scaled problem).
 KKT_TOL = {"stationarity": 1e-4, "equality": 1e-5, "inequality": 1e-5, "complementarity": 1e-3}

@@ -11,13 +11,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from mcwcm.robots.scenario import contacts_json
 
 from mcwcm.phases import ContactPhase
+from mcwcm.robots.scenario import contacts_json
 
-from .com_planner import CoMPlanner, Plan, PlannerOptions
-from .reachability import com_regions, switch_stances
-from .verification import PlanCheck, verify_plan
+from ..planning.com_planner import CoMPlanner, PlannerOptions
+from ..planning.plan import Plan
+from ..planning.reachability import com_regions, switch_stances
+from ..planning.verification import PlanCheck, verify_plan
 
 #: Seconds per phase.
 PHASE_DURATION = 1.0

@@ -15,8 +15,7 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass, field
-from functools import cached_property
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -25,8 +24,9 @@ from mcwcm.phases import ContactPhase, check_sequence
 from mcwcm.validation import positive_number, real_array, whole_number
 from mcwcm.wcm import GRAVITY
 
-from .com_trajectory import KnotGrid, evaluate, knot_times
+from .com_trajectory import KnotGrid, knot_times
 from .contact_constraints import force_balance, wcm_rows, wcm_rows_numeric
+from .plan import Plan
 
 FORMULATIONS = ("wcm", "forces")
 #: A progress line is printed to stderr once IPOPT has run this long, seconds.
@@ -58,60 +58,6 @@ class PlannerOptions:
     duration_bounds: tuple[float, float] | None = None
     max_iterations: int = 1000
     prune_tol: float | None = None
-
-
-@dataclass(frozen=True, eq=False)
-class Plan:
-    """A solved plan.
-
-    Attributes:
-        times: Shape (K + 1,), knot times, seconds.
-        com, com_velocity, com_acceleration: Shape (K + 1, 3), world frame, SI units.
-        jerk: Shape (K, 3), per interval.
-        angular_momentum_rate: Shape (K + 1, 3), N m (zeros when fixed).
-        durations: Shape (P,), seconds.
-        phase_of_knot: Shape (K + 1,): the phase each knot is reported under.
-        cost: The objective's value.
-        margins: Shape (P,): each phase's smallest contact-row value over its knots, in units of
-            the robot's weight (WCM formulation; for the baseline, recomputed from the WCM).
-        knot_margins: Shape (K + 1,): the same per knot (a switch knot: the smaller of its two
-            phases'; inf where no row applies).
-        stats: ``{"formulation", "status", "iterations", "solve_s", "variables", "constraints"}``.
-        duals: Shape (constraints,): IPOPT's multipliers, for a warm start of the same problem.
-    """
-
-    times: np.ndarray
-    com: np.ndarray
-    com_velocity: np.ndarray
-    com_acceleration: np.ndarray
-    jerk: np.ndarray
-    angular_momentum_rate: np.ndarray
-    durations: np.ndarray
-    phase_of_knot: np.ndarray
-    cost: float
-    margins: np.ndarray
-    stats: dict = field(default_factory=dict)
-    duals: np.ndarray | None = None
-    knot_margins: np.ndarray | None = None
-
-    def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(c, ċ, c̈, L̇) at time t, each Shape (3,) (L̇ linear between knots)."""
-        times, L = self.times, self.angular_momentum_rate
-        t = min(max(float(t), times[0]), times[-1])
-        k = min(int(np.searchsorted(times, t, side="right")) - 1, len(times) - 2)
-        c, v, a = evaluate(self.times, self.com, self.com_velocity, self.com_acceleration, self.jerk, t, k)
-        s = (t - times[k]) / (times[k + 1] - times[k])
-        return c, v, a, (1.0 - s) * L[k] + s * L[k + 1]
-
-    @cached_property
-    def phase_ends(self) -> np.ndarray:
-        """Shape (P,): the time each phase ends, seconds."""
-        return np.cumsum(self.durations)
-
-    def phase_at(self, t: float) -> int:
-        """The phase running at time t."""
-        ends = self.phase_ends
-        return min(int(np.searchsorted(ends, t, side="right")), len(ends) - 1)
 
 
 class CoMPlanner:

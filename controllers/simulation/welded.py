@@ -24,7 +24,7 @@ import numpy as np
 
 from mcwcm.contact_set import ContactSet
 
-from .torques import torque_limits
+from ..control.torques import torque_limits
 
 #: Control and simulation period, seconds (1 kHz).
 DT = 1e-3

@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..planning.verification import verify_plan
 from .closed_loop import prepare, run_closed_loop, torque_answer
 from .plot import plot_plan, plot_runs
 from .scenario_plan import plan_report
-from .verification import verify_plan
 
 
 def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
@@ -33,7 +33,7 @@ def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
     from mcwcm.robots.motion_replay import motion_page
     from mcwcm.robots.playback import CAMERA_OFFSET
 
-    from .simulation import DT, FRAME_EVERY
+    from ..simulation.welded import DT, FRAME_EVERY
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -17,10 +17,10 @@ import numpy as np
 
 from mcwcm.exceptions import SolverError
 
-from .controller import WholeBodyController
-from .motion_reference import MotionReference
-from .simulation import SimulationLog, simulate
-from .torques import ContactPoints, point_jacobians
+from ..control.controller import WholeBodyController
+from ..control.motion_reference import MotionReference
+from ..control.torques import ContactPoints, point_jacobians
+from ..simulation.welded import SimulationLog, simulate
 
 #: The LP of `torque_answer` runs at every this many control ticks (50 ms).
 TORQUE_SAMPLE_EVERY = 50
@@ -56,7 +56,7 @@ class ClosedLoopRun:
 
 def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False):
     """The scenario's planning problem and its CoM plan: (problem, plan)."""
-    from .com_planner import PlannerOptions
+    from ..planning.com_planner import PlannerOptions
     from .scenario_plan import planning_problem
 
     problem = planning_problem(name, with_visuals=with_visuals)
@@ -88,8 +88,8 @@ def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: Conta
     import pinocchio as pin
     from scipy.optimize import linprog
 
-    from .force_distribution import stacked_pyramid_faces
-    from .torques import torque_limits
+    from ..control.force_distribution import stacked_pyramid_faces
+    from ..control.torques import torque_limits
 
     model, data = robot.model, robot.data
     weight = robot.weight
@@ -125,7 +125,7 @@ def torque_answer(run: ClosedLoopRun, every: int = TORQUE_SAMPLE_EVERY) -> list[
     The LP replays the logged states (every `every` ticks), so it asks about the motion that
     was simulated: its accelerations fixed, only the force split free.
     """
-    from .dynamics_terms import dynamics_terms
+    from ..control.dynamics_terms import dynamics_terms
 
     log, robot = run.log, run.problem.results[0].stance.robot
     ctl = run.controller

@@ -23,7 +23,7 @@ def plot_plan(plan, phase_names, path, title: str = "") -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .com_planner import Plan  # noqa: F401  (the type documented above)
+    from ..planning.plan import Plan  # noqa: F401  (the type documented above)
 
     fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
     t = plan.times

@@ -29,9 +29,8 @@ def switch_placements(stance_a, phase_a, phase_b) -> list:
 
 def switch_stances(robot, scene, phases, stances) -> list:
     """Per switch (P - 1 of them), the IK stance with both phases' contacts, or None."""
-    from mcwcm.robots.stance import solve_stance
-
     from mcwcm.exceptions import UnreachableStance
+    from mcwcm.robots.stance import solve_stance
 
     out = []
     for p in range(len(phases) - 1):
@@ -67,9 +66,8 @@ def ik_check(robot, scene, phases, stances, plan, knots, iterations: int = 150) 
         Per knot: ``{"knot", "phase", "com_error_m"}``: how far the CoM of the nearest stance IK
         found (contacts met to the stance tolerances) is from the plan's; None where IK found none.
     """
-    from mcwcm.robots.stance import solve_stance
-
     from mcwcm.exceptions import UnreachableStance
+    from mcwcm.robots.stance import solve_stance
 
     out = []
     for k in knots:

@@ -1,0 +1,14 @@
+"""CoM planning through contact phases: the planner (CasADi + IPOPT), its plan, its regions and its LP check.
+
+`CoMPlanner` plans with the WCM rows shifted to each knot's CoM (eq. 14) or, as the baseline, with
+contact forces; `Plan` is what it returns and what control follows; `reachability` gives the CoM
+regions IK has shown reachable; `verify_plan` checks every knot and points between knots against
+the LP, independently of W. May import `mcwcm` and `mcwcm.robots`; CasADi is imported when a plan
+is solved.
+"""
+
+from .com_planner import CoMPlanner, PlannerOptions
+from .plan import Plan
+from .verification import PlanCheck, verify_plan
+
+__all__ = ["CoMPlanner", "Plan", "PlanCheck", "PlannerOptions", "verify_plan"]
