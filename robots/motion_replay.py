@@ -13,7 +13,18 @@ import io
 
 import numpy as np
 
-from .playback import RobotDrawing, _aim_camera, _meshcat, _pose, blank_stage, draw_scene, page_viewer, write_page
+from .playback import (
+    RobotDrawing,
+    _aim_camera,
+    _meshcat,
+    _pose,
+    blank_stage,
+    draw_scene,
+    frame_view,
+    page_viewer,
+    robot_points,
+    write_page,
+)
 
 #: Arrow length per newton of contact force, metres (the robot's weight is 0.9 m).
 FORCE_SCALE = 1e-3
@@ -22,6 +33,13 @@ ARROW_RADIUS = 0.012
 CARD_SIZE = (1.6, 0.2)
 CARD_LIFT = 0.9
 _COLORS = {"force": 0xD62728, "com": 0x1F77B4, "planned": 0x2CA02C}
+#: How many of the motion's frames bound the robot when the camera is framed (every frame would
+#: cost a forward kinematics each; the motion is smooth between them).
+MOTION_SAMPLES = 40
+#: What each drawn thing is, for the page's caption (the card above the robot names the phase).
+MOTION_LEGEND = ("The card above the robot names the phase being played. Red arrows: each contact surface's "
+                 "force (1 mm per N, from the surface's centre); blue line: the simulated CoM path; green line: "
+                 "the planned one.")
 
 
 def _arrow_pose(origin: np.ndarray, force: np.ndarray) -> np.ndarray:
@@ -71,7 +89,8 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
         phase_names: The phases' names.
         com: Shape (T, 3): the simulated CoM path.
         com_planned: Shape (T, 3): the planned one.
-        camera_offset: Shape (3,): the eye relative to the mean CoM.
+        camera_offset: Shape (3,): the direction the eye looks from; the distance frames the robot,
+            its contacts and both CoM paths over the whole motion.
         fps: Frames per second of the motion (the page plays it in real time).
     """
     from meshcat.animation import Animation
@@ -85,8 +104,11 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
                                                    mg.LineBasicMaterial(color=_COLORS["com"], linewidth=3)))
         vis["com"]["planned"].set_object(mg.Line(mg.PointsGeometry(np.asarray(com_planned).T),
                                                  mg.LineBasicMaterial(color=_COLORS["planned"], linewidth=2)))
-        centre = np.mean(com, axis=0)
-        offset = np.asarray(camera_offset, dtype=float)
+        points = [np.asarray(com), np.asarray(com_planned)] + [np.array(list(o for o, _ in forces.values())).reshape(-1, 3)
+                                                              for _, forces in frames]
+        if robot is not None:
+            points.append(robot_points(robot, [q for q, _ in frames[:: max(1, len(frames) // MOTION_SAMPLES)]]))
+        centre, offset = frame_view(np.vstack(points), camera_offset)
         _aim_camera(vis, centre, offset)
         # the cards face the camera (in the horizontal plane), above the motion: their +z face
         # (the one whose texture reads left to right) towards the eye, x to the screen's right
@@ -113,4 +135,4 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
                         f["forces"][s].set_transform(_arrow_pose(*forces[s]))
         if drawing is not None:
             drawing.display(frames[0][0])
-        return write_page(vis, anim, path)
+        return write_page(vis, anim, path, caption=MOTION_LEGEND)

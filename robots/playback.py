@@ -36,8 +36,22 @@ PYRAMID_LENGTH = 0.08
 #: The page's uniform background (RGB in [0, 1]).
 BACKGROUND = (1.0, 1.0, 1.0)
 
-#: Where the camera looks from, relative to the mean CoM of the phases, metres (world frame).
+#: The direction the camera looks from, world frame (only its direction counts: the distance is
+#: chosen so that the robot and its contacts fill the view, see `frame_view`).
 CAMERA_OFFSET = np.array([-1.2, -3.2, 0.9])
+
+#: meshcat's camera: three.js's perspective camera with a 75 degree vertical field of view (the
+#: page is wider than tall at 1280 x 800, so the height is what limits the view).
+CAMERA_FOV_DEG = 75.0
+#: The framed points' bounding sphere fills this share of the view's height (the box inside it leaves a margin).
+FRAME_FILL = 1.0
+#: The robot's meshes reach this far beyond its frames' origins (a forearm, a head), metres.
+LINK_PADDING = 0.15
+
+#: What each drawn thing is, for the page's caption.
+LEGEND = ("red dots: contact points; orange: friction-pyramid edges (eq. 3); blue ball: CoM; "
+          "green: the CoM accelerations the contacts allow at zero angular momentum rate "
+          "(a wire box when any acceleration is allowed)")
 
 _COLORS = {"scene": 0xB8B0A0, "contact": 0xD62728, "pyramid": 0xFF7F0E, "com": 0x1F77B4, "accel": 0x2CA02C}
 
@@ -149,10 +163,20 @@ def page_viewer():
         _close(vis)
 
 
-def write_page(vis, anim, path) -> int:
-    """Play `anim` in the viewer, write its self-contained page to `path`; the size in bytes."""
+def write_page(vis, anim, path, caption: str | None = None) -> int:
+    """Play `anim` in the viewer, write its self-contained page to `path`; the size in bytes.
+
+    A caption, if given, is shown over the bottom of the page (plain text, escaped).
+    """
     vis.set_animation(anim, play=True, repetitions=1000)
     html = vis.static_html()
+    if caption:
+        import html as markup
+
+        box = ('<div id="mcwcm-caption" style="position:fixed;left:8px;right:8px;bottom:8px;padding:6px 10px;'
+               'background:rgba(255,255,255,0.85);font:13px sans-serif;color:#222;pointer-events:none">'
+               f"{markup.escape(caption)}</div>")
+        html = html.replace("</body>", box + "</body>", 1) if "</body>" in html else html + box
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(html)
     return len(html.encode("utf-8"))
@@ -164,17 +188,70 @@ def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot, camera_o
         draw_scene(vis, scene)
     for i, r in enumerate(results):
         draw_phase(vis["phases"][str(i)], r)
-    com = np.mean([r.stance.com for r in results], axis=0)
-    _aim_camera(vis, com, CAMERA_OFFSET if camera_offset is None else np.asarray(camera_offset, dtype=float))
+    # the CoMs, the contacts, and the box that bounds each drawn acceleration set
+    corners = ACCEL_SCALE * ACCEL_BOUND * np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+    points = [c.position for r in results for c in r.contact_set] + [r.stance.com + k for r in results for k in corners]
+    stance_robot = results[0].stance.robot if robot is None else robot
+    points = np.vstack([np.array(points), robot_points(stance_robot, [r.stance.q for r in results])])
+    target, offset = frame_view(points, CAMERA_OFFSET if camera_offset is None else camera_offset)
+    _aim_camera(vis, target, offset)
     return None if robot is None else RobotDrawing(vis, robot)
 
 
+def robot_points(robot, qs, padding: float = LINK_PADDING) -> np.ndarray:
+    """Points that bound the robot at each configuration: its frames' origins, padded. Shape (n, 3), world frame.
+
+    Each origin is repeated at +-padding along the world axes, so that the meshes around a frame
+    (a forearm, a head) are inside the points' bounding box.
+    """
+    origins = []
+    for q in qs:
+        # no joint-limit check: a simulated q may graze a limit by a milliradian, and a camera need not care
+        robot._pin.framesForwardKinematics(robot.model, robot.data, np.asarray(q, dtype=float))
+        origins.extend(M.translation.copy() for M in robot.data.oMf)
+    P = np.array(origins)
+    return np.vstack([P] + [P + padding * s * e for e in np.eye(3) for s in (-1.0, 1.0)])
+
+
+def frame_view(points, direction) -> tuple[np.ndarray, np.ndarray]:
+    """(target, offset): where the camera looks and its eye relative to that, to frame `points`.
+
+    The target is the centre of the points' bounding box; the eye looks from `direction` at the
+    distance where the box's bounding sphere fills FRAME_FILL of the view's height.
+
+    Args:
+        points: Shape (n, 3), world frame, metres.
+        direction: Shape (3,): where the eye is, seen from the target (any length).
+    """
+    P = np.asarray(points, dtype=float)
+    lo, hi = P.min(axis=0), P.max(axis=0)
+    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.1)
+    d = np.asarray(direction, dtype=float)
+    distance = radius / (FRAME_FILL * np.sin(np.radians(CAMERA_FOV_DEG) / 2.0))
+    return 0.5 * (lo + hi), distance * d / np.linalg.norm(d)
+
+
+def stance_caption(results: list[PhaseResult]) -> str:
+    """What the stance page shows and when: each phase's time window and contacts, and the legend."""
+    period = HOLD_S + BLEND_S
+    phases = "; ".join(f"{period * i:g}-{period * i + HOLD_S:g} s: phase {i + 1}, {r.phase.name} "
+                       f"({len(r.contact_set)} contacts)" for i, r in enumerate(results))
+    return f"{phases}. {LEGEND}."
+
+
 def _aim_camera(vis, target, offset) -> None:
-    # meshcat's camera sits on a y-up node under /Cameras/default/rotated: (x, z, -y) in world terms
-    eye = np.asarray(target) + offset
+    """Look at `target` (world frame) from `target + offset`.
+
+    meshcat's orbit controls always look at the world origin (this meshcat has no command for their
+    target, and a "target" property on the camera is ignored), so the drawing is moved instead: the
+    /meshcat root, under which everything is drawn, is shifted by -target, and the eye placed at
+    `offset`. The camera sits on a y-up node, where the world's (x, y, z) reads (x, z, -y).
+    """
+    shift = np.eye(4)
+    shift[:3, 3] = -np.asarray(target, dtype=float)
+    vis["/meshcat"].set_transform(shift)
     vis["/Cameras/default"].set_transform(np.eye(4))
-    vis["/Cameras/default/rotated/<object>"].set_property("position", [float(eye[0]), float(eye[2]), float(-eye[1])])
-    vis["/Cameras/default/rotated/<object>"].set_property("target", [float(target[0]), float(target[2]), float(-target[1])])
+    vis["/Cameras/default/rotated/<object>"].set_property("position", [float(offset[0]), float(offset[2]), float(-offset[1])])
 
 
 def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=None, camera_offset=None) -> int:
@@ -185,7 +262,8 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
         scene: The scene, or None to leave its blocks out.
         results: The phases, solved and analysed.
         robot: The robot to draw (its visual meshes), or None for the scene and markers only.
-        camera_offset: Shape (3,): the eye relative to the phases' mean CoM (default CAMERA_OFFSET).
+        camera_offset: Shape (3,): the direction the eye looks from (default CAMERA_OFFSET); the
+            distance frames the robot and its contacts in every phase.
     """
     from meshcat.animation import Animation
 
@@ -205,7 +283,7 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
             drawing.display(results[0].stance.q)
         for j in range(1, len(results)):
             vis["phases"][str(j)].set_property("visible", False)
-        return write_page(vis, anim, path)
+        return write_page(vis, anim, path, caption=stance_caption(results))
 
 
 def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: float = HOLD_S, cycles: int | None = 1,

@@ -23,11 +23,11 @@ def first_phase():
     return robot, [analyze_phase(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
 
 
-def _screenshot(page, png, profile):
+def _screenshot(page, png, profile, size="800,600"):
     """Chromium's screenshot of the page after 5 s of virtual time (the animation's first phase)."""
     subprocess.run(
         [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}", "--window-size=800,600",
+         "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}", f"--window-size={size}",
          "--virtual-time-budget=5000", f"--screenshot={png}", page.as_uri()],
         check=True, capture_output=True, timeout=180,
     )
@@ -95,3 +95,29 @@ def test_motion_page_is_self_contained_and_draws_the_robot(chimney_run, tmp_path
     drawn_without = _drawn_pixels(_screenshot(without, tmp_path / "without.png", tmp_path / "p2"))
     assert drawn_without > 200  # the CoM paths, the force arrows and the phase card
     assert drawn_with > drawn_without + 1500, (drawn_with, drawn_without)
+
+
+def _drawn_box(image):
+    """(top, bottom, left, right) of the pixels that differ from the background, as fractions of the page."""
+    canvas = image[30:-70]  # below the control bar, above the caption
+    drawn = np.abs(canvas - np.array(BACKGROUND)).max(axis=2) > 0.02
+    rows, cols = np.flatnonzero(drawn.any(axis=1)), np.flatnonzero(drawn.any(axis=0))
+    h, w = drawn.shape
+    return rows[0] / h, rows[-1] / h, cols[0] / w, cols[-1] / w
+
+
+@pytest.mark.parametrize("scenario", ["chimney", "wall-top"])
+def test_the_stance_pages_frame_the_robot_at_1280_by_800(scenario, chimney_problem, wall_top_problem, tmp_path):
+    if CHROMIUM is None:
+        if os.environ.get("CI"):
+            pytest.fail("Chromium is missing in CI")
+        pytest.skip("Chromium is not installed (apt-get install chromium); .ci/run installs it")
+    problem, _ = chimney_problem if scenario == "chimney" else wall_top_problem
+    robot = load_talos(with_visuals=True)
+    page = tmp_path / "stances.html"
+    replay_page(page, None, problem.results[:1], robot)  # no scene: its walls would fill the view
+    assert "phase 1," in page.read_text(encoding="utf-8") and "friction-pyramid edges" in page.read_text(encoding="utf-8")
+    top, bottom, left, right = _drawn_box(_screenshot(page, tmp_path / "s.png", tmp_path / "p", size="1280,800"))
+    # inside the page with a margin on every side, and large
+    assert top > 0.02 and left > 0.02 and right < 0.98 and bottom < 0.98, (top, bottom, left, right)
+    assert bottom - top > 0.3, (top, bottom)
