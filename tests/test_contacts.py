@@ -48,7 +48,8 @@ def test_rectangle_corners_and_names():
     expected = [np.array([1.0, 2.0, 3.0]) + sx * 0.1 * R[:, 0] + sy * 0.05 * R[:, 1] for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
     for c, p in zip(corners, expected, strict=True):
         assert_close(c.position, p)
-        assert_close(c.rotation, R) and c.mu == 0.7 and c.sides == 6
+        assert_close(c.rotation, R)
+        assert c.mu == 0.7 and c.sides == 6
 
 
 def test_polygon_accepts_either_orientation_and_rejects_non_convex():
