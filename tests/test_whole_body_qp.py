@@ -137,3 +137,11 @@ def test_warm_distribution_equals_a_fresh_one_along_a_drifting_wrench(wall_top_r
 def test_task_settings_name_a_weight_for_every_task():
     s = TaskSettings()
     assert all(s.weight(t) > 0 for t in ("com", "angular_momentum", "posture", "base", "swing"))
+
+
+def test_both_qps_satisfy_the_solver_protocol(wall_top_run):
+    from mcwcm.controllers.control import WholeBodyQPSolver
+
+    assert isinstance(wall_top_run.controller.qp, WholeBodyQPSolver)
+    forces = ForceQP.__new__(ForceQP)  # the protocol is structural: a ForceQP has solve(terms, ref)
+    assert isinstance(forces, WholeBodyQPSolver) and not isinstance(object(), WholeBodyQPSolver)

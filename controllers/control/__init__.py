@@ -10,8 +10,9 @@ from .controller import Command, WholeBodyController
 from .force_distribution import ForceDistribution, ForceDistributor, distribute
 from .force_qp import ForceQP
 from .motion_reference import MotionReference, Reference
+from .qp_step import QPStep, WholeBodyQPSolver
 from .tasks import TaskSettings
-from .whole_body_qp import QPStep, WholeBodyQP
+from .whole_body_qp import WholeBodyQP
 
 __all__ = ["Command", "ForceDistribution", "ForceDistributor", "ForceQP", "MotionReference", "QPStep", "Reference",
-           "TaskSettings", "WholeBodyController", "WholeBodyQP", "distribute"]
+           "TaskSettings", "WholeBodyController", "WholeBodyQP", "WholeBodyQPSolver", "distribute"]

@@ -23,9 +23,10 @@ from .dynamics_terms import DynamicsTerms, dynamics_terms
 from .force_distribution import ForceDistributor
 from .force_qp import ForceQP
 from .motion_reference import MotionReference, Reference
+from .qp_step import QPStep, WholeBodyQPSolver
 from .tasks import TaskSettings
 from .torques import ContactPoints, inverse_dynamics
-from .whole_body_qp import QPStep, WholeBodyQP
+from .whole_body_qp import WholeBodyQP
 
 FORMULATIONS = ("wcm", "forces")
 
@@ -103,6 +104,7 @@ class WholeBodyController:
                              for cs in contact_sets]
         self.wcms = [cs.wcm(st.com) for cs, st in zip(self.contact_sets, reference.stances, strict=True)]
         self.settings = settings or TaskSettings()
+        self.qp: WholeBodyQPSolver
         if formulation == "wcm":
             self.qp = WholeBodyQP(robot, self.wcms, self.settings, dt)
         else:

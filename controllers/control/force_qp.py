@@ -18,12 +18,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .force_distribution import stacked_pyramid_faces
 from .qp_solver import INFINITY, DenseQP
+from .qp_step import QPStep
 from .tasks import JointLimits, TaskSettings
 from .torques import ContactPoints, point_jacobians
 from .torques import torque_limits as effort_limits
-from .whole_body_qp import QPStep, contact_wrench, cost_and_constraints, fallback_acceleration
 
 #: ε_f: the forces' weight, in (units of weight)⁻². Small against the tasks, so the motion is the
 #: WCM controller's; it picks the least-squares forces among those that make it.

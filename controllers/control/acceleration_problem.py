@@ -1,0 +1,86 @@
+"""The q̈ problem both whole-body QPs share: costs, contact equalities, bounds, wrench and fallback.
+
+The tasks' weighted cost and strict rows, the contacts' equalities J q̈ + J̇ v = 0 and the joint
+bounds (`cost_and_constraints`); the contact wrench a q̈ needs (`contact_wrench`); and what a
+failed tick commands instead (`fallback_acceleration`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mcwcm.wcm import GRAVITY
+
+from .qp_solver import INFINITY
+from .tasks import JointLimits, TaskSettings, task_rows
+
+
+def cost_and_constraints(robot, limits: JointLimits, terms, ref, contacts, settings: TaskSettings, dt: float):
+    """The parts both controllers share, for q̈ alone.
+
+    Returns:
+        H Shape (nv, nv), g (nv,), A_eq (e, nv), b_eq (e,) (contacts first, then strict tasks),
+        lower and upper bounds on q̈ (nv,) (the base unbounded).
+    """
+    nv = terms.v.shape[0]
+    H = np.zeros((nv, nv))
+    diagonal = H.reshape(-1)[:: nv + 1]  # a view of H's diagonal
+    diagonal += settings.regularization
+    g = np.zeros(nv)
+    eq_A = [terms.jacobians[s] for s in contacts]
+    eq_b = [-terms.drifts[s] for s in contacts]
+    dense_A, dense_b = [], []  # tasks on all of q̈, scaled by √weight: one product for all
+    for task in task_rows(terms, ref, robot.mass, settings):
+        if task.name in settings.strict:
+            eq_A.append(task.matrix(nv))
+            eq_b.append(task.b)
+            continue
+        w, c = settings.weight(task.name), task.cols
+        if task.A is None:  # the identity on its columns
+            diagonal[c] += w
+            g[c] -= w * task.b
+        elif c.start == 0 and c.stop == nv:
+            dense_A.append(np.sqrt(w) * task.A)
+            dense_b.append(np.sqrt(w) * task.b)
+        else:
+            H[c, c] += w * (task.A.T @ task.A)
+            g[c] -= w * (task.A.T @ task.b)
+    if dense_A:
+        D, d = np.vstack(dense_A), np.concatenate(dense_b)
+        H += D.T @ D
+        g -= D.T @ d
+    lo, hi = limits.acceleration_bounds(terms.q, terms.v, dt)
+    lower = np.concatenate([np.full(6, -INFINITY), lo])
+    upper = np.concatenate([np.full(6, INFINITY), hi])
+    A_eq = np.vstack(eq_A) if eq_A else np.zeros((0, nv))
+    b_eq = np.concatenate(eq_b) if eq_b else np.zeros(0)
+    return H, g, A_eq, b_eq, lower, upper
+
+
+def contact_wrench(terms, qdd: np.ndarray, mass: float) -> np.ndarray:
+    """[m c̈ - m g; L̇] about the CoM for q̈: ḣ = A_g q̈ + Ȧ_g v less gravity's share."""
+    w = terms.centroidal_map @ qdd + terms.centroidal_drift
+    w[:3] -= mass * np.asarray(GRAVITY)
+    return w
+
+
+#: The fallback brakes every joint with this damping, s⁻¹.
+FALLBACK_DAMPING = 20.0
+
+
+def fallback_acceleration(terms, contacts) -> np.ndarray:
+    """What a tick commands when its QP fails: brake, q̈ = -K v as far as the contacts allow.
+
+    The least-squares q̈ nearest -FALLBACK_DAMPING v with J_s q̈ + J̇_s v = 0 for the contacts
+    (an equality-constrained least squares, solved by its KKT system): the robot keeps its
+    contacts and comes to rest. It ignores the WCM: the caller sees `solved = False` and decides.
+    """
+    target = -FALLBACK_DAMPING * terms.v
+    if not contacts:
+        return target
+    J = np.vstack([terms.jacobians[s] for s in contacts])
+    r = -np.concatenate([terms.drifts[s] for s in contacts]) - J @ target
+    if not (np.all(np.isfinite(J)) and np.all(np.isfinite(r))):  # a state gone bad: brake only
+        return np.nan_to_num(target)
+    # the nearest point of the affine set {J q̈ = -drift}: target + J⁺ r (J may be rank-deficient)
+    return target + np.linalg.lstsq(J, r, rcond=None)[0]
