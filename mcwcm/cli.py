@@ -65,6 +65,9 @@ def _finite(text: str) -> float:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``mcwcm``."""
+    from .robots.scenarios import registry  # the scenarios' names and summaries (no robot is loaded)
+
+    scenarios = registry()
     parser = _Parser(prog="mcwcm", description="Wrench constraint matrices for multi-contact motion.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     a = sub.add_parser("analyze", help="classify a contact configuration and print its WCM", epilog=_limits_text(),
@@ -76,16 +79,16 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true", help="print one JSON object instead of the tables")
     d.add_argument("--replay", "--out", metavar="DIR", default="replay",
                    help="output folder for the replay pages and plots (default: ./replay)")
-    d.add_argument("--scenario", choices=["all", "chimney", "wall-top"], default="all",
+    d.add_argument("--scenario", choices=["all", *scenarios], default="all",
                    help="which Talos scenario(s) to run end to end (default: both)")
     d.add_argument("--no-scenarios", action="store_true", help="only the example configurations, not the Talos scenarios")
     s = sub.add_parser("scenario", help="run one of the paper's scenarios on Talos and print its table")
-    s.add_argument("name", choices=["chimney", "wall-top"], help="chimney climbing, or hanging from a wall top (Table I)")
+    s.add_argument("name", choices=list(scenarios), help="; ".join(f"{n}: {s.summary}" for n, s in scenarios.items()))
     s.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     s.add_argument("--html", metavar="PATH", help="also write a self-contained replay page (meshcat)")
     s.add_argument("--no-spacing-search", action="store_true", help="chimney: skip the bisection on wall spacing (about 10 s)")
     pl = sub.add_parser("plan", help="plan the CoM through one of the paper's scenarios (CasADi + IPOPT)")
-    pl.add_argument("name", choices=["chimney", "wall-top"], help="the scenario")
+    pl.add_argument("name", choices=list(scenarios), help="the scenario")
     pl.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
     pl.add_argument("--plot", metavar="PNG", help="write the CoM trajectory and margins as a figure")
     pl.add_argument("--knots", type=int, default=20, metavar="N", help=f"intervals per phase (default 20, 2 to {MAX_KNOTS})")
@@ -233,7 +236,9 @@ def _demo(args) -> int:
         result = analyze(load_configuration(path))
         rows.append((path.name, result))
     log = lambda line: sys.stderr.write(line + "\n")  # noqa: E731
-    names = [] if args.no_scenarios else (["chimney", "wall-top"] if args.scenario == "all" else [args.scenario])
+    from .robots.scenarios import names as scenario_names
+
+    names = [] if args.no_scenarios else (list(scenario_names()) if args.scenario == "all" else [args.scenario])
     reports = _demo_scenarios(names, args.replay, log)
     motions = _demo_motions(names, args.replay, log)
     if args.json:

@@ -13,10 +13,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from mcwcm.exceptions import UnreachableStance
+from mcwcm.friction_threshold import friction_threshold
 
 from .placement import Placement
 from .robot import Robot
-from .scenario import Phase
+from .scenario import Phase, PhaseResult, residual_text
+from .scenarios import Scenario
 from .scene import Scene, chimney_scene
 from .stance import Stance, solve_stance
 
@@ -108,3 +110,47 @@ def spacing_limit(robot: Robot, phase: Phase, start: Stance, widest: float = 2.0
         except UnreachableStance:
             hi = mid
     return SpacingLimit(lo, hi, best)
+
+
+def phase_extras(robot, r: PhaseResult, spacing_search: bool) -> dict:
+    """What the paper does not give: each stance's friction threshold, and the spacing where it is lost."""
+    threshold = friction_threshold(r.contact_set)
+    extras = {"mu_threshold": None if threshold is None else {"lower": threshold.lower, "upper": threshold.upper,
+                                                              "vanishes": threshold.vanishes}}
+    if spacing_search:
+        limit = spacing_limit(robot, r.phase, r.stance)
+        extras["spacing_limit"] = {"reached_m": limit.reached, "lost_m": limit.lost,
+                                   "arbitrary_at_reached": limit.stance.contact_set().allows_arbitrary_com_acceleration()}
+    return extras
+
+
+def table(report: dict) -> str:
+    """The paper's LP times beside ours, with the friction threshold and the spacing where each stance is lost."""
+    phases = report["phases"]
+    header = (f"{'stance':<26} {'contacts':>8} {'arbitrary':>9} {'LP paper':>8} {'LP ours':>7} {'LP HiGHS':>8} "
+              f"{'mu threshold':>12} {'lost at':>9} {'residual mm/mrad':>16}")
+    lines = [f"Chimney: two parallel walls {report['spacing_m']:g} m apart, mu = 0.8, 4-sided pyramids; times in ms "
+             "(medians)", header, "-" * len(header)]
+    for p in phases:
+        t, th, lim = p["timing_ms"], p["mu_threshold"], p.get("spacing_limit")
+        mu = "none" if th is None else ("0+" if th["vanishes"] else f"{th['upper']:.4f}")
+        lost = "-" if lim is None else ("> 2 m" if lim["lost_m"] is None else f"{lim['reached_m']:.2f} m")
+        lines.append(
+            f"{p['name']:<26} {len(p['contacts']):>8} {'yes' if p['arbitrary_com_acceleration'] else 'no':>9} "
+            f"{p['paper']['lp_ms']:>8.2f} {t['lp']:>7.3f} {t['lp_linprog']:>8.3f} {mu:>12} {lost:>9} {residual_text(p):>16}"
+        )
+    lines.append("mu threshold: smallest mu still allowing any CoM acceleration (0+: any mu > 0; the walls are parallel). "
+                 "lost at: widest spacing where IK still finds the stance.")
+    return "\n".join(lines)
+
+
+SCENARIO = Scenario(
+    name="chimney",
+    summary="climbing between two parallel walls (the paper's scenario 1)",
+    scene=scene,
+    phases=phases,
+    camera_offset=CAMERA_OFFSET,
+    table=table,
+    phase_extras=phase_extras,
+    report_fields={"spacing_m": SPACING},
+)

@@ -119,6 +119,17 @@ def _cdd(G: np.ndarray) -> int | None:
         return None
 
 
+def residual_text(record: dict) -> str:
+    """A phase record's IK residual as ``position/rotation`` in mm and mrad, for the report tables."""
+    r = record["residual"]
+    return f"{1e3 * r['position_m']:.1e}/{1e3 * r['rotation_rad']:.1e}"
+
+
+def ms_text(x: float | None) -> str:
+    """A time in ms for the report tables (``-`` where it was not measured)."""
+    return "-" if x is None else f"{x:.3f}"
+
+
 def analyze_phase(phase: Phase, stance: Stance, sides: int = 4, mu: float | None = None, runs: int = TIMING_RUNS) -> PhaseResult:
     """The phase's contact set and WCM about the CoM, with timings (medians of `runs`)."""
     contacts = stance.contacts(sides, mu)

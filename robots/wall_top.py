@@ -12,12 +12,16 @@ from __future__ import annotations
 import dataclasses
 
 from .placement import Placement
-from .scenario import Phase
+from .scenario import Phase, ms_text, residual_text
+from .scenarios import Scenario
 from .scene import Scene, wall_top_scene
 
 FORWARD = (1.0, 0.0, 0.0)
 #: The wall's front face is 1.2 m tall, centred at z = 0.6: (u, v) on it are (height - 0.6, y).
 LEFT_FOOT_ON_WALL = Placement("left_sole_front", "wall.front", (-0.15, 0.2), (0.0, 1.0, 0.0))
+
+#: The replay's camera direction: from the front left, a little above (as `playback.CAMERA_OFFSET`).
+CAMERA_OFFSET = (-1.2, -3.2, 0.9)
 
 #: Phase 1's CoM in the x-y plane: between the left sole (ground) and the right (incline).
 FEET_ONLY_COM = (0.25, -0.04)
@@ -59,3 +63,32 @@ def phases() -> list[Phase]:
     # on its feet alone the robot stands only with its CoM over them (between the two soles)
     phases[0] = dataclasses.replace(phases[0], com_target=FEET_ONLY_COM)
     return phases
+
+
+def table(report: dict) -> str:
+    """Table I of the paper beside ours: contacts, WCM and shifted-WCM times, rows, cdd."""
+    phases = report["phases"]
+    header = (f"{'phase':<58} {'contacts':>8} {'WCM paper':>9} {'WCM ours':>8} {'shift paper':>11} {'shift ours':>10} "
+              f"{'cdd':>7} {'rows':>5} {'cdd rows':>8} {'LP skipped':>10} {'residual mm/mrad':>16}")
+    lines = ["Table I: hanging from the top of a wall, mu = 0.8, 4-sided pyramids; times in ms (medians)", header, "-" * len(header)]
+    for p in phases:
+        t, paper = p["timing_ms"], p["paper"]
+        rows = "-" if p["cdd_rows"] is None else str(p["cdd_rows"])
+        lines.append(
+            f"{p['name']:<58} {len(p['contacts']):>4} ({paper['contacts']:>2}) {paper['wcm_ms']:>9.2f} {t['wcm']:>8.3f} "
+            f"{paper['shifted_ms']:>11.3f} {t['shifted']:>10.3f} {ms_text(t['cdd']):>7} {p['rows']:>5} {rows:>8} "
+            f"{'yes' if p['lp_skipped'] else 'no':>10} {residual_text(p):>16}"
+        )
+    lines.append("contacts: ours (paper's). cdd: pycddlib's double description of the same cone, same run "
+                 "('-' where its float mode fails).")
+    return "\n".join(lines)
+
+
+SCENARIO = Scenario(
+    name="wall-top",
+    summary="moving sideways while hanging from a wall top (the paper's Table I)",
+    scene=scene,
+    phases=phases,
+    camera_offset=CAMERA_OFFSET,
+    table=table,
+)

@@ -24,14 +24,13 @@ def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
     """Run the scenario end to end and write its page and plots (see the module docstring).
 
     Args:
-        name: ``"chimney"`` or ``"wall-top"``.
+        name: A scenario of the registry (`mcwcm.robots.scenarios`).
         out_dir: The output folder (made if missing).
         log: Called with progress lines (None: silent).
         progress: Called with the simulation's fraction done (None: silent).
     """
-    from mcwcm.robots import chimney
     from mcwcm.robots.motion_replay import motion_page
-    from mcwcm.robots.playback import CAMERA_OFFSET
+    from mcwcm.robots.scenarios import scenario
 
     from ..simulation.welded import DT, FRAME_EVERY
 
@@ -51,7 +50,7 @@ def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
     log_ = run.log
     frames = [(q, forces) for _, q, forces in log_.frames]
     phase_of_frame = [int(log_.phase[i * FRAME_EVERY]) for i in range(len(frames))]
-    camera = chimney.CAMERA_OFFSET if name == "chimney" else CAMERA_OFFSET
+    camera = scenario(name).camera_offset
     page = out / f"{name}-motion.html"
     size = motion_page(page, problem.scene, problem.results[0].stance.robot, frames, phase_of_frame,
                        log_.phase_names, log_.com, log_.com_reference, camera, 1.0 / (FRAME_EVERY * DT))
