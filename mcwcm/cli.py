@@ -18,7 +18,7 @@ from pathlib import Path
 from . import limits
 from .analysis import Analysis, analyze
 from .config import load_configuration
-from .exceptions import ConfigError, InvalidArgument, McwcmError, MissingDependency, SolverError
+from .exceptions import ConfigError, InvalidArgument, McwcmError, MissingDependency, SolverError, UnknownName
 from .output_paths import writable_file, writable_folder
 from .validation import coordinates, one_line
 
@@ -79,16 +79,17 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true", help="print one JSON object instead of the tables")
     d.add_argument("--replay", "--out", metavar="DIR", default="replay",
                    help="output folder for the replay pages and plots (default: ./replay)")
-    d.add_argument("--scenario", choices=["all", *scenarios], default="all",
-                   help="which Talos scenario(s) to run end to end (default: both)")
+    d.add_argument("--scenario", default="all", metavar="NAME|FILE",
+                   help="which scenario to run end to end: a name, a scenario file (.yaml), or all (default)")
     d.add_argument("--no-scenarios", action="store_true", help="only the example configurations, not the Talos scenarios")
     s = sub.add_parser("scenario", help="run one of the paper's scenarios on Talos and print its table")
-    s.add_argument("name", choices=list(scenarios), help="; ".join(f"{n}: {s.summary}" for n, s in scenarios.items()))
+    s.add_argument("name", metavar="NAME|FILE", help="; ".join(f"{n}: {s.summary}" for n, s in scenarios.items())
+                   + "; or a scenario file (.yaml)")
     s.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     s.add_argument("--html", metavar="PATH", help="also write a self-contained replay page (meshcat)")
     s.add_argument("--no-spacing-search", action="store_true", help="chimney: skip the bisection on wall spacing (about 10 s)")
     pl = sub.add_parser("plan", help="plan the CoM through one of the paper's scenarios (CasADi + IPOPT)")
-    pl.add_argument("name", choices=list(scenarios), help="the scenario")
+    pl.add_argument("name", metavar="NAME|FILE", help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml)")
     pl.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
     pl.add_argument("--plot", metavar="PNG", help="write the CoM trajectory and margins as a figure")
     pl.add_argument("--knots", type=int, default=20, metavar="N", help=f"intervals per phase (default 20, 2 to {MAX_KNOTS})")
@@ -130,7 +131,7 @@ def main(argv: list[str] | None = None) -> int:
         from .benchmark import run_cli
 
         return run_cli(args)
-    except (ConfigError, InvalidArgument, MissingDependency) as exc:
+    except (ConfigError, InvalidArgument, MissingDependency, UnknownName) as exc:
         sys.stderr.write(f"error: {one_line(exc)}\n")
         return EXIT_BAD_INPUT
     except SolverError as exc:
@@ -189,7 +190,7 @@ def _demo_scenarios(names, replay_dir: str, log) -> list[dict]:
     reports = []
     for name in names:
         report = run_scenario(name, with_visuals=True)
-        page = Path(replay_dir) / f"{name}.html"
+        page = Path(replay_dir) / f"{report['scenario']}.html"
         size = replay(report, page)
         log(f"replay page: {page} ({size / 1e6:.1f} MB)")
         report["replay_page"] = str(page)
@@ -237,7 +238,10 @@ def _demo(args) -> int:
         rows.append((path.name, result))
     log = lambda line: sys.stderr.write(line + "\n")  # noqa: E731
     from .robots.scenarios import names as scenario_names
+    from .robots.scenarios import scenario
 
+    if args.scenario != "all" and not args.no_scenarios:
+        scenario(args.scenario)  # a bad name or file is refused before any work
     names = [] if args.no_scenarios else (list(scenario_names()) if args.scenario == "all" else [args.scenario])
     reports = _demo_scenarios(names, args.replay, log)
     motions = _demo_motions(names, args.replay, log)

@@ -71,20 +71,22 @@ def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True
             record.update(chosen.phase_extras(robot, r, spacing_search))
         out.append(record)
     return {
-        "scenario": name,
+        "scenario": chosen.name,
+        "source": name,
         "robot": {"name": robot.name, "mass": robot.mass, "nq": robot.nq},
         "scene": scene_json(scene),
         "spacing_m": None,
         **chosen.report_fields,
         "phases": out,
         "results": results,
-        "objects": {"robot": robot, "scene": scene},
+        "objects": {"robot": robot, "scene": scene, "scenario": chosen},
     }
 
 
 def table(report: dict) -> str:
     """The paper's figures beside ours, one row per phase (the scenario's own table)."""
-    return scenario(report["scenario"]).table(report)
+    chosen = report.get("objects", {}).get("scenario") or scenario(report["scenario"])
+    return chosen.table(report)
 
 
 def json_ready(report: dict) -> dict:
@@ -97,7 +99,7 @@ def replay(report: dict, path) -> int:
     from .playback import replay_page
 
     objects = report["objects"]
-    camera = scenario(report["scenario"]).camera_offset
+    camera = objects["scenario"].camera_offset
     return replay_page(path, objects["scene"], report["results"], objects["robot"], camera)
 
 

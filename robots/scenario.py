@@ -41,6 +41,7 @@ class Phase:
             that leave contact move away (a climber's legs tucked up while it hangs by its hands).
         com_target: Shape (2,) or None: where the IK should put the CoM in the x-y plane (a stance
             on the feet alone must have its CoM over them to stand).
+        duration: Seconds the phase lasts in a plan, or None for the planner's default.
     """
 
     name: str
@@ -48,6 +49,7 @@ class Phase:
     paper: dict = dataclasses.field(default_factory=dict)
     posture: dict = dataclasses.field(default_factory=dict)
     com_target: tuple | None = None
+    duration: float | None = None
 
 
 @dataclass(frozen=True, eq=False)

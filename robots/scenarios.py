@@ -56,12 +56,17 @@ def names() -> tuple[str, ...]:
 
 
 def scenario(name: str) -> Scenario:
-    """The scenario of that name.
+    """The scenario of that name, or the one a scenario file (.yaml, .yml, .json) describes.
 
     Raises:
         UnknownName: No scenario has that name; the message lists those that do.
+        ConfigError: The scenario file is missing or malformed (`scenario_file`).
     """
+    from .scenario_file import is_scenario_file, load_scenario
+
+    if is_scenario_file(name):
+        return load_scenario(name)
     found = registry().get(name)
     if found is None:
-        raise UnknownName(f"scenario must be one of {list(names())}, got {name!r}")
+        raise UnknownName(f"scenario must be one of {list(names())} or a scenario file (.yaml, .json), got {name!r}")
     return found

@@ -141,6 +141,11 @@ def measure_surfaces(model, collision_model, q_reference) -> list[RobotSurface]:
     return surfaces
 
 
+#: The names of Talos's contact surfaces (`talos_surfaces`), known without loading the model: what
+#: a scenario file's placements may name.
+SURFACE_NAMES = tuple(f"{side}_{part}" for side in ("left", "right") for part in ("sole", "sole_front", "hand"))
+
+
 @functools.lru_cache(maxsize=2)
 def load_talos(with_visuals: bool = False):
     """Talos as a `mcwcm.robots.Robot` (cached: the meshes take about a second to load).

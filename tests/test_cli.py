@@ -119,7 +119,8 @@ def test_plan_with_too_few_knots_is_a_usage_error():
 
 def test_unknown_scenario_is_a_usage_error():
     res = run("scenario", "moon")
-    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "invalid choice: 'moon'" in res.stderr
+    assert res.returncode == 2 and res.stderr.count("\n") == 1
+    assert "error: scenario must be one of ['chimney', 'wall-top'] or a scenario file (.yaml, .json), got 'moon'" in res.stderr
 
 
 BAD_FILE = """contacts:

@@ -37,26 +37,28 @@ def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = log or (lambda line: None)
+    chosen = scenario(name)
+    label = chosen.name  # a scenario file's own name: what its output files are called
     problem, plan = prepare(name, log=log, with_visuals=True)
     check = verify_plan(plan, problem.phases, problem.mass)
     report = {"plan": plan_report(problem, plan, check)}
-    plot_plan(plan, [p.name for p in problem.phases], out / f"{name}-plan.png", title=f"{name} CoM plan")
-    say(f"closed loop: {name}, {plan.durations.sum():.1f} s at {1 / DT:.0f} Hz")
+    plot_plan(plan, [p.name for p in problem.phases], out / f"{label}-plan.png", title=f"{label} CoM plan")
+    say(f"closed loop: {label}, {plan.durations.sum():.1f} s at {1 / DT:.0f} Hz")
     run = run_closed_loop(problem, plan, progress=progress)
     report["closed_loop"] = run.log.summary()
     report["closed_loop"]["wall_s"] = run.wall_s
     report["torques"] = torque_answer(run)
-    plot_runs([run], out / f"{name}-control.png", title=f"{name}: whole-body control (WCM) in simulation")
+    plot_runs([run], out / f"{label}-control.png", title=f"{label}: whole-body control (WCM) in simulation")
     log_ = run.log
     frames = [(q, forces) for _, q, forces in log_.frames]
     phase_of_frame = [int(log_.phase[i * FRAME_EVERY]) for i in range(len(frames))]
-    camera = scenario(name).camera_offset
-    page = out / f"{name}-motion.html"
+    camera = chosen.camera_offset
+    page = out / f"{label}-motion.html"
     size = motion_page(page, problem.scene, problem.results[0].stance.robot, frames, phase_of_frame,
                        log_.phase_names, log_.com, log_.com_reference, camera, 1.0 / (FRAME_EVERY * DT))
     say(f"motion page: {page} ({size / 1e6:.1f} MB)")
-    report["files"] = {"motion_page": str(page), "plan_plot": str(out / f"{name}-plan.png"),
-                       "control_plot": str(out / f"{name}-control.png")}
+    report["files"] = {"motion_page": str(page), "plan_plot": str(out / f"{label}-plan.png"),
+                       "control_plot": str(out / f"{label}-control.png")}
     return report
 
 

@@ -60,13 +60,15 @@ class PlanningProblem:
 def planning_problem(name: str, duration: float = PHASE_DURATION, with_visuals: bool = False) -> PlanningProblem:
     """Solve the scenario's stances and build its planning problem (see the module docstring).
 
-    `with_visuals` loads the robot's visual meshes too (for a replay page).
+    `duration` is each phase's, seconds, unless the phase gives its own; `with_visuals` loads the
+    robot's visual meshes too (for a replay page).
     """
     from mcwcm.robots.report import solve_scenario
 
     robot, scene, results = solve_scenario(name, runs=1, with_visuals=with_visuals)
     phases, stances = [r.phase for r in results], [r.stance for r in results]
-    contact_phases = tuple(ContactPhase(duration, r.contact_set, p.name) for p, r in zip(phases, results, strict=True))
+    contact_phases = tuple(ContactPhase(duration if p.duration is None else p.duration, r.contact_set, p.name)
+                           for p, r in zip(phases, results, strict=True))
     coms = np.array([s.com for s in stances])
     switches = switch_stances(robot, scene, phases, stances)
     regions = com_regions(coms, [None if s is None else s.com for s in switches])

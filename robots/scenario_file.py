@@ -1,0 +1,219 @@
+"""Scenarios written as YAML (or JSON) files: scene blocks and surfaces, phases as placements.
+
+A file runs wherever a built-in scenario name runs (`mcwcm scenario FILE.yaml`, `mcwcm plan
+FILE.yaml`, `mcwcm demo --scenario FILE.yaml`). It is read by `mcwcm.documents` (YAML 1.2, strict
+keys, bounded size), and every mistake is a ConfigError of one line that names the field; an
+unknown scene surface or robot surface lists the names that exist. Format::
+
+    name: box-step                       # how reports and output files name it
+    summary: stepping up onto a box      # optional, one line
+    mu: 0.8                              # friction of every surface (a surface may give its own)
+    camera: [-1.2, -3.2, 0.9]            # optional: the direction replay pages look from
+    blocks:
+      - name: ground
+        center: [0, 0, -0.1]             # world frame, metres
+        size: [8, 8, 0.2]                # full edge lengths along the block's axes
+        rotate: {axis: [0, 1, 0], degrees: -45}   # optional (or rotation: 3 rows of 3 numbers)
+        surfaces: {ground: +z}           # contact surfaces: name -> face (+x, -x, +y, -y, +z, -z)
+    phases:
+      - name: "1: both feet on the ground"
+        duration: 1.0                    # optional, seconds in a plan (default 1 s)
+        com_target: [0.0, 0.0]           # optional: the CoM over the stance (x, y), or x, y, z
+        posture: {leg_left_4_joint: 2.0}  # optional: joint angles set before the IK, radians
+        contacts:
+          - {surface: left_sole, on: ground, at: [0.0, 0.1], heading: [1, 0, 0]}   # heading, mu optional
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from mcwcm.documents import read_document
+from mcwcm.exceptions import ConfigError, McwcmError
+from mcwcm.limits import MAX_COORDINATE
+from mcwcm.validation import coordinates, positive_number, real_array, real_number, show
+
+from .placement import Placement
+from .scenario import Phase, ms_text, residual_text
+from .scenarios import Scenario
+from .scene import Block, Scene, SceneSurface
+from .talos import SURFACE_NAMES
+
+TOP_KEYS = {"name", "summary", "mu", "camera", "blocks", "phases"}
+BLOCK_KEYS = {"name", "center", "size", "rotation", "rotate", "surfaces"}
+PHASE_KEYS = {"name", "duration", "com_target", "posture", "contacts"}
+CONTACT_KEYS = {"surface", "on", "at", "heading", "mu"}
+FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
+
+#: The direction replay pages look from when a file gives none (as `playback.CAMERA_OFFSET`).
+DEFAULT_CAMERA = (-1.2, -3.2, 0.9)
+#: The most phases and blocks a file may have: a scenario is a handful of each.
+MAX_PHASES = 32
+MAX_BLOCKS = 64
+
+
+def is_scenario_file(name: str) -> bool:
+    """Whether a scenario argument names a file (by its ending) rather than a built-in scenario."""
+    return str(name).lower().endswith((".yaml", ".yml", ".json"))
+
+
+def load_scenario(path) -> Scenario:
+    """The scenario a file describes (see the module docstring).
+
+    Raises:
+        ConfigError: the file is missing, unreadable, or anything in it is malformed.
+    """
+    doc = read_document(path)
+    try:
+        return scenario_from_document(doc, str(path))
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def scenario_from_document(doc: object, source: str = "<document>") -> Scenario:
+    """Build a Scenario from a parsed document (a dict).
+
+    Raises:
+        ConfigError: anything in it is malformed (a block's or surface's own check included).
+    """
+    try:
+        return _scenario(doc, source)
+    except ConfigError:
+        raise
+    except McwcmError as exc:  # a block or surface refused by its own checks
+        raise ConfigError(str(exc)) from None
+
+
+def _scenario(doc: object, source: str) -> Scenario:
+    _keys(doc, TOP_KEYS, "the top level", required={"name", "blocks", "phases"})
+    name = _text(doc["name"], "name")
+    mu = positive_number(doc.get("mu", 0.8), "mu", ConfigError)
+    camera = tuple(real_array(doc.get("camera", DEFAULT_CAMERA), (3,), "camera", ConfigError).tolist())
+    blocks, surfaces = _blocks(doc["blocks"], mu)
+    scene = Scene(name, blocks, surfaces)
+    known = sorted(s.name for s in surfaces)
+    phases = _phases(doc["phases"], known)
+    summary = _text(doc.get("summary", f"a scenario from {Path(source).name}"), "summary")
+    return Scenario(name=name, summary=summary, scene=lambda: scene, phases=lambda: list(phases), camera_offset=camera,
+                    table=table)
+
+
+def _keys(value: object, allowed: set[str], field: str, required: set[str] = frozenset()) -> None:
+    if not isinstance(value, dict):
+        raise ConfigError(f"{field} must be a mapping, got {type(value).__name__}")
+    for key in value:
+        if key not in allowed:
+            raise ConfigError(f"{field} has an unknown key {show(key)} (allowed: {', '.join(sorted(allowed))})")
+    for key in sorted(required - set(value)):
+        raise ConfigError(f"{field} needs {key!r}")
+
+
+def _text(value: object, field: str) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise ConfigError(f"{field} must be a non-empty string, got {show(value)}")
+    return value
+
+
+def _items(value: object, field: str, maximum: int) -> list:
+    if not isinstance(value, list) or not value:
+        raise ConfigError(f"{field} must be a non-empty list, got {show(value)}")
+    if len(value) > maximum:
+        raise ConfigError(f"{field} must hold at most {maximum} entries, got {len(value)}")
+    return value
+
+
+def _rotation(entry: dict, field: str) -> np.ndarray:
+    if "rotation" in entry and "rotate" in entry:
+        raise ConfigError(f"{field} gives both rotation and rotate; give one")
+    if "rotate" in entry:
+        spec = entry["rotate"]
+        _keys(spec, {"axis", "degrees"}, f"{field}.rotate", required={"axis", "degrees"})
+        axis = real_array(spec["axis"], (3,), f"{field}.rotate.axis", ConfigError)
+        n = float(np.linalg.norm(axis))
+        if n == 0.0:
+            raise ConfigError(f"{field}.rotate.axis must be a non-zero vector, got {show(axis)}")
+        x, y, z = axis / n
+        a = np.radians(real_number(spec["degrees"], f"{field}.rotate.degrees", ConfigError))
+        K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+        return np.eye(3) + np.sin(a) * K + (1.0 - np.cos(a)) * (K @ K)
+    return np.asarray(entry.get("rotation", np.eye(3)))
+
+
+def _blocks(value: object, mu: float) -> tuple[list[Block], list[SceneSurface]]:
+    blocks, surfaces = [], []
+    for i, entry in enumerate(_items(value, "blocks", MAX_BLOCKS)):
+        f = f"blocks[{i}]"
+        _keys(entry, BLOCK_KEYS, f, required={"name", "center", "size"})
+        name = _text(entry["name"], f"{f}.name")
+        centre = coordinates(entry["center"], f"{f}.center", ConfigError, MAX_COORDINATE)
+        size = real_array(entry["size"], (3,), f"{f}.size", ConfigError, MAX_COORDINATE, " m")
+        block = Block(name, centre, _rotation(entry, f), size)
+        faces = entry.get("surfaces", {})
+        if not isinstance(faces, dict):
+            raise ConfigError(f"{f}.surfaces must be a mapping of surface name to face, got {show(faces)}")
+        for surface, face in faces.items():
+            if face not in FACES:
+                raise ConfigError(f"{f}.surfaces.{surface} must be one of {', '.join(FACES)}, got {show(face)}")
+            surfaces.append(SceneSurface(str(surface), block, face, mu))
+        blocks.append(block)
+    names = [s.name for s in surfaces]
+    for s in names:
+        if names.count(s) > 1:
+            raise ConfigError(f"blocks: the surface name {s!r} is used twice")
+    return blocks, surfaces
+
+
+def _phases(value: object, known: list[str]) -> list[Phase]:
+    phases = []
+    for i, entry in enumerate(_items(value, "phases", MAX_PHASES)):
+        f = f"phases[{i}]"
+        _keys(entry, PHASE_KEYS, f, required={"name", "contacts"})
+        placements = tuple(_placement(c, f"{f}.contacts[{j}]", known) for j, c in enumerate(_items(entry["contacts"], f"{f}.contacts", 8)))
+        used = [p.surface for p in placements]
+        for s in used:
+            if used.count(s) > 1:
+                raise ConfigError(f"{f}.contacts puts the robot surface {s!r} down twice")
+        target = entry.get("com_target")
+        if target is not None:
+            n = len(target) if isinstance(target, list) else 0
+            target = tuple(real_array(target, (n if n in (2, 3) else 2,), f"{f}.com_target", ConfigError, MAX_COORDINATE, " m").tolist())
+        posture = entry.get("posture", {})
+        if not isinstance(posture, dict):
+            raise ConfigError(f"{f}.posture must be a mapping of joint name to angle, got {show(posture)}")
+        posture = {str(k): real_number(v, f"{f}.posture.{k}", ConfigError) for k, v in posture.items()}
+        duration = entry.get("duration")
+        if duration is not None:
+            duration = positive_number(duration, f"{f}.duration", ConfigError, 60.0, " s")
+        phases.append(Phase(_text(entry["name"], f"{f}.name"), placements, {}, posture, target, duration))
+    return phases
+
+
+def _placement(entry: object, f: str, known: list[str]) -> Placement:
+    _keys(entry, CONTACT_KEYS, f, required={"surface", "on"})
+    surface, on = entry["surface"], entry["on"]
+    if surface not in SURFACE_NAMES:
+        raise ConfigError(f"{f}.surface must be one of the robot's surfaces ({', '.join(SURFACE_NAMES)}), got {show(surface)}")
+    if on not in known:
+        raise ConfigError(f"{f}.on must be one of the scene's surfaces ({', '.join(known)}), got {show(on)}")
+    at = tuple(real_array(entry.get("at", [0.0, 0.0]), (2,), f"{f}.at", ConfigError, MAX_COORDINATE, " m").tolist())
+    heading = entry.get("heading")
+    if heading is not None:
+        heading = tuple(real_array(heading, (3,), f"{f}.heading", ConfigError).tolist())
+    mu = entry.get("mu")
+    if mu is not None:
+        mu = positive_number(mu, f"{f}.mu", ConfigError)
+    return Placement(surface, on, at, heading, mu)
+
+
+def table(report: dict) -> str:
+    """A scenario file's report: contacts, the first case, rows and times per phase."""
+    header = (f"{'phase':<48} {'contacts':>8} {'arbitrary':>9} {'rows':>5} {'WCM':>7} {'shifted':>8} {'cdd':>7} "
+              f"{'residual mm/mrad':>16}")
+    lines = [f"{report['scenario']}: times in ms (medians)", header, "-" * len(header)]
+    for p in report["phases"]:
+        t = p["timing_ms"]
+        lines.append(f"{p['name']:<48} {len(p['contacts']):>8} {'yes' if p['arbitrary_com_acceleration'] else 'no':>9} "
+                     f"{p['rows']:>5} {t['wcm']:>7.3f} {t['shifted']:>8.3f} {ms_text(t['cdd']):>7} {residual_text(p):>16}")
+    return "\n".join(lines)
