@@ -94,3 +94,16 @@ def test_a_scenario_file_runs_where_a_name_runs(capsys):
     assert cli.main(["plan", str(FILES / "wall_top.yaml"), "--json", "--knots", "4"]) == 0
     plan = json.loads(capsys.readouterr().out)
     assert len(plan["phases"]) == 6 and plan["verification"]["passed"]
+
+
+@pytest.mark.slow  # Pinocchio, IPOPT and a closed-loop run (about 20 s)
+def test_the_third_scenario_is_planned_and_run_in_closed_loop():
+    from mcwcm.controllers.pipeline.closed_loop import prepare, run_closed_loop
+    from mcwcm.controllers.planning import verify_plan
+
+    problem, plan = prepare(str(FILES / "lean_on_table.yaml"))
+    assert [len(r.contact_set) for r in problem.results] == [8, 12, 16, 12]
+    assert verify_plan(plan, problem.phases, problem.mass).passed
+    summary = run_closed_loop(problem, plan).log.summary()
+    assert summary["stopped"] is None and summary["violations"] == 0 and summary["qp_failures"] == 0
+    assert summary["tracking_error_max_m"] < 0.01  # measured: 2.5 mm
