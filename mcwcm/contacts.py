@@ -16,7 +16,17 @@ from .exceptions import InvalidContact
 from .limits import MAX_COORDINATE, MAX_LENGTH, MAX_MU, MAX_SIDES, MAX_VERTICES, MIN_MU
 from .linalg import rotation_from_z
 from .tolerances import MIN_NORMAL_NORM
-from .validation import bounded_number, coordinates, positive_number, real_array, rotation_matrix, show, unit_vector, whole_number
+from .validation import (
+    bounded_number,
+    coordinates,
+    positive_number,
+    real_array,
+    rotation_matrix,
+    row_count,
+    show,
+    unit_vector,
+    whole_number,
+)
 
 #: What the friction range is for, said where mu is refused.
 _MU_RANGE = " (the range where a pyramid is resolved exactly; see mcwcm.limits)"
@@ -180,12 +190,7 @@ def _surface(c: np.ndarray, R: np.ndarray, V: np.ndarray, mu: object, sides: obj
 
 def _vertices(vertices: object, field_name: str) -> np.ndarray:
     """Polygon vertices: shape (V, 2), 3 <= V <= MAX_VERTICES, within ±MAX_LENGTH, convex."""
-    if isinstance(vertices, np.ndarray) and vertices.ndim == 2:
-        count = vertices.shape[0]
-    elif isinstance(vertices, (list, tuple)):
-        count = len(vertices)
-    else:
-        raise InvalidContact(f"{field_name} must have shape (V, 2) with V >= 3, got {show(vertices)}")
+    count = row_count(vertices, field_name, InvalidContact, "of shape (V, 2) with V >= 3")
     if not 3 <= count <= MAX_VERTICES:
         raise InvalidContact(f"{field_name} must hold 3 to {MAX_VERTICES} vertices, got {count}")
     V = real_array(vertices, (count, 2), field_name, InvalidContact, MAX_LENGTH, " m")

@@ -139,6 +139,18 @@ def real_array(
     return arr
 
 
+def row_count(value: object, field: str, error: type[McwcmError], expected: str) -> int:
+    """How many rows a table of numbers has (a 2-D array or a list of rows), before its entries are checked.
+
+    `expected` says what the rows should be, for the message, e.g. ``"rows of 6 numbers"``.
+    """
+    if isinstance(value, np.ndarray) and value.ndim == 2:
+        return value.shape[0]
+    if isinstance(value, (list, tuple)):
+        return len(value)
+    raise error(f"{field} must be {expected}, got {show(value)}")
+
+
 def cheap_array(value: object, shape: tuple[int, ...], field: str, error: type[McwcmError]) -> np.ndarray:
     """A float array of the given shape without a copy or a finiteness check (for hot paths).
 

@@ -10,7 +10,7 @@ import numpy as np
 from .exceptions import InvalidWrench
 from .force_cone import ForceCone
 from .limits import MAX_COORDINATE, MAX_MASS
-from .validation import cheap_array, coordinates, positive_number, real_array, show, tolerance, whole_number
+from .validation import cheap_array, coordinates, positive_number, real_array, row_count, show, tolerance, whole_number
 
 GRAVITY = (0.0, 0.0, -9.81)
 _INF = float("inf")
@@ -75,14 +75,8 @@ class WCM:
     force_cone: ForceCone | None = None
 
     def __post_init__(self) -> None:
-        W = self.W
-        if isinstance(W, np.ndarray) and W.ndim == 2:
-            k = W.shape[0]
-        elif isinstance(W, (list, tuple)):
-            k = len(W)
-        else:
-            raise InvalidWrench(f"W must be rows of 6 numbers, shape (k, 6), got {show(W)}")
-        W = np.array(real_array(W, (k, 6), "W", InvalidWrench)).reshape(k, 6)
+        k = row_count(self.W, "W", InvalidWrench, "rows of 6 numbers, shape (k, 6)")
+        W = np.array(real_array(self.W, (k, 6), "W", InvalidWrench)).reshape(k, 6)
         norms = np.sqrt(np.einsum("ij,ij->i", W, W))
         if k and not float(norms.min()) > 0.0:
             raise InvalidWrench(f"W[{int(np.argmin(norms))}] is a zero row, which constrains nothing: leave it out")
