@@ -22,6 +22,9 @@ unknown scene surface or robot surface lists the names that exist. Format::
         posture: {leg_left_4_joint: 2.0}  # optional: joint angles set before the IK, radians
         contacts:
           - {surface: left_sole, on: ground, at: [0.0, 0.1], heading: [1, 0, 0]}   # heading, mu optional
+
+A robot surface in contact in two phases in a row stays where it is (the closed loop keeps it
+where it was made): to move a foot, give a phase without it in between, in which it swings.
 """
 
 from __future__ import annotations
