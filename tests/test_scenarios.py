@@ -25,7 +25,8 @@ def test_the_registry_holds_the_paper_scenarios_as_values():
 
 
 def test_an_unknown_scenario_lists_the_known_ones():
-    with pytest.raises(mcwcm.UnknownName, match=r"scenario must be one of \['chimney', 'wall-top'\], got 'moon'"):
+    expected = "scenario must be one of ['chimney', 'wall-top'] or a scenario file (.yaml, .json), got 'moon'"
+    with pytest.raises(mcwcm.UnknownName, match=re.escape(expected)):
         scenario("moon")
 
 
