@@ -18,6 +18,11 @@ from .lp import paper_lp
 from .validation import cheap_array, coordinates, real_array, rotation_matrix, sequence_of
 from .wcm import WCM
 
+#: How many points a set remembers its WCM about. A scenario asks about each stance's CoM from
+#: the report, the planner and the controller (the same set, the same point); a few more cover
+#: callers that ask about several points in turn.
+WCM_CACHE_SIZE = 8
+
 
 @dataclass(frozen=True, eq=False)
 class ContactSet:
@@ -48,7 +53,8 @@ class ContactSet:
         for arr in (U, P, owner, normals, centroid):
             arr.flags.writeable = False
         d = self.__dict__  # a frozen dataclass's fields, set once here
-        d.update(contacts=items, _U=U, _P=P, generator_owner=owner, _normals=normals, _centroid=centroid, _force_cone=None)
+        d.update(contacts=items, _U=U, _P=P, generator_owner=owner, _normals=normals, _centroid=centroid, _force_cone=None,
+                 _wcms={})
 
     def __len__(self) -> int:
         return len(self.contacts)
@@ -126,13 +132,26 @@ class ContactSet:
         Returns:
             A WCM, exact and minimal: one unit row per facet of the contact wrench cone, plus
             equality pairs when the cone is lower-dimensional. The rows are computed about the
-            contacts' `centroid` and shifted to `point` by eq. 14.
+            contacts' `centroid` and shifted to `point` by eq. 14. The set is immutable, so it
+            remembers the WCM about each of the last WCM_CACHE_SIZE points it was asked about:
+            the same set asked about the same point gives the same WCM, computed once.
 
         Raises:
             InvalidWrench: point is not finite or lies outside ±MAX_COORDINATE (`mcwcm.limits`).
             SolverError: Qhull or HiGHS failed, or the rows failed the generator check.
         """
         p = coordinates(point, "point", InvalidWrench, MAX_COORDINATE)
+        key = p.tobytes()
+        known = self._wcms.get(key)
+        if known is not None:
+            return known
+        result = self._compute_wcm(p)
+        if len(self._wcms) >= WCM_CACHE_SIZE:
+            self._wcms.pop(next(iter(self._wcms)))  # the oldest point
+        self._wcms[key] = result
+        return result
+
+    def _compute_wcm(self, p: np.ndarray) -> WCM:
         c = self.centroid
         fc = self.force_cone()
         G = self.wrench_generators(c)

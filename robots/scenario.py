@@ -133,11 +133,17 @@ def ms_text(x: float | None) -> str:
 
 
 def analyze_phase(phase: Phase, stance: Stance, sides: int = 4, mu: float | None = None, runs: int = TIMING_RUNS) -> PhaseResult:
-    """The phase's contact set and WCM about the CoM, with timings (medians of `runs`)."""
+    """The phase's contact set and WCM about the CoM, with timings (medians of `runs`) and cdd's rows.
+
+    `runs=0` skips the timings and cdd (a planning problem needs neither): `timing_ms` is then
+    empty and `cdd_rows` None.
+    """
     contacts = stance.contacts(sides, mu)
     cs = ContactSet(contacts)
     com = stance.com
     wcm = cs.wcm(com)
+    if runs == 0:
+        return PhaseResult(phase, stance, cs, wcm, {}, None)
     U, normals = cs.force_generators(), cs.normals
     G = cs.wrench_generators(com)
     delta = np.array([0.01, 0.0, 0.0])

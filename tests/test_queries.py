@@ -109,3 +109,20 @@ def test_wcm_arrays_are_read_only(biped):
         wcm.W[0, 0] = 1.0
     with pytest.raises(ValueError):
         wcm.point[0] = 1.0
+
+
+def test_a_contact_set_computes_its_wcm_about_a_point_once(monkeypatch):
+    import mcwcm.contact_set as module
+
+    cs = mcwcm.ContactSet(mcwcm.rectangle([0, 0, 0], np.eye(3), 0.2, 0.1, 0.8))
+    calls = []
+    real = module.cone_facets
+    monkeypatch.setattr(module, "cone_facets", lambda *a: calls.append(1) or real(*a))
+    first = cs.wcm([0, 0, 0.9])
+    assert cs.wcm(np.array([0, 0, 0.9])) is first and len(calls) == 1
+    other = cs.wcm([0.1, 0, 0.9])
+    assert other is not first and len(calls) == 2 and not np.allclose(other.W, first.W)
+    for i in range(module.WCM_CACHE_SIZE):  # the oldest points are forgotten, the count stays bounded
+        cs.wcm([0, 0, 1.0 + i])
+    assert len(cs._wcms) == module.WCM_CACHE_SIZE and cs.wcm([0, 0, 0.9]) is not first
+    assert mcwcm.ContactSet(cs.contacts).wcm([0, 0, 0.9]) is not first  # a new set computes its own

@@ -65,7 +65,7 @@ def planning_problem(name: str, duration: float = PHASE_DURATION, with_visuals: 
     """
     from mcwcm.robots.report import solve_scenario
 
-    robot, scene, results = solve_scenario(name, runs=1, with_visuals=with_visuals)
+    robot, scene, results = solve_scenario(name, runs=0, with_visuals=with_visuals)  # no timings, no cdd
     phases, stances = [r.phase for r in results], [r.stance for r in results]
     contact_phases = tuple(ContactPhase(duration if p.duration is None else p.duration, r.contact_set, p.name)
                            for p, r in zip(phases, results, strict=True))
