@@ -6,7 +6,7 @@ import argparse
 import contextlib
 import json
 
-from mcwcm.robots.report import check_against_lp, json_ready, replay, table
+from mcwcm.robots.report import ScenarioReport, check_against_lp, replay, table
 
 
 def arguments(description: str, argv=None) -> argparse.Namespace:
@@ -18,10 +18,10 @@ def arguments(description: str, argv=None) -> argparse.Namespace:
     return parser.parse_args(argv)
 
 
-def finish(report: dict, args: argparse.Namespace) -> int:
+def finish(report: ScenarioReport, args: argparse.Namespace) -> int:
     """Print the table, check every phase's W against the LP, write/show the replay. Exit status."""
     print(table(report))
-    checks = check_against_lp(report["results"])
+    checks = check_against_lp(report.results)
     failed = [c for c in checks if c["disagreements"]]
     total = sum(c["checked"] for c in checks)
     if failed:
@@ -31,7 +31,7 @@ def finish(report: dict, args: argparse.Namespace) -> int:
               f"({min(c['checked'] for c in checks)}-{max(c['checked'] for c in checks)} per phase)")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({**json_ready(report), "self_check": checks}, fh)
+            json.dump({**report.to_json(), "self_check": checks}, fh)
         print(f"record: {args.json}")
     if args.html:
         size = replay(report, args.html)
@@ -39,7 +39,6 @@ def finish(report: dict, args: argparse.Namespace) -> int:
     if not args.headless:
         from mcwcm.robots.playback import live
 
-        objects = report["objects"]
         with contextlib.suppress(KeyboardInterrupt):
-            live(objects["scene"], report["results"], objects["robot"], cycles=None)
+            live(report.scene, report.results, report.robot, cycles=None)
     return 1 if failed else 0

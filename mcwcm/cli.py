@@ -154,13 +154,13 @@ def _analyze(args) -> int:
 
 
 def _scenario(args) -> int:
-    from .robots.report import json_ready, replay, run_scenario, table
+    from .robots.report import replay, run_scenario, table
 
     report = run_scenario(args.name, spacing_search=not args.no_spacing_search, with_visuals=bool(args.html))
     if args.html:
         size = replay(report, args.html)
         sys.stderr.write(f"replay page: {args.html} ({size / 1e6:.1f} MB)\n")
-    print(json.dumps(json_ready(report)) if args.json else table(report))
+    print(json.dumps(report.to_json()) if args.json else table(report))
     return 0
 
 
@@ -182,20 +182,19 @@ def _demo_motions(names, replay_dir: str, log) -> list[dict]:
     return [motion_demo(name, replay_dir, log=log, progress=print_progress(f"simulating {name}")) for name in names]
 
 
-def _demo_scenarios(names, replay_dir: str, log) -> list[dict]:
-    """The Talos scenarios' stances, each with its replay page written to replay_dir."""
+def _demo_scenarios(names, replay_dir: str, log) -> list[tuple]:
+    """The scenarios' stances, each with its replay page written to replay_dir: (report, page) pairs."""
     from .robots.report import replay, run_scenario
 
     Path(replay_dir).mkdir(parents=True, exist_ok=True)
-    reports = []
+    out = []
     for name in names:
         report = run_scenario(name, with_visuals=True)
-        page = Path(replay_dir) / f"{report['scenario']}.html"
+        page = Path(replay_dir) / f"{report.scenario.name}.html"
         size = replay(report, page)
         log(f"replay page: {page} ({size / 1e6:.1f} MB)")
-        report["replay_page"] = str(page)
-        reports.append(report)
-    return reports
+        out.append((report, page))
+    return out
 
 
 def describe(result: Analysis, name: str) -> str:
@@ -246,10 +245,9 @@ def _demo(args) -> int:
     reports = _demo_scenarios(names, args.replay, log)
     motions = _demo_motions(names, args.replay, log)
     if args.json:
-        from .robots.report import json_ready
-
         print(json.dumps({"configurations": [{"file": n, **r.to_json()} for n, r in rows],
-                          "scenarios": [json_ready(r) for r in reports], "motions": motions}))
+                          "scenarios": [{**report.to_json(), "replay_page": str(page)} for report, page in reports],
+                          "motions": motions}))
         return 0
     header = (f"{'configuration':<28} {'contacts':>8} {'gens':>5} {'arbitrary':>9} {'rows':>5} {'dim':>3} "
               f"{'stand':>6} {'WCM ms':>7} {'shift us':>8}")
@@ -266,10 +264,10 @@ def _demo(args) -> int:
     if reports:
         from .robots.report import table
 
-        for report in reports:
+        for report, page in reports:
             print()
             print(table(report))
-            print(f"replay page: {report['replay_page']}")
+            print(f"replay page: {page}")
     for name, motion in zip(names, motions, strict=True):
         from .controllers.pipeline.motion_demo import motion_table
         from .controllers.pipeline.scenario_plan import plan_summary

@@ -8,10 +8,13 @@ the paper does not give: each stance's friction threshold and the wall spacing w
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from .robot import Robot
 from .scenario import TIMING_RUNS, PhaseResult, analyze_phase, solve_phases
-from .scenarios import names, scenario
+from .scenarios import Scenario, names, scenario
 from .scene import Scene
 from .talos import load_talos
 
@@ -43,64 +46,80 @@ def solve_scenario(name: str, runs: int = TIMING_RUNS, with_visuals: bool = Fals
     return robot, scene, [analyze_phase(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
 
 
-def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True, with_visuals: bool = False) -> dict:
-    """Run one scenario.
+@dataclass(frozen=True, eq=False)
+class ScenarioReport:
+    """One scenario run: its stances analysed, as Python objects and as JSON (`to_json`).
+
+    Attributes:
+        scenario: The `Scenario` run.
+        source: What the caller named it by (a built-in name or a file's path).
+        robot: The robot, its stances solved.
+        scene: The scene.
+        results: Per phase, the `PhaseResult` (stance, contact set, WCM, timings).
+        phases: Per phase, the JSON record: `PhaseResult.to_json` and the scenario's extras (the
+            chimney's ``mu_threshold`` and ``spacing_limit``).
+    """
+
+    scenario: Scenario
+    source: str
+    robot: Robot
+    scene: Scene
+    results: list
+    phases: list
+
+    def to_json(self) -> dict:
+        """``{"scenario", "source", "robot", "scene", "spacing_m", "phases": [...]}``, plain JSON data."""
+        return {
+            "scenario": self.scenario.name,
+            "source": self.source,
+            "robot": {"name": self.robot.name, "mass": self.robot.mass, "nq": self.robot.nq},
+            "scene": scene_json(self.scene),
+            "spacing_m": None,
+            **self.scenario.report_fields,
+            "phases": self.phases,
+        }
+
+
+def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True, with_visuals: bool = False) -> ScenarioReport:
+    """Run one scenario: solve and analyse every phase's stance.
 
     Args:
-        name: ``"chimney"`` or ``"wall-top"``.
+        name: A built-in scenario's name or a scenario file (`scenarios.scenario`).
         runs: Repetitions of each timed step (medians are reported).
-        spacing_search: For the chimney, bisect for the spacing where each stance is lost (about
-            10 s of IK).
+        spacing_search: Where the scenario has one (the chimney), bisect for the spacing where each
+            stance is lost (about 10 s of IK).
         with_visuals: Load the robot's visual meshes too (for `replay`).
 
-    Returns:
-        ``{"scenario", "robot", "scene", "phases": [...]}`` with each phase as
-        `PhaseResult.to_json` and, for the chimney, ``mu_threshold`` and ``spacing_limit``.
-        The `PhaseResult` objects are under ``"results"`` and the robot and scene under
-        ``"objects"`` (not JSON: `json_ready` drops both).
-
     Raises:
-        UnknownName: Not one of `SCENARIOS`.
+        UnknownName: No scenario has that name.
+        ConfigError: A scenario file is missing or malformed.
     """
     chosen = scenario(name)
     robot, scene, results = solve_scenario(name, runs, with_visuals)
-    out = []
+    records = []
     for r in results:
         record = r.to_json()
         if chosen.phase_extras is not None:
             record.update(chosen.phase_extras(robot, r, spacing_search))
-        out.append(record)
-    return {
-        "scenario": chosen.name,
-        "source": name,
-        "robot": {"name": robot.name, "mass": robot.mass, "nq": robot.nq},
-        "scene": scene_json(scene),
-        "spacing_m": None,
-        **chosen.report_fields,
-        "phases": out,
-        "results": results,
-        "objects": {"robot": robot, "scene": scene, "scenario": chosen},
-    }
+        records.append(record)
+    return ScenarioReport(chosen, name, robot, scene, results, records)
 
 
-def table(report: dict) -> str:
-    """The paper's figures beside ours, one row per phase (the scenario's own table)."""
-    chosen = report.get("objects", {}).get("scenario") or scenario(report["scenario"])
-    return chosen.table(report)
+def table(report: ScenarioReport) -> str:
+    """The scenario's own table (the paper's figures beside ours, for the paper's scenarios)."""
+    return report.scenario.table(report.to_json())
 
 
-def json_ready(report: dict) -> dict:
-    """The report without its Python objects, for `json.dumps`."""
-    return {k: v for k, v in report.items() if k not in ("results", "objects")}
+def json_ready(report: ScenarioReport) -> dict:
+    """The report as JSON data (`ScenarioReport.to_json`; kept for scripts that call it)."""
+    return report.to_json()
 
 
-def replay(report: dict, path) -> int:
+def replay(report: ScenarioReport, path) -> int:
     """Write the scenario's replay page (see `playback.replay_page`); returns its size in bytes."""
     from .playback import replay_page
 
-    objects = report["objects"]
-    camera = objects["scenario"].camera_offset
-    return replay_page(path, objects["scene"], report["results"], objects["robot"], camera)
+    return replay_page(path, report.scene, report.results, report.robot, report.scenario.camera_offset)
 
 
 def check_against_lp(results: list[PhaseResult], draws: int = 20, seed: int = 0) -> list[dict]:
