@@ -34,7 +34,7 @@ import numpy as np
 
 from .contact_set import ContactSet
 from .contacts import Contact, check_friction, polygon, rectangle
-from .documents import parse_document, read_text
+from .documents import check_mapping, parse_document, read_text
 from .exceptions import ConfigError, InvalidContact
 from .limits import MAX_CONTACTS, MAX_COORDINATE, MAX_MASS
 from .linalg import rotation_from_z
@@ -84,7 +84,7 @@ def configuration_from_document(doc: object, source: str = "<document>") -> Conf
     """Build a Configuration from an already parsed document (a dict)."""
     if doc is None:
         raise ConfigError(f"{source}: the file is empty")
-    _check_mapping(doc, TOP_KEYS, "the top level")
+    check_mapping(doc, TOP_KEYS, "the top level")
     for key in ("name", "description"):
         if key in doc and not isinstance(doc[key], str):
             raise ConfigError(f"{key} must be a string, got {show(doc[key])}")
@@ -109,16 +109,8 @@ def configuration_from_document(doc: object, source: str = "<document>") -> Conf
     return Configuration(contact_set, com, mass, source)
 
 
-def _check_mapping(value: object, allowed: set[str], field: str) -> None:
-    if not isinstance(value, dict):
-        raise ConfigError(f"{field} must be a mapping, got {type(value).__name__}")
-    for key in value:
-        if not isinstance(key, str) or key not in allowed:
-            raise ConfigError(f"{field} has an unknown key {show(key)} (allowed: {', '.join(sorted(allowed))})")
-
-
 def _contacts_of_entry(entry: object, f: str) -> list[Contact]:
-    _check_mapping(entry, CONTACT_KEYS, f)
+    check_mapping(entry, CONTACT_KEYS, f)
     placements = [k for k in PLACEMENT_KEYS if k in entry]
     if len(placements) != 1:
         raise ConfigError(f"{f} needs exactly one of position, rectangle, polygon; got {placements or 'none'}")
@@ -146,7 +138,7 @@ def _contacts_of_entry(entry: object, f: str) -> list[Contact]:
 
 def _fields(value: object, required: set[str], field: str) -> dict:
     """A mapping with exactly the keys in `required`."""
-    _check_mapping(value, required, field)
+    check_mapping(value, required, field)
     for key in sorted(required - set(value)):
         raise ConfigError(f"{field}.{key} is missing")
     return value

@@ -28,7 +28,7 @@ import yaml
 
 from .exceptions import ConfigError
 from .limits import MAX_DOCUMENT_DEPTH, MAX_DOCUMENT_VALUES, MAX_FILE_BYTES
-from .validation import one_line, shown_path
+from .validation import one_line, show, shown_path
 
 #: Texts longer than this are first counted event by event, stopping at MAX_DOCUMENT_VALUES: libyaml
 #: composes the whole node graph before the count below can see it, which for a 15 MB file of
@@ -121,6 +121,15 @@ _Yaml12Loader.add_constructor("tag:yaml.org,2002:seq", _construct_sequence)
 for _tag in ("timestamp", "binary", "set", "omap", "pairs"):
     _Yaml12Loader.yaml_constructors.pop(f"tag:yaml.org,2002:{_tag}", None)
 _Yaml12Loader.add_constructor(None, lambda loader, node: _refuse_tag(loader, node.tag, node))
+
+
+def check_mapping(value: object, allowed: set[str], field: str) -> None:
+    """Raise unless `value` is a mapping whose keys are all in `allowed` (the message names `field`)."""
+    if not isinstance(value, dict):
+        raise ConfigError(f"{field} must be a mapping, got {type(value).__name__}")
+    for key in value:
+        if not isinstance(key, str) or key not in allowed:
+            raise ConfigError(f"{field} has an unknown key {show(key)} (allowed: {', '.join(sorted(allowed))})")
 
 
 def read_text(path) -> str:

@@ -46,14 +46,15 @@ def hull_facets(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if e == 1:
         q = points[:, 0]
         return np.array([[-1.0], [1.0]]), np.array([q.min(), -q.max()])
-    for attempt, options in enumerate(_OPTIONS_5D if e > 4 else _OPTIONS_LOW):
+    ladder = _OPTIONS_5D if e > 4 else _OPTIONS_LOW
+    for attempt, options in enumerate(ladder):
         try:
             eq = _merged_facets(points, options)
             if eq is None:
                 eq = merge_rows(ConvexHull(points, qhull_options=options.decode() or None).equations)
         except QhullError as exc:
             message = str(exc).strip()
-            if _DUPRIDGE in message and options != (_OPTIONS_5D if e > 4 else _OPTIONS_LOW)[-1]:
+            if _DUPRIDGE in message and attempt < len(ladder) - 1:
                 continue
             first = message.splitlines()[0]
             raise SolverError(f"qhull failed on {n} points in {e}-D: {first}", solver="qhull", status=message) from None

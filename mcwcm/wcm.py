@@ -76,13 +76,13 @@ class WCM:
 
     def __post_init__(self) -> None:
         k = row_count(self.W, "W", InvalidWrench, "rows of 6 numbers, shape (k, 6)")
-        W = np.array(real_array(self.W, (k, 6), "W", InvalidWrench)).reshape(k, 6)
+        W = real_array(self.W, (k, 6), "W", InvalidWrench).reshape(k, 6)
         norms = np.sqrt(np.einsum("ij,ij->i", W, W))
         if k and not float(norms.min()) > 0.0:
             raise InvalidWrench(f"W[{int(np.argmin(norms))}] is a zero row, which constrains nothing: leave it out")
         if k and not np.isfinite(norms).all():
             raise InvalidWrench("W has rows too large to normalise (their norm overflows a float)")
-        W /= norms[:, None]  # unit rows: the same cone, and margins in wrench units
+        W = W / norms[:, None]  # unit rows: the same cone, and margins in wrench units (a fresh array)
         n_eq = whole_number(self.n_equalities, "n_equalities", InvalidWrench, 0, 6)
         if 2 * n_eq > k:
             raise InvalidWrench(f"n_equalities = {n_eq} needs {2 * n_eq} rows at the end of W, got {k} rows")

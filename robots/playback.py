@@ -204,12 +204,7 @@ def robot_points(robot, qs, padding: float = LINK_PADDING) -> np.ndarray:
     Each origin is repeated at +-padding along the world axes, so that the meshes around a frame
     (a forearm, a head) are inside the points' bounding box.
     """
-    origins = []
-    for q in qs:
-        # no joint-limit check: a simulated q may graze a limit by a milliradian, and a camera need not care
-        robot._pin.framesForwardKinematics(robot.model, robot.data, np.asarray(q, dtype=float))
-        origins.extend(M.translation.copy() for M in robot.data.oMf)
-    P = np.array(origins)
+    P = np.vstack([robot.frame_origins(q) for q in qs])
     return np.vstack([P] + [P + padding * s * e for e in np.eye(3) for s in (-1.0, 1.0)])
 
 

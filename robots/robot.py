@@ -124,6 +124,15 @@ class Robot:
         q = self.configuration(q)
         self._pin.framesForwardKinematics(self.model, self.data, q)
 
+    def frame_origins(self, q) -> np.ndarray:
+        """Every frame's origin for q, world frame. Shape (frames, 3).
+
+        q is not checked against the joint limits: this serves drawing, where a simulated q may
+        graze a limit by a milliradian.
+        """
+        self._pin.framesForwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
+        return np.array([M.translation for M in self.data.oMf])
+
     def frame_placement(self, q, name: str) -> tuple[np.ndarray, np.ndarray]:
         """Rotation Shape (3, 3) and position Shape (3,) of a frame (or surface), world frame."""
         fid = self.frame_id(name)

@@ -33,9 +33,10 @@ from pathlib import Path
 
 import numpy as np
 
-from mcwcm.documents import read_document
+from mcwcm.documents import check_mapping, read_document
 from mcwcm.exceptions import ConfigError, McwcmError
 from mcwcm.limits import MAX_COORDINATE
+from mcwcm.linalg import skew
 from mcwcm.validation import coordinates, positive_number, real_array, real_number, show
 
 from .placement import Placement
@@ -104,11 +105,7 @@ def _scenario(doc: object, source: str) -> Scenario:
 
 
 def _keys(value: object, allowed: set[str], field: str, required: set[str] = frozenset()) -> None:
-    if not isinstance(value, dict):
-        raise ConfigError(f"{field} must be a mapping, got {type(value).__name__}")
-    for key in value:
-        if key not in allowed:
-            raise ConfigError(f"{field} has an unknown key {show(key)} (allowed: {', '.join(sorted(allowed))})")
+    check_mapping(value, allowed, field)
     for key in sorted(required - set(value)):
         raise ConfigError(f"{field} needs {key!r}")
 
@@ -137,10 +134,9 @@ def _rotation(entry: dict, field: str) -> np.ndarray:
         n = float(np.linalg.norm(axis))
         if n == 0.0:
             raise ConfigError(f"{field}.rotate.axis must be a non-zero vector, got {show(axis)}")
-        x, y, z = axis / n
         a = np.radians(real_number(spec["degrees"], f"{field}.rotate.degrees", ConfigError))
-        K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-        return np.eye(3) + np.sin(a) * K + (1.0 - np.cos(a)) * (K @ K)
+        K = skew(axis / n)
+        return np.eye(3) + np.sin(a) * K + (1.0 - np.cos(a)) * (K @ K)  # Rodrigues
     return np.asarray(entry.get("rotation", np.eye(3)))
 
 
