@@ -11,12 +11,23 @@ import numpy as np
 
 from mcwcm.wcm import GRAVITY
 
+from .limits import JointLimits
 from .qp_solver import INFINITY
-from .tasks import JointLimits, TaskSettings, task_rows
+from .tasks import Task
 
 
-def cost_and_constraints(robot, limits: JointLimits, terms, ref, contacts, settings: TaskSettings, dt: float):
+def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits: JointLimits, terms, contacts, ref,
+                         dt: float):
     """The parts both controllers share, for q̈ alone.
+
+    Args:
+        tasks: The QP's tasks (`TaskSettings.tasks`), summed in this order.
+        regularization: ε, the weight of |q̈|².
+        limits: The joints' bounds.
+        terms: This tick's `DynamicsTerms`.
+        contacts: The surfaces held still.
+        ref: The `Reference`.
+        dt: The control period, seconds.
 
     Returns:
         H Shape (nv, nv), g (nv,), A_eq (e, nv), b_eq (e,) (contacts first, then strict tasks),
@@ -25,26 +36,27 @@ def cost_and_constraints(robot, limits: JointLimits, terms, ref, contacts, setti
     nv = terms.v.shape[0]
     H = np.zeros((nv, nv))
     diagonal = H.reshape(-1)[:: nv + 1]  # a view of H's diagonal
-    diagonal += settings.regularization
+    diagonal += regularization
     g = np.zeros(nv)
     eq_A = [terms.jacobians[s] for s in contacts]
     eq_b = [-terms.drifts[s] for s in contacts]
     dense_A, dense_b = [], []  # tasks on all of q̈, scaled by √weight: one product for all
-    for task in task_rows(terms, ref, robot.mass, settings):
-        if task.name in settings.strict:
-            eq_A.append(task.matrix(nv))
-            eq_b.append(task.b)
-            continue
-        w, c = settings.weight(task.name), task.cols
-        if task.A is None:  # the identity on its columns
-            diagonal[c] += w
-            g[c] -= w * task.b
-        elif c.start == 0 and c.stop == nv:
-            dense_A.append(np.sqrt(w) * task.A)
-            dense_b.append(np.sqrt(w) * task.b)
-        else:
-            H[c, c] += w * (task.A.T @ task.A)
-            g[c] -= w * (task.A.T @ task.b)
+    for task in tasks:
+        w = task.weight
+        for block in task.rows(terms, ref):
+            c = block.cols
+            if task.strict:
+                eq_A.append(block.matrix(nv))
+                eq_b.append(block.b)
+            elif block.A is None:  # the identity on its columns
+                diagonal[c] += w
+                g[c] -= w * block.b
+            elif c.start == 0 and c.stop == nv:
+                dense_A.append(np.sqrt(w) * block.A)
+                dense_b.append(np.sqrt(w) * block.b)
+            else:
+                H[c, c] += w * (block.A.T @ block.A)
+                g[c] -= w * (block.A.T @ block.b)
     if dense_A:
         D, d = np.vstack(dense_A), np.concatenate(dense_b)
         H += D.T @ D

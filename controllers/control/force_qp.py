@@ -20,9 +20,10 @@ import numpy as np
 
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .force_distribution import stacked_pyramid_faces
+from .limits import JointLimits
 from .qp_solver import INFINITY, DenseQP
 from .qp_step import QPStep
-from .tasks import JointLimits, TaskSettings
+from .tasks import TaskSettings
 from .torques import ContactPoints, point_jacobians
 from .torques import torque_limits as effort_limits
 
@@ -46,6 +47,7 @@ class ForceQP:
                  torque_limits: bool = False) -> None:
         self.robot, self.contact_sets = robot, list(contact_sets)
         self.settings = settings or TaskSettings()
+        self.tasks = self.settings.tasks(robot.mass)
         self.dt, self.torque_limits = dt, torque_limits
         self.weight = robot.weight
         self._points = [ContactPoints(cs) for cs in self.contact_sets]
@@ -64,7 +66,8 @@ class ForceQP:
         h = np.asarray(pin.nonLinearEffects(model, data, terms.q, terms.v))
         Jc = point_jacobians(terms, self._points[ref.phase])  # Shape (3n, nv)
         nv, nf = terms.v.shape[0], Jc.shape[0]
-        Hq, gq, Aq, bq, lo, hi = cost_and_constraints(self.robot, self.limits, terms, ref, ref.contacts, self.settings, self.dt)
+        Hq, gq, Aq, bq, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
+                                                  ref, self.dt)
         H = np.zeros((nv + nf, nv + nf))
         H[:nv, :nv] = Hq
         H[nv:, nv:] = FORCE_REGULARIZATION * np.eye(nf)

@@ -4,7 +4,7 @@
     subject to J_s q̈ + J̇_s v = 0                       every surface s in contact (6 rows each)
                A q̈ = b                                 every strict task
                W_c (A_g q̈ + Ȧ_g v - [m g; 0]) >= 0     the phase's WCM shifted to the CoM c
-               q̈_min <= q̈_j <= q̈_max                    joints (`tasks.JointLimits`)
+               q̈_min <= q̈_j <= q̈_max                    joints (`limits.JointLimits`)
 
 A_g q̈ + Ȧ_g v = ḣ is the centroidal momentum rate (the paper's section 5; docs/equations.md), so the last block says the
 contact wrench the motion needs, [m c̈ - m g; L̇] about the CoM, lies in the contacts' cone. The
@@ -21,9 +21,10 @@ import numpy as np
 from mcwcm.wcm import GRAVITY, moment_transfer
 
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
+from .limits import JointLimits
 from .qp_solver import INFINITY, DenseQP, QPSolution
 from .qp_step import QPStep
-from .tasks import JointLimits, TaskSettings
+from .tasks import TaskSettings
 
 #: Rows of the shifted WCM handed to proxsuite in a tick: those with the smallest values at the
 #: last tick's wrench. Solving with a subset of the rows is a relaxation, so an answer that meets
@@ -57,6 +58,7 @@ class WholeBodyQP:
                  active_rows: int | None = ACTIVE_ROWS) -> None:
         self.robot, self.wcms = robot, list(wcms)
         self.settings = settings or TaskSettings()
+        self.tasks = self.settings.tasks(robot.mass)
         self.dt, self.active_rows = dt, active_rows
         self.full_solves = 0
         self.limits = JointLimits(robot)
@@ -67,7 +69,8 @@ class WholeBodyQP:
     def solve(self, terms, ref) -> QPStep:
         """This tick's q̈ for the measured `terms` and the `Reference`."""
         m = self.robot.mass
-        H, g, A, b, lo, hi = cost_and_constraints(self.robot, self.limits, terms, ref, ref.contacts, self.settings, self.dt)
+        H, g, A, b, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
+                                                  ref, self.dt)
         wcm = self.wcms[ref.phase]
         W = wcm.W
         # eq. 14 without renormalising: W T(Δ) acts on wrenches about the CoM, Δ = c - W's point,

@@ -1,0 +1,41 @@
+"""The joint limits, read from the URDF once, as bounds on q̈ for one tick."""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Joint accelerations are not in the URDF; this bound (rad s⁻²) is well above what the plans ask
+#: of any joint and keeps a bad tick from commanding a jump.
+ACCELERATION_LIMIT = 60.0
+#: A joint brakes to its position limit within this horizon, seconds.
+POSITION_LIMIT_HORIZON = 0.05
+#: ... and to its velocity limit within this one.
+VELOCITY_LIMIT_HORIZON = 0.01
+
+
+class JointLimits:
+    """The robot's joint limits, read from the model once: position (rad), velocity (rad/s).
+
+    Args:
+        robot: The robot (its first 7 q and 6 v coordinates are the free-flyer).
+    """
+
+    def __init__(self, robot) -> None:
+        m = robot.model
+        self.lower, self.upper = np.array(m.lowerPositionLimit[7:]), np.array(m.upperPositionLimit[7:])
+        self.velocity = np.array(m.velocityLimit[6:])
+        self.acceleration = np.full(self.velocity.shape, ACCELERATION_LIMIT)
+
+    def acceleration_bounds(self, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds on the joints' q̈, Shape (nv - 6,) each, rad s⁻².
+
+        The tightest of: reaching the position limit at rest within POSITION_LIMIT_HORIZON, the
+        velocity limit within max(dt, VELOCITY_LIMIT_HORIZON), and ±ACCELERATION_LIMIT. Where a
+        joint is already beyond what its bounds allow (lower > upper), the lower bound is lowered
+        to the upper: braking wins, and the QP stays feasible.
+        """
+        T, Tv = POSITION_LIMIT_HORIZON, max(dt, VELOCITY_LIMIT_HORIZON)
+        qj, vj = q[7:], v[6:]
+        upper = np.minimum(np.minimum(2 * (self.upper - qj - vj * T) / T**2, (self.velocity - vj) / Tv), self.acceleration)
+        lower = np.maximum(np.maximum(2 * (self.lower - qj - vj * T) / T**2, (-self.velocity - vj) / Tv), -self.acceleration)
+        return np.minimum(lower, upper), upper

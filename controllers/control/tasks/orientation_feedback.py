@@ -1,0 +1,25 @@
+"""PD feedback toward a frame's orientation, shared by the base and swing tasks."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..motion_reference import FrameReference
+
+
+def orientation_feedback(fr: FrameReference, R: np.ndarray, omega: np.ndarray, gains: tuple[float, float]) -> np.ndarray:
+    """The angular acceleration asked of a frame, world axes, rad s⁻², Shape (3,).
+
+    ω̇* + Kp R log₃(Rᵀ R*) + Kd (ω* - ω): the reference's angular acceleration plus PD feedback on
+    the rotation error (axis-angle, world axes) and the angular velocity.
+
+    Args:
+        fr: The frame's reference (rotation R*, velocity [v*; ω*], acceleration [a*; ω̇*]).
+        R: Shape (3, 3): its measured orientation.
+        omega: Shape (3,): its angular velocity, world axes, rad/s.
+        gains: (Kp s⁻², Kd s⁻¹).
+    """
+    import pinocchio as pin
+
+    kp, kd = gains
+    return fr.acceleration[3:] + kp * (R @ pin.log3(R.T @ fr.rotation)) + kd * (fr.velocity[3:] - omega)

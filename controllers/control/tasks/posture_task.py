@@ -1,0 +1,29 @@
+"""Posture: q̈_j = q̈*_j + Kp (q*_j - q_j) + Kd (q̇*_j - q̇_j) for every actuated joint, rad s⁻²."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .task import TaskRows
+
+
+@dataclass(frozen=True)
+class PostureTask:
+    """Follow the reference posture (from stance to stance) joint by joint.
+
+    Attributes:
+        gains: (Kp s⁻², Kd s⁻¹).
+        weight, strict: As the `Task` Protocol.
+    """
+
+    gains: tuple[float, float] = (25.0, 10.0)
+    weight: float = 0.01
+    strict: bool = False
+    name: str = "posture"
+
+    def rows(self, terms, ref) -> tuple[TaskRows, ...]:
+        """Nv - 6 rows, the identity on the joints' columns (the free-flyer's first 6 excluded)."""
+        kp, kd = self.gains
+        q, v = terms.q[7:], terms.v[6:]
+        b = ref.posture_acceleration + kp * (ref.posture - q) + kd * (ref.posture_velocity - v)
+        return (TaskRows(slice(6, terms.v.shape[0]), None, b),)
