@@ -1,0 +1,142 @@
+"""What a closed-loop run did, step by step: `SimulationLog`, and its per-phase summary."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: Control and simulation period, seconds (1 kHz): one logged step each.
+DT = 1e-3
+#: The parts of a tick `SimulationLog.tick_parts` keeps, in order.
+TICK_PARTS = ("terms", "qp", "forces", "torques")
+#: Every this many steps a frame is kept for the replay (50 Hz).
+FRAME_EVERY = 20
+
+
+@dataclass
+class SimulationLog:
+    """What a run did, step by step (arrays Shape (steps, ...)).
+
+    Attributes:
+        times: Shape (T,), seconds.
+        q, v, qdd: Shape (T, nq), (T, nv), (T, nv): each step's state and the commanded q̈.
+        phase: Shape (T,), the phase index.
+        com, com_reference: Shape (T, 3).
+        wcm_margin: Shape (T,): margin of the commanded wrench in the phase's WCM, units of
+            the weight (inf where the phase has no rows).
+        contact_margin: Shape (T,): the worst surface's cone margin of the simulated wrenches,
+            units of the weight (inf with no contact).
+        torque_ratio: Shape (T,): max |τ_i| / τ_i,max. torque_joint: Shape (T,), which joint.
+        solved: Shape (T,), the QP was solved. distribution_ok: Shape (T,).
+        tick_s: Shape (T,), the controller's time per tick.
+        tick_parts: Shape (T, 4): its seconds on Pinocchio terms and references, the QP, the force
+            distribution and the torques (`Command.timing`).
+        violations: (time, surface, margin) of each step with a margin below -SLIP_TOL.
+        stopped: None, or (time, reason) when the run ended early (the state diverged).
+        arrivals: Per welded surface, {"time", "surface", "position_error", "speed"}.
+        frames: (time, q, {surface: (origin, force)}) every FRAME_EVERY steps, for the replay.
+        phase_names: The phases' names.
+        joint_names: The actuated joints' names.
+    """
+
+    times: list = field(default_factory=list)
+    q: list = field(default_factory=list)
+    v: list = field(default_factory=list)
+    qdd: list = field(default_factory=list)
+    phase: list = field(default_factory=list)
+    com: list = field(default_factory=list)
+    com_reference: list = field(default_factory=list)
+    wcm_margin: list = field(default_factory=list)
+    contact_margin: list = field(default_factory=list)
+    torque_ratio: list = field(default_factory=list)
+    torque_joint: list = field(default_factory=list)
+    torque_ratios_max: list = field(default_factory=list)
+    solved: list = field(default_factory=list)
+    distribution_ok: list = field(default_factory=list)
+    tick_s: list = field(default_factory=list)
+    tick_parts: list = field(default_factory=list)
+    violations: list = field(default_factory=list)
+    arrivals: list = field(default_factory=list)
+    frames: list = field(default_factory=list)
+    phase_names: list = field(default_factory=list)
+    joint_names: list = field(default_factory=list)
+    stopped: tuple | None = None
+
+    def record(self, t: float, q: np.ndarray, v: np.ndarray, command, tick_s: float, margins: dict, wcm_margin: float,
+               torque_ratios: np.ndarray, slip_tol: float) -> None:
+        """Append one step.
+
+        Args:
+            t: Seconds.
+            q: Shape (nq,), the state the controller saw.
+            v: Shape (nv,).
+            command: Its `Command` for this step.
+            tick_s: The controller's seconds on this tick.
+            margins: Surface -> cone margin of its simulated wrench, units of the weight.
+            wcm_margin: The commanded wrench's margin in the phase's WCM, units of the weight.
+            torque_ratios: Shape (nv - 6,): |τ_i| / τ_i,max.
+            slip_tol: A margin below -slip_tol is kept as a violation.
+        """
+        self.times.append(t)
+        self.q.append(q)
+        self.v.append(v)
+        self.qdd.append(command.qdd)
+        self.phase.append(command.phase)
+        self.com.append(command.terms.com)
+        self.com_reference.append(command.reference.com)
+        self.wcm_margin.append(wcm_margin)
+        self.contact_margin.append(min(margins.values(), default=np.inf))
+        self.violations += [(t, surface, m) for surface, m in margins.items() if m < -slip_tol]
+        self.torque_ratios_max.append(torque_ratios)
+        self.torque_ratio.append(torque_ratios.max())
+        self.torque_joint.append(int(np.argmax(torque_ratios)))
+        self.solved.append(command.solved)
+        self.distribution_ok.append(command.distribution in ("ok", "qp"))
+        self.tick_s.append(tick_s)
+        self.tick_parts.append([command.timing[p] for p in TICK_PARTS])
+
+    def arrays(self) -> None:
+        """Turn the per-step lists into arrays (done once the run ends)."""
+        for name in ("times", "q", "v", "qdd", "phase", "com", "com_reference", "wcm_margin", "contact_margin", "torque_ratio",
+                     "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts"):
+            setattr(self, name, np.asarray(getattr(self, name)))
+
+    @property
+    def states(self) -> list:
+        """Per step, (q, v, q̈ commanded)."""
+        return list(zip(self.q, self.v, self.qdd, strict=True))
+
+    @property
+    def tracking_error(self) -> np.ndarray:
+        """Shape (T,): |c - c*|, metres."""
+        return np.linalg.norm(self.com - self.com_reference, axis=1)
+
+    def summary(self) -> dict:
+        """Per phase and overall: tracking, margins, torques, failures, timing (plain data)."""
+        phases = []
+        for k, name in enumerate(self.phase_names):
+            sel = self.phase == k
+            if not sel.any():
+                continue
+            ratios = self.torque_ratios_max[sel].max(axis=0)
+            j = int(np.argmax(ratios))
+            phases.append({"name": name, "steps": int(sel.sum()),
+                           "tracking_error_max_m": float(self.tracking_error[sel].max()),
+                           "tracking_error_rms_m": float(np.sqrt(np.mean(self.tracking_error[sel] ** 2))),
+                           "wcm_margin_min": _finite(self.wcm_margin[sel].min()),
+                           "contact_margin_min": _finite(self.contact_margin[sel].min()),
+                           "torque_ratio_max": float(ratios[j]), "torque_joint": self.joint_names[j],
+                           "qp_failures": int((~self.solved[sel]).sum()),
+                           "distribution_failures": int((~self.distribution_ok[sel]).sum())})
+        return {"steps": len(self.times), "duration_s": float(self.times[-1] + DT) if len(self.times) else 0.0,
+                "tracking_error_max_m": float(self.tracking_error.max()),
+                "tracking_error_rms_m": float(np.sqrt(np.mean(self.tracking_error**2))),
+                "contact_margin_min": _finite(self.contact_margin.min()), "violations": len(self.violations),
+                "qp_failures": int((~self.solved).sum()), "tick_ms_median": float(np.median(self.tick_s) * 1e3),
+                "stopped": None if self.stopped is None else {"time": self.stopped[0], "reason": self.stopped[1]},
+                "arrivals": self.arrivals, "phases": phases}
+
+
+def _finite(x) -> float | None:
+    return float(x) if np.isfinite(x) else None
