@@ -6,10 +6,10 @@ class McwcmError(Exception):
 
 
 class InvalidArgument(McwcmError, ValueError):
-    """An argument of a function or constructor is malformed (the base of the two kinds below).
+    """An argument of a function or constructor is malformed (the base of the kinds below).
 
-    Used directly for arguments that are neither contacts nor wrenches: a planner's knot count, a
-    controller's formulation, a bound.
+    Used directly for arguments that are neither contacts, robot configurations nor wrenches: a
+    planner's knot count, a controller's formulation, a bound.
     """
 
 
@@ -18,6 +18,15 @@ class InvalidContact(InvalidArgument):
 
     The message names the field and shows the value, e.g.
     ``contacts[2].mu must be > 0, got -0.5``.
+    """
+
+
+class InvalidConfiguration(InvalidArgument):
+    """A robot configuration q (or velocity v) is malformed.
+
+    Its shape, a non-finite entry, a base quaternion off unit norm, a joint outside its limits.
+    The message names the coordinate and its joint, e.g.
+    ``q[10] (leg_left_4_joint) must be within [-0.0349, 2.618], got 3``.
     """
 
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from mcwcm.contact_set import ContactSet
 from mcwcm.contacts import Contact
-from mcwcm.exceptions import InvalidContact, UnknownName
+from mcwcm.exceptions import InvalidConfiguration, InvalidContact, UnknownName
 from mcwcm.validation import real_array
 from mcwcm.wcm import weight
 
@@ -85,16 +85,16 @@ class Robot:
 
     def configuration(self, q) -> np.ndarray:
         """Q as a checked float array: Shape (nq,), finite, unit base quaternion, within joint limits."""
-        q = np.array(real_array(q, (self.nq,), "q", InvalidContact))
+        q = np.array(real_array(q, (self.nq,), "q", InvalidConfiguration))
         norm = np.linalg.norm(q[3:7])
         if abs(norm - 1.0) > QUATERNION_NORM_TOL:
-            raise InvalidContact(f"q[3:7] (the base quaternion) must have unit norm, got norm {norm:.9g}")
+            raise InvalidConfiguration(f"q[3:7] (the base quaternion) must have unit norm, got norm {norm:.9g}")
         lower, upper = self.model.lowerPositionLimit[7:], self.model.upperPositionLimit[7:]
         bad = np.flatnonzero((q[7:] < lower - 1e-9) | (q[7:] > upper + 1e-9))
         if bad.size:
             j = int(bad[0]) + 7
             name = self.joint_name_of_q(j)
-            raise InvalidContact(f"q[{j}] ({name}) must be within [{self.model.lowerPositionLimit[j]:.4g}, "
+            raise InvalidConfiguration(f"q[{j}] ({name}) must be within [{self.model.lowerPositionLimit[j]:.4g}, "
                                  f"{self.model.upperPositionLimit[j]:.4g}], got {q[j]:.6g}")
         return q
 
@@ -103,7 +103,7 @@ class Robot:
 
         Raises:
             UnknownName: A joint does not exist.
-            InvalidContact: The result is off a joint limit.
+            InvalidConfiguration: The result is off a joint limit.
         """
         q = self.configuration(q).copy()
         for name, angle in angles.items():

@@ -19,6 +19,7 @@ from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import MissingDependency, UnreachableStance
 from mcwcm.force_cone import classify_force_cone
 from mcwcm.lp import paper_lp
+from mcwcm.wcm import WCM
 
 from .placement import Placement
 from .robot import Robot
@@ -70,7 +71,7 @@ class PhaseResult:
     phase: Phase
     stance: Stance
     contact_set: ContactSet
-    wcm: object
+    wcm: WCM
     timing_ms: dict
     cdd_rows: int | None
 

@@ -118,6 +118,8 @@ def solve_stance(
     Raises:
         UnknownName: A robot or scene surface does not exist.
         InvalidContact: A placement is malformed or off its scene surface.
+        InvalidArgument: A malformed `com_target`.
+        InvalidConfiguration: `q_start` or `q_posture` is not a configuration of the robot.
         UnreachableStance: No configuration meeting the tolerances was found.
     """
     import pinocchio as pin

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mcwcm.exceptions import InvalidContact
+from mcwcm.exceptions import InvalidArgument, InvalidContact
 
 from .ik_step import prioritised_step
 from .mesh_vertices import MeshVertices, mesh_vertices
@@ -120,7 +120,8 @@ class StanceProblem:
 
     Raises:
         UnknownName: A robot or scene surface does not exist.
-        InvalidContact: No placement, a surface placed twice, or a malformed `com_target`.
+        InvalidContact: No placement, or a surface placed twice.
+        InvalidArgument: A malformed `com_target`.
     """
 
     def __init__(self, robot: Robot, scene: Scene, placements: list[Placement], q_posture: np.ndarray, com_target,
@@ -136,7 +137,7 @@ class StanceProblem:
         self.targets: tuple[Target, ...] = tuple(resolve(p, robot.surface(p.surface), scene) for p in placements)
         self.com_target = None if com_target is None else np.asarray(com_target, dtype=float).reshape(-1)
         if self.com_target is not None and len(self.com_target) not in (2, 3):
-            raise InvalidContact(f"com_target must have 2 or 3 coordinates, got {len(self.com_target)}")
+            raise InvalidArgument(f"com_target must have 2 or 3 coordinates, got {len(self.com_target)}")
         self.q_posture, self.min_iterations = q_posture, min_iterations
         model = robot.model
         self.frames = [robot.frame_id(t.surface.name) for t in self.targets]

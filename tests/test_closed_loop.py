@@ -94,9 +94,9 @@ def test_a_bad_state_is_a_clear_error(chimney_run):
     ctl, log = chimney_run.controller, chimney_run.log
     q, v = log.q[0].copy(), log.v[0].copy()
     q[10] = np.nan
-    with pytest.raises(mcwcm.InvalidArgument, match="non-finite"):
+    with pytest.raises(mcwcm.InvalidConfiguration, match="non-finite"):
         ctl.tick(0.0, q, v)
-    with pytest.raises(mcwcm.InvalidArgument, match="shape"):
+    with pytest.raises(mcwcm.InvalidConfiguration, match="shape"):
         ctl.tick(0.0, log.q[0], v[:-1])
     with pytest.raises(mcwcm.InvalidArgument, match="formulation"):
         type(ctl)(ctl.robot, ctl.reference, [r.contact_set for r in chimney_run.problem.results], formulation="tsid")

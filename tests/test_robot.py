@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close
 
-from mcwcm import InvalidContact, UnknownName
+from mcwcm import InvalidConfiguration, UnknownName
 from mcwcm.robots import load_talos
 from mcwcm.robots.talos import data_directory
 
@@ -81,19 +81,19 @@ def test_bad_names_and_configurations(talos):
         talos.surface("left_foot")
     with pytest.raises(UnknownName, match="no frame 'nose_link'"):
         talos.frame_placement(talos.q_reference, "nose_link")
-    with pytest.raises(InvalidContact, match="q must have shape"):
+    with pytest.raises(InvalidConfiguration, match="q must have shape"):
         talos.com(np.zeros(7))
     q = talos.q_reference.copy()
     q[3:7] = [0, 0, 0, 2.0]
-    with pytest.raises(InvalidContact, match="quaternion"):
+    with pytest.raises(InvalidConfiguration, match="quaternion"):
         talos.com(q)
     q = talos.q_reference.copy()
     q[10] = 5.0
-    with pytest.raises(InvalidContact, match=r"q\[10\] \(leg_left_4_joint\) must be within"):
+    with pytest.raises(InvalidConfiguration, match=r"q\[10\] \(leg_left_4_joint\) must be within"):
         talos.com(q)
     q = talos.q_reference.copy()
     q[0] = np.nan
-    with pytest.raises(InvalidContact, match="finite"):
+    with pytest.raises(InvalidConfiguration, match="finite"):
         talos.com(q)
 
 
@@ -103,5 +103,5 @@ def test_with_joints_sets_named_joints_and_checks_them(talos):
     assert np.count_nonzero(q != talos.q_reference) == 1
     with pytest.raises(UnknownName, match="no joint 'leg_left_9_joint'"):
         talos.with_joints(talos.q_reference, {"leg_left_9_joint": 0.0})
-    with pytest.raises(InvalidContact, match="leg_left_4_joint"):
+    with pytest.raises(InvalidConfiguration, match="leg_left_4_joint"):
         talos.with_joints(talos.q_reference, {"leg_left_4_joint": 3.5})

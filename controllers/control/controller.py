@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mcwcm.contact_set import ContactSet
-from mcwcm.exceptions import InvalidArgument
+from mcwcm.exceptions import InvalidArgument, InvalidConfiguration
 
 from .dynamics_terms import DynamicsTerms, dynamics_terms
 from .force_distribution import ForceDistributor
@@ -78,7 +78,7 @@ class WholeBodyController:
     Args:
         robot: The robot.
         reference: The motion to track.
-        contact_sets: Per phase, its `ContactSet` (contacts named ``surface[i]``), true μ.
+        contact_sets: Per phase, its `ContactSet` (each contact knows its `surface`), true μ.
         formulation: ``"wcm"`` or ``"forces"``.
         torque_limits: With ``"forces"``: keep torques within the effort limits.
         settings: Task gains, weights and priorities.
@@ -118,13 +118,13 @@ class WholeBodyController:
         """The command for the measured state (q Shape (nq,), v Shape (nv,)) at time t.
 
         Raises:
-            InvalidArgument: q or v has the wrong shape or is not finite (a bad state gets an
+            InvalidConfiguration: q or v has the wrong shape or is not finite (a bad state gets an
                 error, not a command computed from NaN).
         """
         t0 = time.perf_counter()
         finite = bool(np.isfinite(q).all() and np.isfinite(v).all())
         if q.shape != (self.robot.nq,) or v.shape != (self.robot.nv,) or not finite:
-            raise InvalidArgument(f"q and v must be finite arrays of shape ({self.robot.nq},) and ({self.robot.nv},), "
+            raise InvalidConfiguration(f"q and v must be finite arrays of shape ({self.robot.nq},) and ({self.robot.nv},), "
                                  f"got shapes {q.shape}, {v.shape}" + ("" if finite else " with non-finite entries"))
         ref_obj = self.reference
         k = ref_obj.phase_at(t)

@@ -37,7 +37,7 @@ class ForceQP:
 
     Args:
         robot: The robot.
-        contact_sets: Per phase, its `ContactSet` (contacts named ``surface[i]``).
+        contact_sets: Per phase, its `ContactSet` (each contact knows its `surface`).
         settings: Gains, weights, priorities (as `WholeBodyQP`'s).
         dt: Control period, seconds.
         torque_limits: Add the motors' effort limits as constraints.

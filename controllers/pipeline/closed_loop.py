@@ -20,7 +20,9 @@ from mcwcm.exceptions import SolverError
 from ..control.controller import WholeBodyController
 from ..control.motion_reference import MotionReference
 from ..control.torques import ContactPoints, point_jacobians
+from ..planning.plan import Plan
 from ..simulation.welded import SimulationLog, simulate
+from .scenario_plan import PlanningProblem
 
 #: The LP of `torque_answer` runs at every this many control ticks (50 ms).
 TORQUE_SAMPLE_EVERY = 50
@@ -42,8 +44,8 @@ class ClosedLoopRun:
     scenario: str
     formulation: str
     torque_limits: bool
-    problem: object
-    plan: object
+    problem: PlanningProblem
+    plan: Plan
     controller: WholeBodyController
     log: SimulationLog
     wall_s: float
@@ -67,13 +69,13 @@ def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False):
 def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
                     duration: float | None = None) -> ClosedLoopRun:
     """Simulate a controller along `plan` from the first stance (see `simulation.simulate`)."""
-    robot = problem.results[0].stance.robot
+    robot = problem.robot
     stances = [r.stance for r in problem.results]
     contact_sets = [r.contact_set for r in problem.results]
     reference = MotionReference(robot, stances, plan)
     controller = WholeBodyController(robot, reference, contact_sets, formulation, torque_limits)
     t = time.perf_counter()
-    log = simulate(robot, controller, reference, contact_sets, [r.wcm for r in problem.results],
+    log = simulate(robot, controller, reference, contact_sets, problem.wcms,
                    [p.name for p in problem.phases], duration, progress)
     return ClosedLoopRun(problem.name, formulation, torque_limits, problem, plan, controller, log, time.perf_counter() - t)
 
@@ -127,7 +129,7 @@ def torque_answer(run: ClosedLoopRun, every: int = TORQUE_SAMPLE_EVERY) -> list[
     """
     from ..control.dynamics_terms import dynamics_terms
 
-    log, robot = run.log, run.problem.results[0].stance.robot
+    log, robot = run.log, run.problem.robot
     ctl = run.controller
     out = []
     for k, name in enumerate(log.phase_names):

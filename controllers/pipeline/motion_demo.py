@@ -54,7 +54,7 @@ def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
     phase_of_frame = [int(log_.phase[i * FRAME_EVERY]) for i in range(len(frames))]
     camera = chosen.camera_offset
     page = out / f"{label}-motion.html"
-    size = motion_page(page, problem.scene, problem.results[0].stance.robot, frames, phase_of_frame,
+    size = motion_page(page, problem.scene, problem.robot, frames, phase_of_frame,
                        log_.phase_names, log_.com, log_.com_reference, camera, 1.0 / (FRAME_EVERY * DT))
     say(f"motion page: {page} ({size / 1e6:.1f} MB)")
     report["files"] = {"motion_page": str(page), "plan_plot": str(out / f"{label}-plan.png"),

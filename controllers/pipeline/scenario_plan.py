@@ -13,7 +13,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from mcwcm.phases import ContactPhase
-from mcwcm.robots.scenario import contacts_json
+from mcwcm.robots.robot import Robot
+from mcwcm.robots.scenario import PhaseResult, contacts_json
+from mcwcm.robots.scene import Scene
+from mcwcm.robots.stance import Stance
+from mcwcm.wcm import WCM
 
 from ..planning.com_planner import CoMPlanner, PlannerOptions
 from ..planning.plan import Plan
@@ -33,7 +37,7 @@ class PlanningProblem:
         phases: The contact phases.
         mass: kg.
         start, goal: Shape (3,): the first and last stances' CoM.
-        regions: Per phase, Shape (2, 3).
+        regions: Per phase, Shape (2, 3): the box the CoM plans in (lower and upper corners).
         stance_coms: Shape (P, 3): each stance's CoM.
         results: The scenario's `PhaseResult` list (stances, contact sets, WCMs).
         switches: Per switch, the IK stance with both phases' contacts (None where IK found none).
@@ -41,15 +45,25 @@ class PlanningProblem:
     """
 
     name: str
-    phases: tuple
+    phases: tuple[ContactPhase, ...]
     mass: float
     start: np.ndarray
     goal: np.ndarray
     regions: list
     stance_coms: np.ndarray
-    results: list
-    switches: list
-    scene: object = None
+    results: list[PhaseResult]
+    switches: list[Stance | None]
+    scene: Scene | None = None
+
+    @property
+    def robot(self) -> Robot:
+        """The robot every stance is of."""
+        return self.results[0].stance.robot
+
+    @property
+    def wcms(self) -> list[WCM]:
+        """Per phase, its WCM about the stance's CoM (computed once, with the scenario's report)."""
+        return [r.wcm for r in self.results]
 
     def planner(self, options: PlannerOptions | None = None, formulation: str = "wcm") -> CoMPlanner:
         """The planner for this problem; each phase's WCM is computed about its stance's CoM."""
