@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.exceptions import SolverError
+
 #: Damping of level 2 (regularises its null-space coordinates).
 LEVEL2_DAMPING = 1e-3
 #: Singular values of the level-1 matrix below this (relative to the largest) count as zero.
@@ -38,8 +40,12 @@ def _solve_qp(H, g, C, lower_c, lower_box, upper_box) -> np.ndarray | None:
     finite = np.abs(bounds) < _INF
     try:
         return quadprog.solve_qp(H, -g, rows[finite].T, bounds[finite], 0)[0]
-    except ValueError:  # "constraints are inconsistent, no solution"
-        return None
+    except ValueError as exc:
+        if "inconsistent" in str(exc):  # "constraints are inconsistent, no solution"
+            return None
+        # "matrix G is not positive definite": a damping too small for the rows' scale
+        raise SolverError(f"an IK step's QP is not strictly convex ({exc}): raise the damping", solver="quadprog",
+                          status=str(exc)) from None
 
 
 def _null_space(A: np.ndarray) -> np.ndarray:
@@ -75,14 +81,18 @@ def prioritised_step(
 
     Returns:
         Shape (n,). When the inequalities cannot all hold within the box (a vertex too deep to come
-        out in one step), they become least-squares rows of level 1 for this step instead.
+        out in one step), they become least-squares rows of level 1 for this step instead, and
+        level 2 moves only in the null space of all of level 1's rows.
+
+    Raises:
+        SolverError: A level's QP is not strictly convex (`damping` too small for A's scale).
     """
     n = A.shape[1]
     H1 = A.T @ A + damping**2 * np.eye(n)
     x1 = _solve_qp(H1, -A.T @ e, C, d, lower, upper)
-    if x1 is None:  # soften: the inequalities join level 1 as targets
-        As, es = np.vstack([A, C]), np.concatenate([e, d])
-        x1 = _solve_qp(As.T @ As + damping**2 * np.eye(n), -As.T @ es, C[:0], d[:0], lower, upper)
+    if x1 is None:  # soften: the inequalities join level 1 as targets (and level 2 keeps out of them)
+        A, e = np.vstack([A, C]), np.concatenate([e, d])
+        x1 = _solve_qp(A.T @ A + damping**2 * np.eye(n), -A.T @ e, C[:0], d[:0], lower, upper)
         C, d = C[:0], d[:0]
         if x1 is None:
             return np.zeros(n)
