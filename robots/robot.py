@@ -164,8 +164,11 @@ class Robot:
             sides: Pyramid sides of every contact.
 
         Returns:
-            One contact per corner, named ``surface[i]``, with the surface's name as `Contact.surface`. Its rotation has the normal as third
-            column and the robot surface's x axis, projected onto the contact plane, as first.
+            One contact per corner, named ``surface[i]``, with the surface's name as `Contact.surface`.
+            Its rotation has the normal as third column and the robot surface's x axis, projected
+            onto the contact plane, as first. The corners are placed by that same rotation about
+            the surface frame's origin (not by the link's own rotation, 1e-8 off the scene's
+            normal after IK), so each surface's corners lie exactly in one plane normal to it.
         """
         self._update(q)
         out = []
@@ -175,7 +178,10 @@ class Robot:
             R = M.rotation @ SURFACE_TO_CONTACT
             if normal is not None:
                 R = _frame_with_normal(R[:, 0], normal, R[:, 1], f"{name}.normal")
-            for i, corner in enumerate(surface.corners @ M.rotation.T + M.translation):
+            # the corners from the same frame as the normal: the link's origin and the contact frame
+            # (R Sᵀ is the surface frame turned onto the scene's normal), so that they are coplanar
+            # and the pyramids' axes normal to their plane to rounding, not to the IK's 1e-8
+            for i, corner in enumerate(surface.corners @ (R @ SURFACE_TO_CONTACT.T).T + M.translation):
                 out.append(Contact(corner, R, mu, sides, f"{name}[{i}]", field_prefix=f"{name}[{i}]", surface=name))
         return out
 

@@ -73,3 +73,29 @@ def test_json_has_the_documented_fields(results):
     assert set(doc["timing_ms"]) >= {"lp", "wcm", "shifted", "cdd"}
     assert set(doc["contacts"][0]) >= {"name", "position", "rotation", "mu", "sides"}
     assert np.array(doc["W"]).shape == (results[0].wcm.k, 6)
+
+
+def test_each_surface_is_exactly_planar_and_normal_to_its_pyramids(results):
+    for r in results:
+        for surface in {c.surface for c in r.contact_set}:
+            own = [c for c in r.contact_set if c.surface == surface]
+            n = own[0].normal
+            assert all(np.array_equal(c.normal, n) for c in own), (r.phase.name, surface)
+            heights = [float(n @ c.position) for c in own]  # every corner at one height along n
+            assert max(heights) - min(heights) < 1e-15, (r.phase.name, surface, np.ptp(heights))
+
+
+def test_rows_do_not_depend_on_the_ik_noise(results):
+    """Table I's rows per phase, the same for a stance moved by 1e-8 in every coordinate (what
+    separates two IK runs): consistent contacts leave no sliver facets to appear or vanish."""
+    robot = results[0].stance.robot
+    rng = np.random.default_rng(7)
+    rows = [r.wcm.k for r in results]
+    assert rows == [129, 354, 183, 201, 310, 497]
+    for r in results:
+        q = r.stance.q.copy()
+        q[:3] += rng.uniform(-1e-8, 1e-8, 3)
+        q[7:] += rng.uniform(-1e-8, 1e-8, len(q) - 7)
+        request = {t.surface.name: (t.normal, t.mu) for t in r.stance.targets}
+        moved = robot.contact_set(q, request).wcm(r.stance.com)
+        assert moved.k == r.wcm.k, r.phase.name
