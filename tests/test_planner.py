@@ -159,9 +159,11 @@ def test_options_free_angular_momentum_robustness_and_durations(wall_top):
     assert verify_plan(timed, problem.phases, problem.mass).passed
 
 
-def test_a_long_solve_reports_progress(wall_top):
+def test_a_solve_reports_each_round_once_it_runs_long(wall_top):
     problem, _ = wall_top
     lines = []
-    plan = problem.planner(PlannerOptions(knots_per_phase=20)).solve(log=lines.append)
-    assert plan.stats["solve_s"] > 1.0  # measured: about 5 s at 20 knots per phase
-    assert lines and all(line.strip().startswith("IPOPT iteration") for line in lines)
+    problem.planner(PlannerOptions(knots_per_phase=4)).solve(log=lines.append, progress_after_s=0.0)
+    assert lines and all(line.strip().startswith("lazy rows: round") for line in lines)
+    quiet = []
+    problem.planner(PlannerOptions(knots_per_phase=4)).solve(log=quiet.append, progress_after_s=3600.0)
+    assert quiet == []

@@ -1,11 +1,17 @@
-"""CoM trajectories through contact phases, with the WCM as constraints (CasADi Opti + IPOPT).
+"""CoM trajectories through contact phases, with the WCM as constraints (CasADi + IPOPT).
 
 The plan: CoM position, velocity and acceleration at the knots of `com_trajectory` (constant
 jerk between them), L̇ = 0 or free with a cost, minimising ∫|jerk|² (+ optional terms) subject to
-- each phase's contact constraints at each of its knots (`contact_constraints`: the WCM computed
-  once per phase and shifted to the knot's CoM, or, for the baseline, contact forces);
+- each phase's contact constraints at each of its knots (the WCM computed once per phase and
+  shifted to the knot's CoM by eq. 14, or, for the baseline, contact forces);
 - each phase's CoM region (a box, see `reachability`), if given;
 - start and goal CoM at rest.
+
+The NLP (`trajectory_nlp`) is built once per structure and re-solved with new numbers. In the WCM
+formulation the rows are **lazy** by default (`working_set`): each knot imposes a few rows, every
+row is checked at the answer, the violated ones join and IPOPT solves again from the answer,
+until none is violated; the result is the full-row problem's answer (`rows="all"` solves that
+problem directly, for comparison).
 
 `CoMPlanner(...).solve()` returns a `Plan`; a failure raises `SolverError` naming the phase and
 knot where the constraints are most violated.
@@ -25,10 +31,18 @@ from mcwcm.validation import positive_number, real_array, whole_number
 from mcwcm.wcm import GRAVITY
 
 from .com_trajectory import KnotGrid, knot_times
-from .contact_constraints import force_balance, wcm_rows, wcm_rows_numeric
+from .contact_constraints import wcm_rows_numeric
 from .plan import Plan
+from .trajectory_nlp import NLPStructure, TrajectoryNLP
+from .working_set import WorkingSet
 
 FORMULATIONS = ("wcm", "forces")
+#: How the WCM formulation imposes its rows: a working set grown until no row is violated, or all.
+ROW_MODES = ("lazy", "all")
+#: A row below its bound by more than this (units of the robot's weight) at an answer is violated
+#: and joins the working set: IPOPT's own tolerance (ipopt.tol), so that a plan that passes holds
+#: every row as exactly as the rows IPOPT was given.
+LAZY_ROW_TOL = 1e-8
 #: A progress line is printed to stderr once IPOPT has run this long, seconds.
 PROGRESS_AFTER_S = 1.0
 
@@ -49,6 +63,13 @@ class PlannerOptions:
         max_iterations: IPOPT's iteration cap.
         prune_tol: None: each phase's W as computed; a number: W without the rows the others
             imply to that depth (`mcwcm.redundancy.prune`, an LP per row, once per phase).
+        rows: ``"lazy"``: each knot starts with `initial_rows` rows (least value at the guess) and
+            gains the rows an answer violates, until none is; ``"all"``: every row at every knot.
+        initial_rows: Rows per knot in the first round (lazy).
+        near_rows: With a violated row, the rows within this of their bound (units of the
+            weight) join too, so that the next round does not have to find them (lazy).
+        max_rounds: Lazy rounds before giving up (each adds at least one row).
+        linear_solver: IPOPT's linear solver (``"mumps"``, the one its wheels ship).
     """
 
     knots_per_phase: int = 20
@@ -58,6 +79,11 @@ class PlannerOptions:
     duration_bounds: tuple[float, float] | None = None
     max_iterations: int = 1000
     prune_tol: float | None = None
+    rows: str = "lazy"
+    initial_rows: int = 4
+    near_rows: float = 0.02
+    max_rounds: int = 50
+    linear_solver: str = "mumps"
 
 
 class CoMPlanner:
@@ -83,6 +109,10 @@ class CoMPlanner:
         self.goal = real_array(goal, (3,), "goal", InvalidArgument)
         self.options = options or PlannerOptions()
         whole_number(self.options.knots_per_phase, "knots_per_phase", InvalidArgument, 2)
+        if self.options.rows not in ROW_MODES:
+            raise InvalidArgument(f"rows must be one of {list(ROW_MODES)}, got {self.options.rows!r}")
+        whole_number(self.options.initial_rows, "initial_rows", InvalidArgument, 1)
+        whole_number(self.options.max_rounds, "max_rounds", InvalidArgument, 1)
         if formulation not in FORMULATIONS:
             raise InvalidArgument(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
         self.formulation = formulation
@@ -102,6 +132,9 @@ class CoMPlanner:
             self.wcms = [prune(w, self.options.prune_tol) for w in self.wcms]
         self.grid = KnotGrid(self.options.knots_per_phase, P)
         self.weight = self.mass * float(np.linalg.norm(GRAVITY))
+        self._nlps: dict = {}  # NLPStructure -> TrajectoryNLP, built once each
+        self._solve_start = self.start
+        self.build_s = 0.0  # seconds spent building NLPs so far
 
     def initial_guess(self) -> np.ndarray:
         """Shape (K + 1, 3): the CoM guess, straight lines through the phases' region centres."""
@@ -110,123 +143,228 @@ class CoMPlanner:
         return np.vstack([np.linspace(waypoints[p], waypoints[p + 1], n + 1)[: n if p < len(self.phases) - 1 else n + 1]
                           for p in range(len(self.phases))])
 
-    def solve(self, warm_start: Plan | None = None, log=None) -> Plan:
-        """Build and solve the NLP. `log` gets a progress line when IPOPT runs > 1 s (default stderr).
+    def solve(self, warm_start: Plan | None = None, log=None, progress_after_s: float = PROGRESS_AFTER_S,
+              start=None) -> Plan:
+        """Solve the NLP (see the module docstring).
+
+        The NLP is built on the first solve and kept: a second solve of this planner (a re-plan
+        from a new start, warm-started from the last plan) pays only IPOPT.
+
+        Args:
+            warm_start: A plan of the same phases and knots: its trajectory, multipliers and
+                working set start this solve (a re-plan after a small change).
+            start: Shape (3,): this solve's start CoM (at rest) instead of the planner's.
+            log: Called with a line per round once the solve has run `progress_after_s`
+                (default: stderr).
+            progress_after_s: Seconds after which each round is reported.
 
         Raises:
             MissingDependency: casadi is not installed.
             SolverError: IPOPT failed; the message names the phase and knot most violated.
         """
         try:
-            import casadi as ca
+            import casadi  # noqa: F401
         except ImportError as exc:  # pragma: no cover - casadi is a dependency
             raise MissingDependency("the planner needs casadi: pip install casadi") from exc
-        opti = ca.Opti()
-        built = self._build(ca, opti)
-        self._initialise(opti, built, warm_start)
         log = log or (lambda line: sys.stderr.write(line + "\n"))
         started = time.perf_counter()
+        self._solve_start = self.start if start is None else real_array(start, (3,), "start", InvalidArgument)
+        if self.formulation == "forces" or self.options.rows == "all":
+            return self._solve_once(warm_start, started)
+        return self._solve_lazy(warm_start, started, log, progress_after_s)
 
-        def progress(iteration):
-            elapsed = time.perf_counter() - started
-            if elapsed > PROGRESS_AFTER_S and iteration % 10 == 0:
-                log(f"  IPOPT iteration {iteration}, {elapsed:.1f} s")
+    # -- the NLPs ------------------------------------------------------------------------------
 
-        opti.callback(progress)
-        options = {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes",
-                   "ipopt.max_iter": self.options.max_iterations, "ipopt.tol": 1e-8}
-        if warm_start is not None and warm_start.duals is not None and len(warm_start.duals) == opti.ng:
-            # primal and dual warm start: IPOPT starts near the old answer instead of pushing it inwards
-            opti.set_initial(opti.lam_g, warm_start.duals)
-            options.update({"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-6, "ipopt.warm_start_bound_push": 1e-9,
-                            "ipopt.warm_start_mult_bound_push": 1e-9})
-        opti.solver("ipopt", options)
-        try:
-            sol = opti.solve()
-        except RuntimeError as exc:
-            raise self._failure(opti, built, exc) from None
-        stats = sol.stats()
-        duals = np.asarray(sol.value(opti.lam_g)).reshape(-1)
-        return self._plan(sol.value, built, duals, {
-            "formulation": self.formulation, "status": stats["return_status"], "iterations": int(stats["iter_count"]),
-            "solve_s": time.perf_counter() - started, "variables": int(opti.nx), "constraints": int(opti.ng),
-        })
+    def _structure(self, slots=(), fixed_rows: bool = False) -> NLPStructure:
+        o = self.options
+        generators = tuple(p.contact_set.n_generators for p in self.phases) if self.formulation == "forces" else ()
+        return NLPStructure(o.knots_per_phase, len(self.phases), tuple(slots), generators, o.free_angular_momentum,
+                            o.duration_bounds is not None, o.robustness_weight > 0 and self.formulation == "wcm", fixed_rows)
 
-    # -- building ------------------------------------------------------------------------------
+    def _nlp(self, structure: NLPStructure) -> TrajectoryNLP:
+        """The NLP of this structure, built on first use and kept (a re-plan reuses it)."""
+        nlp = self._nlps.get(structure)
+        if nlp is None:
+            t = time.perf_counter()
+            nlp = TrajectoryNLP(structure, self.mass, [p.contact_set for p in self.phases],
+                                self.options.angular_momentum_weight, self.options.robustness_weight,
+                                {"linear_solver": self.options.linear_solver}, [w.W for w in self.wcms])
+            self._nlps[structure] = nlp
+            self.build_s += time.perf_counter() - t
+        return nlp
 
-    def _build(self, ca, opti) -> dict:
-        K1, P, n = self.grid.n_knots, len(self.phases), self.options.knots_per_phase
-        C, V, A = opti.variable(3, K1), opti.variable(3, K1), opti.variable(3, K1)
-        J = opti.variable(3, K1 - 1)
-        Ld = opti.variable(3, K1) if self.options.free_angular_momentum else None
+    def _bounds(self, nlp: TrajectoryNLP) -> tuple[np.ndarray, np.ndarray]:
+        """lbx, ubx: start and goal at rest, the CoM boxes (a switch knot in both), α >= 0, T, s."""
+        K1, inf = self.grid.n_knots, np.inf
+        lo_c, hi_c = np.full((K1, 3), -inf), np.full((K1, 3), inf)
+        for p, region in enumerate(self.regions):
+            if region is not None:
+                knots = list(self.grid.knots_of(p))
+                lo_c[knots] = np.maximum(lo_c[knots], region[0])
+                hi_c[knots] = np.minimum(hi_c[knots], region[1])
+        lo_c[0] = hi_c[0] = self._solve_start
+        lo_c[-1] = hi_c[-1] = self.goal
+        lo_v, hi_v = np.full((K1, 3), -inf), np.full((K1, 3), inf)
+        lo_v[0] = hi_v[0] = lo_v[-1] = hi_v[-1] = 0.0
+        lower, upper = {"C": lo_c.T, "V": lo_v.T}, {"C": hi_c.T, "V": hi_v.T}  # blocks are (3, K + 1)
         given = np.array([p.duration for p in self.phases])
-        if self.options.duration_bounds is None:
-            T = ca.DM(given)
-        else:
+        if "T" in nlp.blocks:
             low, high = self.options.duration_bounds
-            T = opti.variable(P)
-            opti.subject_to(opti.bounded(low * given, T, high * given))
-            opti.set_initial(T, given)
-        cost = 0
-        for k in range(K1 - 1):
-            h = T[self.grid.phase_of_interval(k)] / n
-            opti.subject_to(C[:, k + 1] == C[:, k] + h * V[:, k] + h**2 / 2 * A[:, k] + h**3 / 6 * J[:, k])
-            opti.subject_to(V[:, k + 1] == V[:, k] + h * A[:, k] + h**2 / 2 * J[:, k])
-            opti.subject_to(A[:, k + 1] == A[:, k] + h * J[:, k])
-            cost += h * ca.sumsqr(J[:, k])
-            if Ld is not None:
-                cost += self.options.angular_momentum_weight * h * ca.sumsqr(Ld[:, k])
-        opti.subject_to(C[:, 0] == self.start)
-        opti.subject_to(C[:, -1] == self.goal)
-        opti.subject_to(V[:, 0] == 0)
-        opti.subject_to(V[:, -1] == 0)
-        g = ca.DM(GRAVITY)
-        for p, phase in enumerate(self.phases):
-            knots = list(self.grid.knots_of(p))
-            Cp, Ap = C[:, knots], A[:, knots]
-            Fp = self.mass * (Ap - ca.repmat(g, 1, len(knots)))
-            Ldp = None if Ld is None else Ld[:, knots]
-            if self.regions[p] is not None:
-                lo, hi = self.regions[p]
-                opti.subject_to(opti.bounded(ca.repmat(ca.DM(lo), 1, len(knots)), Cp, ca.repmat(ca.DM(hi), 1, len(knots))))
-            if self.formulation == "forces":
-                force_balance(ca, opti, phase.contact_set, Cp, Fp, Ldp, self.weight)
-                continue
-            if self.wcms[p].k == 0:
-                continue  # the contact wrench cone is all of R^6: no row applies
-            rows = wcm_rows(ca, self.wcms[p].W, self.references[p], Cp, Fp, Ldp, self.weight)
-            if self.options.robustness_weight > 0:
-                s = opti.variable()
-                opti.subject_to(ca.vec(rows) >= s)
-                opti.subject_to(opti.bounded(0, s, 1))
-                cost -= self.options.robustness_weight * s
-            else:
-                opti.subject_to(ca.vec(rows) >= 0)
-        opti.minimize(cost)
-        return {"C": C, "V": V, "A": A, "J": J, "Ld": Ld, "T": T, "cost": cost}
+            lower["T"], upper["T"] = low * given, high * given
+        if "s" in nlp.blocks:
+            lower["s"], upper["s"] = 0.0, 1.0
+        for p in range(len(self.phases)):
+            if f"alpha{p}" in nlp.blocks:
+                lower[f"alpha{p}"] = 0.0
+        return nlp.pack(lower, -inf), nlp.pack(upper, inf)
 
-    def _initialise(self, opti, built, warm_start: Plan | None) -> None:
+    def _start(self, nlp: TrajectoryNLP, warm_start: Plan | None) -> np.ndarray:
+        """x0: the warm plan's trajectory, else the straight-line CoM guess (α spread evenly)."""
+        values = {}
         if warm_start is not None and warm_start.com.shape == (self.grid.n_knots, 3):
-            opti.set_initial(built["C"], warm_start.com.T)
-            opti.set_initial(built["V"], warm_start.com_velocity.T)
-            opti.set_initial(built["A"], warm_start.com_acceleration.T)
-            opti.set_initial(built["J"], warm_start.jerk.T)
-            if built["Ld"] is not None:
-                opti.set_initial(built["Ld"], warm_start.angular_momentum_rate.T)
-            return
-        opti.set_initial(built["C"], self.initial_guess().T)
+            values = {"C": warm_start.com.T, "V": warm_start.com_velocity.T, "A": warm_start.com_acceleration.T,
+                      "J": warm_start.jerk.T}
+            if "Ld" in nlp.blocks:
+                values["Ld"] = warm_start.angular_momentum_rate.T
+        else:
+            values["C"] = self.initial_guess().T
+        if "T" in nlp.blocks:
+            values["T"] = np.array([p.duration for p in self.phases]) if warm_start is None else warm_start.durations
+        for p, phase in enumerate(self.phases):
+            if f"alpha{p}" in nlp.blocks:
+                values[f"alpha{p}"] = 1.0 / phase.contact_set.n_generators
+        return nlp.pack(values)
+
+    def _run(self, nlp: TrajectoryNLP, x0, lam_g0, lam_x0, p, lbx, ubx, lbg, ubg) -> dict:
+        warm = lam_g0 is not None
+        solver = nlp.solver(warm, self.options.max_iterations)
+        args = {"x0": x0, "p": p, "lbx": lbx, "ubx": ubx, "lbg": lbg, "ubg": ubg}
+        if warm:
+            args.update({"lam_g0": lam_g0, "lam_x0": lam_x0})
+        out = solver(**args)
+        stats = solver.stats()
+        return {"x": np.asarray(out["x"]).reshape(-1), "lam_g": np.asarray(out["lam_g"]).reshape(-1),
+                "lam_x": np.asarray(out["lam_x"]).reshape(-1), "f": float(out["f"]), "success": bool(stats["success"]),
+                "status": str(stats["return_status"]), "iterations": int(stats["iter_count"])}
+
+    def _solve_once(self, warm_start: Plan | None, started: float) -> Plan:
+        """Forces, or every row of every phase at every knot: one NLP, one solve."""
+        slots = [] if self.formulation == "forces" else [w.k for w in self.wcms]
+        nlp = self._nlp(self._structure(slots, fixed_rows=self.formulation == "wcm"))
+        lbx, ubx = self._bounds(nlp)
+        active = None if self.formulation == "forces" else [np.ones((self.grid.knots_per_phase + 1, w.k), bool) for w in self.wcms]
+        lbg, ubg = nlp.row_bounds(active or [])
+        p = nlp.parameters(self._durations(), self.references)
+        state = warm_start.solver_state if warm_start is not None else None
+        same = state is not None and state.get("structure") == nlp.structure
+        result = self._run(nlp, self._start(nlp, warm_start), state["lam_g"] if same else None,
+                           state["lam_x"] if same else None, p, lbx, ubx, lbg, ubg)
+        if not result["success"]:
+            raise self._failure(nlp, result)
+        return self._plan(nlp, result, started, rounds=1, rows_used=None if active is None else sum(int(a.sum()) for a in active),
+                          solver_state={"structure": nlp.structure, "lam_g": result["lam_g"], "lam_x": result["lam_x"]})
+
+    def _solve_lazy(self, warm_start: Plan | None, started: float, log, progress_after_s: float) -> Plan:
+        """Constraint generation (`working_set`) until no row is violated.
+
+        Solve with each knot's working set of rows, add the rows the answer violates, and re-solve
+        from the answer.
+        """
+        o = self.options
+        state = warm_start.solver_state if warm_start is not None else None
+        working = state["working"].copy() if state is not None and "working" in state else self._initial_working_set(warm_start)
+        nlp, x, lam_g, lam_x = None, None, None, None
+        rounds = iterations = 0
+        while True:
+            rounds += 1
+            slots = [0 if w.k == 0 else min(w.k, _slots_for(n, o.initial_rows)) for w, n in zip(self.wcms, working.largest(), strict=True)]
+            structure = self._structure(slots)
+            if nlp is None or nlp.structure != structure:
+                previous, nlp = nlp, self._nlp(structure)
+                lbx, ubx = self._bounds(nlp)
+                if previous is None:
+                    x = self._start(nlp, warm_start)
+                    if state is not None and state.get("structure") == structure:
+                        lam_g, lam_x = state["lam_g"], state["lam_x"]
+                else:  # the trajectory carries over; the slots moved, so the multipliers start again
+                    x, lam_g, lam_x = _carry(previous, nlp, x), None, None
+            rows, active = working.slot_rows([w.W for w in self.wcms], slots)
+            lbg, ubg = nlp.row_bounds(active)
+            imposed = working.size
+            result = self._run(nlp, x, lam_g, lam_x, nlp.parameters(self._durations(), self.references, rows), lbx, ubx, lbg, ubg)
+            iterations += result["iterations"]
+            if not result["success"]:
+                raise self._failure(nlp, result)
+            x, lam_g, lam_x = result["x"], result["lam_g"], result["lam_x"]
+            added = working.add_violated(self._slack(nlp, x), LAZY_ROW_TOL, o.near_rows)
+            elapsed = time.perf_counter() - started
+            if elapsed > progress_after_s:
+                log(f"  lazy rows: round {rounds}, {result['iterations']} IPOPT iterations on {imposed} rows, "
+                    f"{added} violated, {elapsed:.2f} s")
+            if not added:
+                break
+            if rounds >= o.max_rounds:
+                raise SolverError(f"the lazy rows did not settle in {o.max_rounds} rounds ({added} rows still violated)",
+                                  solver="ipopt", status="max_rounds")
+        return self._plan(nlp, {**result, "iterations": iterations}, started, rounds=rounds, rows_used=working.size,
+                          solver_state={"structure": nlp.structure, "lam_g": lam_g, "lam_x": lam_x, "working": working},
+                          rows_per_knot=working.per_knot(self.grid.knots_of))
+
+    def _durations(self) -> np.ndarray:
+        return np.array([p.duration for p in self.phases])
+
+    def _initial_working_set(self, warm_start: Plan | None) -> WorkingSet:
+        """Each knot's `initial_rows` rows of least value at the warm plan, else at the guess (at rest)."""
+        if warm_start is not None and warm_start.com.shape == (self.grid.n_knots, 3):
+            C, A, Ld = warm_start.com, warm_start.com_acceleration, warm_start.angular_momentum_rate
+        else:
+            C = self.initial_guess()
+            A, Ld = np.zeros_like(C), np.zeros_like(C)
+        return WorkingSet.least_values(self._values(C, A, Ld), self.options.initial_rows)
+
+    def _values(self, C: np.ndarray, A: np.ndarray, Ld: np.ndarray) -> list[np.ndarray | None]:
+        """Per phase, Shape (k, N + 1): every row at its knots, units of the weight (None: no rows)."""
+        out = []
+        for p, wcm in enumerate(self.wcms):
+            knots = list(self.grid.knots_of(p))
+            if wcm.k == 0:
+                out.append(None)
+                continue
+            F = self.mass * (A[knots].T - np.asarray(GRAVITY)[:, None])
+            out.append(wcm_rows_numeric(wcm.W, self.references[p], C[knots].T, F, Ld[knots].T) / self.weight)
+        return out
+
+    def _slack(self, nlp: TrajectoryNLP, x: np.ndarray) -> list[np.ndarray | None]:
+        """`_values` at the NLP's answer, less each phase's robustness level (the rows' bound)."""
+        v = nlp.unpack(x)
+        C, A = v["C"].T, v["A"].T
+        Ld = v["Ld"].T if "Ld" in v else np.zeros_like(C)
+        level = v["s"] if "s" in v else np.zeros(len(self.phases))
+        return [None if r is None else r - level[p] for p, r in enumerate(self._values(C, A, Ld))]
 
     # -- results -------------------------------------------------------------------------------
 
-    def _plan(self, value, built, duals: np.ndarray, stats: dict) -> Plan:
-        C, V, A = (np.atleast_2d(np.asarray(value(built[k]))).reshape(3, -1).T for k in ("C", "V", "A"))
-        J = np.asarray(value(built["J"])).reshape(3, -1).T
-        Ld = np.zeros_like(C) if built["Ld"] is None else np.asarray(value(built["Ld"])).reshape(3, -1).T
-        durations = np.asarray(value(built["T"]), dtype=float).reshape(-1)
+    def _plan(self, nlp: TrajectoryNLP, result: dict, started: float, rounds: int, rows_used: int | None,
+              solver_state: dict, rows_per_knot: np.ndarray | None = None) -> Plan:
+        v = nlp.unpack(result["x"])
+        C, V, A, J = (v[k].T for k in ("C", "V", "A", "J"))
+        Ld = v["Ld"].T if "Ld" in v else np.zeros_like(C)
+        durations = v["T"] if "T" in v else self._durations()
         times = knot_times(self.grid, durations)
         per_phase, per_knot = self.margins(C, A, Ld)
+        if rows_per_knot is None and self.formulation == "wcm":
+            rows_per_knot = np.zeros(self.grid.n_knots, int)
+            for p, w in enumerate(self.wcms):
+                rows_per_knot[list(self.grid.knots_of(p))] += w.k
+        lazy = self.formulation == "wcm" and self.options.rows == "lazy"
+        stats = {"formulation": self.formulation, "rows": "lazy" if lazy else "all", "status": result["status"],
+                 "iterations": int(result["iterations"]), "solve_s": time.perf_counter() - started,
+                 "build_s": self.build_s, "rounds": rounds, "rows_used": rows_used, "variables": nlp.nx,
+                 "constraints": nlp.ng, "linear_solver": self.options.linear_solver}
+        if rows_per_knot is not None:
+            stats["rows_per_knot"] = [int(r) for r in rows_per_knot]
         return Plan(times, C, V, A, J, Ld, durations, np.array([self.grid.phase_of_knot(k) for k in range(len(times))]),
-                    float(value(built["cost"])), per_phase, stats, duals=duals, knot_margins=per_knot)
+                    result["f"], per_phase, stats, duals=result["lam_g"], knot_margins=per_knot, solver_state=solver_state)
 
     def margins(self, C: np.ndarray, A: np.ndarray, Ld: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Smallest row value / (m |g|): per phase, Shape (P,), and per knot, Shape (K + 1,) (inf: no rows)."""
@@ -236,31 +374,41 @@ class CoMPlanner:
     def _row_minima(self, C: np.ndarray, A: np.ndarray, Ld: np.ndarray) -> np.ndarray:
         """Shape (P, K + 1): phase p's smallest row value / (m |g|) at each of its knots (inf elsewhere)."""
         table = np.full((len(self.phases), len(C)), np.inf)
-        for p in range(len(self.phases)):
-            knots = list(self.grid.knots_of(p))
-            if self.wcms[p].k == 0:
-                continue
-            F = self.mass * (A[knots].T - np.asarray(GRAVITY)[:, None])
-            rows = wcm_rows_numeric(self.wcms[p].W, self.references[p], C[knots].T, F, Ld[knots].T)
-            table[p, knots] = rows.min(axis=0) / self.weight
+        for p, values in enumerate(self._values(C, A, Ld)):
+            if values is not None:
+                table[p, list(self.grid.knots_of(p))] = values.min(axis=0)
         return table
 
-    def _failure(self, opti, built, exc: RuntimeError) -> SolverError:
-        """The solver's failure as a SolverError naming the phase and knot most violated."""
-        status = str(exc).strip().splitlines()[-1]
-        try:
-            C, A = (np.asarray(opti.debug.value(built[k])).reshape(3, -1).T for k in ("C", "A"))
-            Ld = np.zeros_like(C) if built["Ld"] is None else np.asarray(opti.debug.value(built["Ld"])).reshape(3, -1).T
-        except RuntimeError:  # pragma: no cover - no iterate to inspect
-            return SolverError(f"IPOPT failed before a first iterate ({status})", solver="ipopt", status=status)
+    def _failure(self, nlp: TrajectoryNLP, result: dict) -> SolverError:
+        """IPOPT's failure as a SolverError naming the phase and knot most violated at its last iterate."""
+        status = result["status"]
+        v = nlp.unpack(result["x"])
+        C, A = v["C"].T, v["A"].T
+        Ld = v["Ld"].T if "Ld" in v else np.zeros_like(C)
         table = self._row_minima(C, A, Ld)
         p, k = np.unravel_index(int(np.argmin(table)), table.shape)  # the first of equal minima, phase order
         value = float(table[p, k])
         if not np.isfinite(value):
             where = "no contact row is violated (the boundary conditions or regions cannot be met)"
         else:
-            t = knot_times(self.grid, [ph.duration for ph in self.phases])[k]
+            t = knot_times(self.grid, self._durations())[k]
             where = (f"most violated in phase {p} ({self.phases[p].name!r}) at knot {k} (t = {t:.3f} s): "
                      f"a contact row is {value:.3g} times the robot's weight")
         return SolverError(f"no CoM plan found ({self.formulation} formulation, IPOPT: {status}); {where}",
                            solver="ipopt", status=status)
+
+
+def _slots_for(needed: int, initial: int) -> int:
+    """Row slots for a knot that needs `needed`: `initial`, doubled until they fit.
+
+    Doubling keeps the distinct structures, and so the builds, few.
+    """
+    n = max(initial, 1)
+    while n < needed:
+        n *= 2
+    return n
+
+
+def _carry(previous: TrajectoryNLP, nlp: TrajectoryNLP, x: np.ndarray) -> np.ndarray:
+    """X of one structure as a start for another (same trajectory blocks; row slots do not enter x)."""
+    return nlp.pack(previous.unpack(x))

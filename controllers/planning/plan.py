@@ -33,6 +33,8 @@ class Plan:
             phases'; inf where no row applies).
         stats: ``{"formulation", "status", "iterations", "solve_s", "variables", "constraints"}``.
         duals: Shape (constraints,): IPOPT's multipliers, for a warm start of the same problem.
+        solver_state: What a warm re-solve of the same planner reuses: the NLP's structure, its
+            multipliers (constraints and bounds) and, for lazy rows, each knot's working set.
     """
 
     times: np.ndarray
@@ -48,6 +50,7 @@ class Plan:
     stats: dict = field(default_factory=dict)
     duals: np.ndarray | None = None
     knot_margins: np.ndarray | None = None
+    solver_state: dict | None = None
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(c, ċ, c̈, L̇) at time t, each Shape (3,) (L̇ linear between knots)."""

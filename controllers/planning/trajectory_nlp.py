@@ -1,0 +1,251 @@
+"""The CoM planning NLP, built once per problem structure and re-solved with new numbers.
+
+Variables, for K + 1 knots (`com_trajectory`): C, V, A Shape (3, K + 1), J Shape (3, K), and as
+options L̇ (3, K + 1), the phase durations T (P,) and each phase's robustness level s_p; for the
+force formulation α_p ≥ 0 per generator per knot of each phase, in units of the robot's weight.
+
+    minimise   Σ_k h_k |J_k|² (+ w_L Σ_k h_k |L̇_k|²) (- w_s Σ_p s_p)
+    subject to the triple integrator between knots (linear in x for fixed T)
+               WCM: W_slot [F_k; (c_k - r_p) × F_k + L̇_k] / (m |g|) >= s_p   each slot of each knot
+               forces: Υ_p α = F_k / (m |g|),  Γ₀,p α = (c_k × F_k + L̇_k) / (m |g|)
+               bounds: start and goal (C, V) fixed, each knot's CoM box, α >= 0
+
+with F_k = m (c̈_k - g). What changes between solves is a number, not the structure: the start
+and goal, the boxes (variable bounds), the durations and reference points (parameters) and, in
+the WCM formulation, the rows themselves. Each knot of each phase has a fixed number of **row
+slots**; a slot holds one row of W (a parameter vector of 6) or is empty (its bound -inf). So the
+lazy-row planner (`com_planner`) changes its working set without rebuilding, and IPOPT's
+derivatives (CasADi SX; MX for the full-row problem) are generated once per `NLPStructure`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mcwcm.wcm import GRAVITY
+
+from .com_trajectory import KnotGrid
+
+#: IPOPT's bound for "no bound" (its nlp_lower_bound_inf / upper default).
+NO_BOUND = np.inf
+
+
+@dataclass(frozen=True)
+class NLPStructure:
+    """What fixes the NLP's shape (two problems with equal structures share one build).
+
+    Attributes:
+        knots_per_phase: N.
+        n_phases: P.
+        slots: Per phase, row slots per knot (WCM formulation; 0: the phase has no row).
+        generators: Per phase, force generators (force formulation; () otherwise).
+        free_angular_momentum: L̇ a variable (else 0).
+        free_durations: T a variable (else a parameter).
+        robust: Each phase's rows >= s_p, s_p in [0, 1] a variable, rewarded in the cost.
+        fixed_rows: Every slot holds its phase's row of that index, as a constant (the full-row
+            problem: W is known when building, so its entries are numbers in the derivatives,
+            not parameters).
+    """
+
+    knots_per_phase: int
+    n_phases: int
+    slots: tuple[int, ...] = ()
+    generators: tuple[int, ...] = ()
+    free_angular_momentum: bool = False
+    free_durations: bool = False
+    robust: bool = False
+    fixed_rows: bool = False
+
+    @property
+    def grid(self) -> KnotGrid:
+        """The knots."""
+        return KnotGrid(self.knots_per_phase, self.n_phases)
+
+    @property
+    def formulation(self) -> str:
+        """``"forces"`` with generators, else ``"wcm"``."""
+        return "forces" if self.generators else "wcm"
+
+
+class TrajectoryNLP:
+    """The NLP of one `NLPStructure`, with its IPOPT solvers (a cold one, and a warm one on demand).
+
+    Args:
+        structure: The shape.
+        mass: kg.
+        contact_sets: Per phase, its `ContactSet` (the force formulation's generators).
+        wcms: Per phase, its W (Shape (k, 6)), when `structure.fixed_rows`.
+        angular_momentum_weight, robustness_weight: The cost's weights (`PlannerOptions`).
+        ipopt: Extra IPOPT options (e.g. ``{"linear_solver": "mumps"}``).
+    """
+
+    def __init__(self, structure: NLPStructure, mass: float, contact_sets=None, angular_momentum_weight: float = 1e-3,
+                 robustness_weight: float = 0.0, ipopt: dict | None = None, wcms=None) -> None:
+        import casadi as ca
+
+        self.ca, self.structure, self.mass = ca, structure, float(mass)
+        self.weight = self.mass * float(np.linalg.norm(GRAVITY))
+        self._ipopt = dict(ipopt or {})
+        self._build(contact_sets, wcms, angular_momentum_weight, robustness_weight)
+        self._solvers: dict = {}
+
+    # -- layout --------------------------------------------------------------------------------
+
+    def _build(self, contact_sets, wcms, w_L: float, w_s: float) -> None:
+        ca, st = self.ca, self.structure
+        P, N = st.n_phases, st.knots_per_phase
+        K1 = st.grid.n_knots
+        # SX (scalar graphs, cheap to evaluate) unless the rows are fixed: hundreds of constant rows
+        # per knot make SX's derivative graphs large to build, where MX keeps W as one matrix
+        symbol = ca.MX.sym if st.fixed_rows else ca.SX.sym
+        blocks: dict[str, tuple[int, tuple[int, ...]]] = {}  # variable name -> (offset, shape)
+        parts = []
+
+        def variable(name, *shape):
+            blocks[name] = (sum(int(np.prod(s)) for s in (blocks[b][1] for b in blocks)), shape)
+            x = symbol(name, int(np.prod(shape)))
+            parts.append(x)
+            return ca.reshape(x, *shape) if len(shape) == 2 else x
+
+        C, V, A = variable("C", 3, K1), variable("V", 3, K1), variable("A", 3, K1)
+        J = variable("J", 3, K1 - 1)
+        Ld = variable("Ld", 3, K1) if st.free_angular_momentum else None
+        T = variable("T", P) if st.free_durations else None
+        s = variable("s", P) if st.robust else None
+        alphas = [variable(f"alpha{p}", g, N + 1) for p, g in enumerate(st.generators)]
+        params = {}
+        pparts = []
+
+        def parameter(name, size):
+            params[name] = (sum(params[q][1] for q in params), size)
+            x = symbol(name, size)
+            pparts.append(x)
+            return x
+
+        if T is None:
+            T = parameter("T", P)
+        refs = ca.reshape(parameter("refs", 3 * P), 3, P)
+        lazy = not st.generators and not st.fixed_rows
+        rows_par = [parameter(f"W{p}", 6 * k * (N + 1)) for p, k in enumerate(st.slots)] if lazy else []
+
+        g, lbg, ubg = [], [], []
+        cost = 0
+        for k in range(K1 - 1):
+            h = T[st.grid.phase_of_interval(k)] / N
+            g += [C[:, k + 1] - (C[:, k] + h * V[:, k] + h**2 / 2 * A[:, k] + h**3 / 6 * J[:, k]),
+                  V[:, k + 1] - (V[:, k] + h * A[:, k] + h**2 / 2 * J[:, k]),
+                  A[:, k + 1] - (A[:, k] + h * J[:, k])]
+            lbg += [np.zeros(9)]
+            ubg += [np.zeros(9)]
+            cost += h * ca.sumsqr(J[:, k])
+            if Ld is not None:
+                cost += w_L * h * ca.sumsqr(Ld[:, k])
+        gravity = ca.DM(GRAVITY)
+        self._row_blocks = []  # per phase: (offset in g, slots) of its row block, knot-major
+        for p in range(P):
+            knots = list(st.grid.knots_of(p))
+            if st.generators:
+                U = ca.DM(contact_sets[p].force_generators())
+                G0 = ca.DM(contact_sets[p].wrench_generators(np.zeros(3))[3:])
+            for j, k in enumerate(knots):
+                F = self.mass * (A[:, k] - gravity)
+                moment = ca.cross(C[:, k] - refs[:, p], F) if not st.generators else ca.cross(C[:, k], F)
+                if Ld is not None:
+                    moment = moment + Ld[:, k]
+                if st.generators:
+                    a = alphas[p][:, j]
+                    g += [ca.mtimes(U, a) - F / self.weight, ca.mtimes(G0, a) - moment / self.weight]
+                    lbg += [np.zeros(6)]
+                    ubg += [np.zeros(6)]
+                    continue
+                n = st.slots[p]
+                if n == 0:
+                    continue
+                if j == 0:
+                    self._row_blocks.append((sum(len(b) for b in lbg), n))
+                Wk = ca.DM(wcms[p]) if st.fixed_rows else ca.reshape(rows_par[p][6 * n * j: 6 * n * (j + 1)], n, 6)
+                r = ca.mtimes(Wk, ca.vertcat(F, moment)) / self.weight
+                g += [r - s[p] if s is not None else r]
+                lbg += [np.zeros(n)]  # the solve sets each slot's bound (0, or -inf when empty)
+                ubg += [np.full(n, NO_BOUND)]
+            if not st.generators and st.slots[p] == 0:
+                self._row_blocks.append((None, 0))
+        if s is not None:
+            cost -= w_s * ca.sum1(s)
+        self.blocks, self.params = blocks, params
+        self.nx = sum(int(np.prod(b[1])) for b in blocks.values())
+        self.np = sum(q[1] for q in params.values())
+        self._lbg0, self._ubg0 = np.concatenate(lbg), np.concatenate(ubg)
+        x, pv = ca.vertcat(*parts), ca.vertcat(*pparts)
+        self._nlp = {"x": x, "p": pv, "f": cost, "g": ca.vertcat(*g)}
+        self.ng = int(self._nlp["g"].shape[0])
+
+    # -- pieces of x -----------------------------------------------------------------------------
+
+    def unpack(self, x: np.ndarray) -> dict[str, np.ndarray]:
+        """X split into its named blocks (matrices as (3, K + 1) etc.)."""
+        out = {}
+        for name, (offset, shape) in self.blocks.items():
+            size = int(np.prod(shape))
+            block = np.asarray(x[offset: offset + size], dtype=float).reshape(-1)
+            out[name] = block.reshape(shape[::-1]).T if len(shape) == 2 else block
+        return out
+
+    def pack(self, values: dict, default: float = 0.0) -> np.ndarray:
+        """The x (or bound) vector from named blocks in their variables' shapes (the others `default`)."""
+        x = np.full(self.nx, default)
+        for name, value in values.items():
+            offset, shape = self.blocks[name]
+            size = int(np.prod(shape))
+            v = np.broadcast_to(np.asarray(value, dtype=float), shape)
+            x[offset: offset + size] = v.T.reshape(-1) if len(shape) == 2 else v
+        return x
+
+    def parameters(self, durations, references, rows=None) -> np.ndarray:
+        """The parameter vector: durations (unless free), each phase's reference, the row slots.
+
+        Args:
+            durations: Shape (P,), seconds.
+            references: Shape (P, 3).
+            rows: Per phase, Shape (N + 1, slots, 6): each knot's slot rows (zeros where empty).
+        """
+        p = np.zeros(self.np)
+        if "T" in self.params:
+            o, n = self.params["T"]
+            p[o: o + n] = durations
+        o, n = self.params["refs"]
+        p[o: o + n] = np.asarray(references, dtype=float).reshape(-1)
+        for q, block in enumerate(rows or []):
+            name = f"W{q}"
+            if name in self.params and self.structure.slots[q]:
+                o, n = self.params[name]
+                # each knot's (slots, 6) block, column-major as casadi's reshape reads it
+                p[o: o + n] = np.concatenate([b.T.reshape(-1) for b in block])
+        return p
+
+    def row_bounds(self, active) -> tuple[np.ndarray, np.ndarray]:
+        """lbg, ubg with each phase's slots on (bound 0) where `active[p]` (Shape (N + 1, slots)) says so."""
+        lbg, ubg = self._lbg0.copy(), self._ubg0.copy()
+        for p, (offset, n) in enumerate(self._row_blocks):
+            if not n:
+                continue
+            lbg[offset: offset + n * (self.structure.knots_per_phase + 1)] = np.where(active[p].reshape(-1), 0.0, -NO_BOUND)
+        return lbg, ubg
+
+    # -- solving ---------------------------------------------------------------------------------
+
+    def solver(self, warm: bool, max_iterations: int = 1000):
+        """The IPOPT solver (cold: a standard start; warm: primal-dual warm start), made once each."""
+        key = (warm, max_iterations)
+        if key not in self._solvers:
+            options = {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes",
+                       "ipopt.max_iter": max_iterations, "ipopt.tol": 1e-8}
+            if warm:
+                options.update({"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-6,
+                                "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_mult_bound_push": 1e-9,
+                                "ipopt.warm_start_slack_bound_push": 1e-9})
+            options.update({f"ipopt.{k}": v for k, v in self._ipopt.items()})
+            self._solvers[key] = self.ca.nlpsol("com_plan", "ipopt", self._nlp, options)
+        return self._solvers[key]
