@@ -1,79 +1,162 @@
-"""Benchmark the CoM planner: the WCM formulation against contact forces, same plan, same run.
+"""Benchmark the CoM planner: lazy WCM rows, every WCM row, and contact forces, in the same run.
 
-For each scenario (the wall-top sequence, the chimney cycle) both formulations are built and
-solved `--runs` times from the same initial guess; the table gives the median solve time (IPOPT,
-including CasADi's derivative set-up), the cost, the largest CoM difference between the two
-plans, the problem sizes, and the LP check of each plan.
+Cases: the wall-top sequence (1 s per phase), the same with the robustness objective (every
+phase's smallest row as large as it can be, so rows bind), the same sequence at a faster pace
+(`--fast` seconds per phase), and the chimney cycle. For each case and formulation, `--runs`
+times: a new planner's first solve (building its NLP included), a second solve of the same
+planner (built: what a re-plan pays), and a re-plan from a start moved 2 cm, warm-started from the
+plan. Reported: medians and p90 of each, IPOPT iterations, lazy rounds, rows imposed, cost, and
+the LP check of the plan (every knot and 10 points inside every interval). Ratios are of medians
+in the same run. The machine is named in the JSON.
 
-Usage: python benchmarks/planner.py [--knots N] [--runs R] [--json PATH]
+Usage: python benchmarks/planner.py [--knots N] [--runs R] [--fast S] [--json PATH]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import platform
 import time
 
 import numpy as np
 
-from mcwcm.controllers import PlannerOptions, verify_plan
+from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
 from mcwcm.controllers.pipeline.scenario_plan import planning_problem
 
+FORMULATIONS = (("lazy", "wcm", "lazy"), ("all rows", "wcm", "all"), ("forces", "forces", "all"))
+#: The re-plan's start moves this far (metres, along x).
+REPLAN_SHIFT = 0.02
+#: IPOPT linear solvers tried (the first that loads is used; the rest are reported as missing).
+LINEAR_SOLVERS = ("mumps", "ma27", "ma57", "ma86", "ma97", "pardiso", "spral")
 
-def bench(name: str, knots: int, runs: int) -> dict:
-    problem = planning_problem(name)
-    out = {"scenario": name, "knots_per_phase": knots, "phases": len(problem.phases)}
+
+def machine() -> dict:
+    """Processor, cores, Python and CasADi versions."""
+    import casadi
+
+    model = platform.processor()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            model = next(line.split(":", 1)[1].strip() for line in fh if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    import os
+
+    return {"processor": model, "cores": os.cpu_count(), "python": platform.python_version(), "casadi": casadi.__version__}
+
+
+def cases(fast: float) -> list[tuple[str, object, PlannerOptions]]:
+    """(label, problem, extra options) of each case."""
+    wall = planning_problem("wall-top")
+    quick = dataclasses.replace(wall, phases=tuple(dataclasses.replace(p, duration=fast) for p in wall.phases))
+    return [("wall-top", wall, {}), ("wall-top robust", wall, {"robustness_weight": 1.0}),
+            (f"wall-top {fast:g} s/phase", quick, {}), ("chimney", planning_problem("chimney"), {})]
+
+
+def _stats(values: list[float]) -> dict:
+    return {"median": float(np.median(values)), "p90": float(np.percentile(values, 90)), "min": float(np.min(values))}
+
+
+def bench_case(label, problem, extra: dict, knots: int, runs: int) -> dict:
+    out = {"case": label, "knots_per_phase": knots, "phases": len(problem.phases)}
     plans = {}
-    for formulation in ("wcm", "forces"):
-        times, setup = [], []
+    for name, formulation, rows in FORMULATIONS:
+        if formulation == "forces" and extra.get("robustness_weight"):
+            continue  # the robustness objective is the WCM's rows; forces have none to maximise
+        options = PlannerOptions(knots_per_phase=knots, rows=rows, **extra)
+        first, built, replan, build = [], [], [], []
         for _ in range(runs):
-            t0 = time.perf_counter()
-            planner = problem.planner(PlannerOptions(knots_per_phase=knots), formulation=formulation)
-            setup.append(time.perf_counter() - t0)  # the WCM formulation computes each phase's W here
+            planner = CoMPlanner(problem.phases, problem.mass, problem.start, problem.goal,
+                                 references=problem.stance_coms, regions=problem.regions, options=options,
+                                 formulation=formulation)
+            t = time.perf_counter()
             plan = planner.solve(log=lambda line: None)
-            times.append(plan.stats["solve_s"])
+            first.append(time.perf_counter() - t)
+            build.append(planner.build_s)
+            t = time.perf_counter()
+            planner.solve(log=lambda line: None)
+            built.append(time.perf_counter() - t)
+            moved = problem.start + np.array([REPLAN_SHIFT, 0.0, 0.0])
+            planner.solve(warm_start=plan, start=moved, log=lambda line: None)  # makes the warm solver
+            t = time.perf_counter()
+            again = planner.solve(warm_start=plan, start=moved, log=lambda line: None)
+            replan.append(time.perf_counter() - t)
         check = verify_plan(plan, problem.phases, problem.mass)
-        plans[formulation] = plan
-        out[formulation] = {
-            "solve_s_median": float(np.median(times)), "solve_s_min": float(np.min(times)), "solve_s_max": float(np.max(times)),
-            "setup_s_median": float(np.median(setup)), "iterations": plan.stats["iterations"], "cost": plan.cost,
-            "variables": plan.stats["variables"], "constraints": plan.stats["constraints"], "lp_check": check.to_json(),
-            "rows_per_phase": [w.k for w in planner.wcms] if formulation == "wcm" else None,
-        }
-    out["speedup_wcm_over_forces"] = out["forces"]["solve_s_median"] / out["wcm"]["solve_s_median"]
-    out["cost_rel_diff"] = abs(out["wcm"]["cost"] - out["forces"]["cost"]) / abs(out["forces"]["cost"])
-    out["max_com_diff_m"] = float(np.abs(plans["wcm"].com - plans["forces"].com).max())
+        plans[name] = plan
+        s = plan.stats
+        out[name] = {"first_s": _stats(first), "built_s": _stats(built), "replan_s": _stats(replan),
+                     "build_s": _stats(build), "iterations": s["iterations"], "replan_iterations": again.stats["iterations"],
+                     "rounds": s["rounds"], "rows_used": s["rows_used"], "variables": s["variables"],
+                     "constraints": s["constraints"], "cost": plan.cost, "min_margin": float(np.min(plan.margins)),
+                     "max_rows_per_knot": max(s["rows_per_knot"]) if "rows_per_knot" in s else None,
+                     "lp_check": check.to_json()}
+    lazy = plans["lazy"]
+    for name in plans:
+        if name != "lazy":
+            out[f"lazy_vs_{name.replace(' ', '_')}"] = {
+                "cost_rel_diff": abs(lazy.cost - plans[name].cost) / max(abs(plans[name].cost), 1e-12),
+                "max_com_diff_m": float(np.abs(lazy.com - plans[name].com).max())}
+    for key in ("first_s", "built_s", "replan_s"):
+        for name in plans:
+            if name != "lazy":
+                out.setdefault("ratios", {})[f"{name}/lazy {key}"] = out[name][key]["median"] / out["lazy"][key]["median"]
     return out
 
 
+def linear_solvers() -> dict:
+    """Which of IPOPT's linear solvers load here (a tiny NLP solved with each)."""
+    import casadi as ca
+
+    x = ca.SX.sym("x")
+    found = {}
+    for name in LINEAR_SOLVERS:
+        try:
+            solver = ca.nlpsol("probe", "ipopt", {"x": x, "f": (x - 1) ** 2},
+                               {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.linear_solver": name})
+            solver(x0=0)
+            found[name] = bool(solver.stats()["success"])
+        except RuntimeError as exc:
+            found[name] = f"unavailable: {str(exc).strip().splitlines()[-1][:120]}"
+    return found
+
+
 def table(results: list[dict]) -> str:
-    header = (f"{'scenario':<9} {'formulation':<11} {'solve s':>8} {'setup s':>8} {'iters':>5} {'cost':>10} "
-              f"{'vars':>6} {'constr':>7} {'LP check':>14}")
+    header = (f"{'case':<22} {'formulation':<9} {'first s':>8} {'p90':>7} {'built s':>8} {'re-plan s':>9} {'iters':>5} "
+              f"{'rounds':>6} {'rows':>6} {'cost':>12} {'LP check':>13}")
     lines = [header, "-" * len(header)]
     for r in results:
-        for f in ("wcm", "forces"):
-            x = r[f]
-            check = f"{x['lp_check']['points'] - x['lp_check']['failures']}/{x['lp_check']['points']} ok"
-            lines.append(f"{r['scenario']:<9} {f:<11} {x['solve_s_median']:>8.3f} {x['setup_s_median']:>8.3f} {x['iterations']:>5} "
-                         f"{x['cost']:>10.6f} {x['variables']:>6} {x['constraints']:>7} {check:>14}")
-        lines.append(f"{'':<9} forces/wcm solve time {r['speedup_wcm_over_forces']:.2f}x, cost differs by "
-                     f"{100 * r['cost_rel_diff']:.4f} %, CoM by up to {1e3 * r['max_com_diff_m']:.3f} mm")
+        for name, _, _ in FORMULATIONS:
+            if name not in r:
+                continue
+            x = r[name]
+            check = f"{x['lp_check']['points'] - x['lp_check']['failures']}/{x['lp_check']['points']}"
+            rows = "-" if x["rows_used"] is None else str(x["rows_used"])
+            lines.append(f"{r['case']:<22} {name:<9} {x['first_s']['median']:>8.3f} {x['first_s']['p90']:>7.3f} "
+                         f"{x['built_s']['median']:>8.3f} {x['replan_s']['median']:>9.3f} {x['iterations']:>5} "
+                         f"{x['rounds']:>6} {rows:>6} {x['cost']:>12.6f} {check:>13}")
+        ratios = ", ".join(f"{k} {v:.1f}x" for k, v in r["ratios"].items() if "first" in k or "built" in k)
+        diffs = ", ".join(f"{k[8:]}: cost {v['cost_rel_diff']:.1e}, CoM {1e3 * v['max_com_diff_m']:.4f} mm"
+                          for k, v in r.items() if k.startswith("lazy_vs_"))
+        lines.append(f"{'':<22} {ratios}; lazy against {diffs}")
     return "\n".join(lines)
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--knots", type=int, default=20, help="intervals per phase (default 20)")
-    parser.add_argument("--runs", type=int, default=3, help="solves per formulation (median reported)")
+    parser.add_argument("--runs", type=int, default=3, help="planners per formulation and case (medians reported)")
+    parser.add_argument("--fast", type=float, default=0.15, help="seconds per phase of the fast case (default 0.15)")
     parser.add_argument("--json", metavar="PATH", help="write the results as JSON")
     args = parser.parse_args(argv)
-    results = [bench(name, args.knots, args.runs) for name in ("wall-top", "chimney")]
+    results = [bench_case(label, problem, extra, args.knots, args.runs) for label, problem, extra in cases(args.fast)]
     print(table(results))
+    solvers = linear_solvers()
+    print("IPOPT linear solvers: " + ", ".join(f"{k} {'ok' if v is True else v}" for k, v in solvers.items()))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({"machine": {"python": platform.python_version(), "processor": platform.processor()},
-                       "results": results}, fh, indent=1)
+            json.dump({"machine": machine(), "linear_solvers": solvers, "runs": args.runs, "results": results}, fh, indent=1)
         print(f"results: {args.json}")
     return 0
 

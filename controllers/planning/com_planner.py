@@ -34,6 +34,7 @@ from .com_trajectory import KnotGrid, knot_times
 from .contact_constraints import wcm_rows_numeric
 from .plan import Plan
 from .trajectory_nlp import NLPStructure, TrajectoryNLP
+from .verification import BETWEEN
 from .working_set import WorkingSet
 
 FORMULATIONS = ("wcm", "forces")
@@ -175,11 +176,12 @@ class CoMPlanner:
 
     # -- the NLPs ------------------------------------------------------------------------------
 
-    def _structure(self, slots=(), fixed_rows: bool = False) -> NLPStructure:
+    def _structure(self, slots=(), fixed_rows: bool = False, sample_slots=()) -> NLPStructure:
         o = self.options
         generators = tuple(p.contact_set.n_generators for p in self.phases) if self.formulation == "forces" else ()
         return NLPStructure(o.knots_per_phase, len(self.phases), tuple(slots), generators, o.free_angular_momentum,
-                            o.duration_bounds is not None, o.robustness_weight > 0 and self.formulation == "wcm", fixed_rows)
+                            o.duration_bounds is not None, o.robustness_weight > 0 and self.formulation == "wcm", fixed_rows,
+                            tuple(sample_slots) if any(sample_slots) else (), BETWEEN if any(sample_slots) else 0)
 
     def _nlp(self, structure: NLPStructure) -> TrajectoryNLP:
         """The NLP of this structure, built on first use and kept (a re-plan reuses it)."""
@@ -267,18 +269,21 @@ class CoMPlanner:
     def _solve_lazy(self, warm_start: Plan | None, started: float, log, progress_after_s: float) -> Plan:
         """Constraint generation (`working_set`) until no row is violated.
 
-        Solve with each knot's working set of rows, add the rows the answer violates, and re-solve
-        from the answer.
+        Solve with each knot's working set of rows, add the rows the answer violates at the knots
+        and at the LP check's points between them, and re-solve from the answer.
         """
         o = self.options
         state = warm_start.solver_state if warm_start is not None else None
-        working = state["working"].copy() if state is not None and "working" in state else self._initial_working_set(warm_start)
+        if state is not None and "working" in state:
+            knots, samples = state["working"].copy(), state["samples"].copy()
+        else:
+            knots, samples = self._initial_working_set(warm_start), self._empty_samples()
         nlp, x, lam_g, lam_x = None, None, None, None
         rounds = iterations = 0
         while True:
             rounds += 1
-            slots = [0 if w.k == 0 else min(w.k, _slots_for(n, o.initial_rows)) for w, n in zip(self.wcms, working.largest(), strict=True)]
-            structure = self._structure(slots)
+            slots, sample_slots = self._slots(knots, o.initial_rows), self._slots(samples, o.initial_rows)
+            structure = self._structure(slots, sample_slots=sample_slots)
             if nlp is None or nlp.structure != structure:
                 previous, nlp = nlp, self._nlp(structure)
                 lbx, ubx = self._bounds(nlp)
@@ -288,15 +293,22 @@ class CoMPlanner:
                         lam_g, lam_x = state["lam_g"], state["lam_x"]
                 else:  # the trajectory carries over; the slots moved, so the multipliers start again
                     x, lam_g, lam_x = _carry(previous, nlp, x), None, None
-            rows, active = working.slot_rows([w.W for w in self.wcms], slots)
-            lbg, ubg = nlp.row_bounds(active)
-            imposed = working.size
-            result = self._run(nlp, x, lam_g, lam_x, nlp.parameters(self._durations(), self.references, rows), lbx, ubx, lbg, ubg)
+            Ws = [w.W for w in self.wcms]
+            rows, active = knots.slot_rows(Ws, list(slots))
+            sample_rows, sample_active = samples.slot_rows(Ws, list(sample_slots))
+            lbg, ubg = nlp.row_bounds(active, sample_active)
+            imposed = knots.size + samples.size
+            p = nlp.parameters(self._durations(), self.references, rows, sample_rows)
+            result = self._run(nlp, x, lam_g, lam_x, p, lbx, ubx, lbg, ubg)
             iterations += result["iterations"]
             if not result["success"]:
                 raise self._failure(nlp, result)
             x, lam_g, lam_x = result["x"], result["lam_g"], result["lam_x"]
-            added = working.add_violated(self._slack(nlp, x), LAZY_ROW_TOL, o.near_rows)
+            at_knots, between = self._slack(nlp, x)
+            # between knots only the violated rows join: the points are ten times the knots, and a
+            # neighbour band there would give every point slots it does not need
+            added = (knots.add_violated(at_knots, LAZY_ROW_TOL, o.near_rows)
+                     + samples.add_violated(between, LAZY_ROW_TOL, -LAZY_ROW_TOL))
             elapsed = time.perf_counter() - started
             if elapsed > progress_after_s:
                 log(f"  lazy rows: round {rounds}, {result['iterations']} IPOPT iterations on {imposed} rows, "
@@ -306,9 +318,19 @@ class CoMPlanner:
             if rounds >= o.max_rounds:
                 raise SolverError(f"the lazy rows did not settle in {o.max_rounds} rounds ({added} rows still violated)",
                                   solver="ipopt", status="max_rounds")
-        return self._plan(nlp, {**result, "iterations": iterations}, started, rounds=rounds, rows_used=working.size,
-                          solver_state={"structure": nlp.structure, "lam_g": lam_g, "lam_x": lam_x, "working": working},
-                          rows_per_knot=working.per_knot(self.grid.knots_of))
+        return self._plan(nlp, {**result, "iterations": iterations}, started, rounds=rounds, rows_used=knots.size + samples.size,
+                          solver_state={"structure": nlp.structure, "lam_g": lam_g, "lam_x": lam_x, "working": knots,
+                                        "samples": samples},
+                          rows_per_knot=knots.per_knot(self.grid.knots_of), rows_between=samples.size)
+
+    def _slots(self, working: WorkingSet, initial: int) -> tuple[int, ...]:
+        """Per phase, the slots its points need (0 where none needs one; never more than W's rows)."""
+        return tuple(0 if w.k == 0 or n == 0 else min(w.k, _slots_for(n, initial))
+                     for w, n in zip(self.wcms, working.largest(), strict=True))
+
+    def _empty_samples(self) -> WorkingSet:
+        """No row yet at any of the points between knots."""
+        return WorkingSet([[[] for _ in range(self.grid.knots_per_phase * BETWEEN)] for _ in self.phases])
 
     def _durations(self) -> np.ndarray:
         return np.array([p.duration for p in self.phases])
@@ -334,18 +356,45 @@ class CoMPlanner:
             out.append(wcm_rows_numeric(wcm.W, self.references[p], C[knots].T, F, Ld[knots].T) / self.weight)
         return out
 
-    def _slack(self, nlp: TrajectoryNLP, x: np.ndarray) -> list[np.ndarray | None]:
-        """`_values` at the NLP's answer, less each phase's robustness level (the rows' bound)."""
+    def _slack(self, nlp: TrajectoryNLP, x: np.ndarray) -> tuple[list, list]:
+        """Every row less its bound at the NLP's answer (at knots the phase's robustness level, else 0).
+
+        Returns:
+            At the knots, per phase Shape (k, N + 1), and at the points between them, Shape
+            (k, N between) (None for a phase without rows).
+        """
         v = nlp.unpack(x)
-        C, A = v["C"].T, v["A"].T
+        C, V, A, J = v["C"].T, v["V"].T, v["A"].T, v["J"].T
         Ld = v["Ld"].T if "Ld" in v else np.zeros_like(C)
         level = v["s"] if "s" in v else np.zeros(len(self.phases))
-        return [None if r is None else r - level[p] for p, r in enumerate(self._values(C, A, Ld))]
+        durations = v["T"] if "T" in v else self._durations()
+        at_knots = self._values(C, A, Ld)
+        between = self._between_values(C, V, A, J, Ld, durations)
+        # between knots the rows are held >= 0 (what the LP check asks), not >= the knots' level
+        return [None if r is None else r - level[p] for p, r in enumerate(at_knots)], between
+
+    def _between_values(self, C, V, A, J, Ld, durations) -> list[np.ndarray | None]:
+        """Per phase, Shape (k, N between): every row at the LP check's points inside its intervals."""
+        N, out = self.grid.knots_per_phase, []
+        lam = np.arange(1, BETWEEN + 1) / (BETWEEN + 1)
+        for p, wcm in enumerate(self.wcms):
+            if wcm.k == 0:
+                out.append(None)
+                continue
+            k = np.repeat(np.arange(p * N, (p + 1) * N), BETWEEN)
+            tau = np.tile(lam * durations[p] / N, N)[:, None]
+            c = C[k] + tau * V[k] + tau**2 / 2 * A[k] + tau**3 / 6 * J[k]
+            a = A[k] + tau * J[k]
+            w = np.tile(lam, N)[:, None]
+            ld = (1 - w) * Ld[k] + w * Ld[k + 1]
+            F = self.mass * (a.T - np.asarray(GRAVITY)[:, None])
+            out.append(wcm_rows_numeric(wcm.W, self.references[p], c.T, F, ld.T) / self.weight)
+        return out
 
     # -- results -------------------------------------------------------------------------------
 
     def _plan(self, nlp: TrajectoryNLP, result: dict, started: float, rounds: int, rows_used: int | None,
-              solver_state: dict, rows_per_knot: np.ndarray | None = None) -> Plan:
+              solver_state: dict, rows_per_knot: np.ndarray | None = None, rows_between: int = 0) -> Plan:
         v = nlp.unpack(result["x"])
         C, V, A, J = (v[k].T for k in ("C", "V", "A", "J"))
         Ld = v["Ld"].T if "Ld" in v else np.zeros_like(C)
@@ -363,6 +412,7 @@ class CoMPlanner:
                  "constraints": nlp.ng, "linear_solver": self.options.linear_solver}
         if rows_per_knot is not None:
             stats["rows_per_knot"] = [int(r) for r in rows_per_knot]
+            stats["rows_between_knots"] = int(rows_between)
         return Plan(times, C, V, A, J, Ld, durations, np.array([self.grid.phase_of_knot(k) for k in range(len(times))]),
                     result["f"], per_phase, stats, duals=result["lam_g"], knot_margins=per_knot, solver_state=solver_state)
 

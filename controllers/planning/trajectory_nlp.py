@@ -47,6 +47,10 @@ class NLPStructure:
         fixed_rows: Every slot holds its phase's row of that index, as a constant (the full-row
             problem: W is known when building, so its entries are numbers in the derivatives,
             not parameters).
+        sample_slots: Per phase, row slots at each of its `between` sample points inside every
+            interval (lazy rows only; () or 0: none). The points are the LP check's: the cubic
+            between knots at τ = b h / (between + 1), b = 1 .. between.
+        between: Sample points per interval.
     """
 
     knots_per_phase: int
@@ -57,6 +61,8 @@ class NLPStructure:
     free_durations: bool = False
     robust: bool = False
     fixed_rows: bool = False
+    sample_slots: tuple[int, ...] = ()
+    between: int = 0
 
     @property
     def grid(self) -> KnotGrid:
@@ -143,35 +149,48 @@ class TrajectoryNLP:
             if Ld is not None:
                 cost += w_L * h * ca.sumsqr(Ld[:, k])
         gravity = ca.DM(GRAVITY)
-        self._row_blocks = []  # per phase: (offset in g, slots) of its row block, knot-major
+        sample_slots = st.sample_slots or (0,) * P
+        sample_par = [parameter(f"S{p}", 6 * n * N * st.between) if n else None for p, n in enumerate(sample_slots)]
+        self._row_blocks = []  # per phase: [(offset in g, slots, points)] of its knot and sample row blocks
         for p in range(P):
             knots = list(st.grid.knots_of(p))
+            blocks_p = []
             if st.generators:
                 U = ca.DM(contact_sets[p].force_generators())
                 G0 = ca.DM(contact_sets[p].wrench_generators(np.zeros(3))[3:])
-            for j, k in enumerate(knots):
-                F = self.mass * (A[:, k] - gravity)
-                moment = ca.cross(C[:, k] - refs[:, p], F) if not st.generators else ca.cross(C[:, k], F)
-                if Ld is not None:
-                    moment = moment + Ld[:, k]
-                if st.generators:
+                for j, k in enumerate(knots):
+                    F = self.mass * (A[:, k] - gravity)
+                    moment = ca.cross(C[:, k], F) + (Ld[:, k] if Ld is not None else 0)
                     a = alphas[p][:, j]
                     g += [ca.mtimes(U, a) - F / self.weight, ca.mtimes(G0, a) - moment / self.weight]
                     lbg += [np.zeros(6)]
                     ubg += [np.zeros(6)]
+                continue
+            points = [(C[:, k], A[:, k], None if Ld is None else Ld[:, k]) for k in knots]
+            samples = []
+            if sample_slots[p]:
+                h = T[p] / N
+                for k in knots[:-1]:
+                    for b in range(1, st.between + 1):
+                        tau = b * h / (st.between + 1)
+                        c = C[:, k] + tau * V[:, k] + tau**2 / 2 * A[:, k] + tau**3 / 6 * J[:, k]
+                        lam = b / (st.between + 1)
+                        samples.append((c, A[:, k] + tau * J[:, k], None if Ld is None else (1 - lam) * Ld[:, k] + lam * Ld[:, k + 1]))
+            for group, n, par, robust in ((points, st.slots[p], rows_par[p] if rows_par else None, s is not None),
+                                          (samples, sample_slots[p], sample_par[p], False)):
+                if n == 0 or not group:
+                    blocks_p.append((None, 0, len(group)))
                     continue
-                n = st.slots[p]
-                if n == 0:
-                    continue
-                if j == 0:
-                    self._row_blocks.append((sum(len(b) for b in lbg), n))
-                Wk = ca.DM(wcms[p]) if st.fixed_rows else ca.reshape(rows_par[p][6 * n * j: 6 * n * (j + 1)], n, 6)
-                r = ca.mtimes(Wk, ca.vertcat(F, moment)) / self.weight
-                g += [r - s[p] if s is not None else r]
-                lbg += [np.zeros(n)]  # the solve sets each slot's bound (0, or -inf when empty)
-                ubg += [np.full(n, NO_BOUND)]
-            if not st.generators and st.slots[p] == 0:
-                self._row_blocks.append((None, 0))
+                blocks_p.append((sum(len(b) for b in lbg), n, len(group)))
+                for j, (c, acc, ld) in enumerate(group):
+                    F = self.mass * (acc - gravity)
+                    moment = ca.cross(c - refs[:, p], F) + (ld if ld is not None else 0)
+                    Wk = ca.DM(wcms[p]) if st.fixed_rows else ca.reshape(par[6 * n * j: 6 * n * (j + 1)], n, 6)
+                    r = ca.mtimes(Wk, ca.vertcat(F, moment)) / self.weight
+                    g += [r - s[p] if robust else r]  # between knots: >= 0, the LP check's bound
+                    lbg += [np.zeros(n)]  # the solve sets each slot's bound (0, or -inf when empty)
+                    ubg += [np.full(n, NO_BOUND)]
+            self._row_blocks.append(blocks_p)
         if s is not None:
             cost -= w_s * ca.sum1(s)
         self.blocks, self.params = blocks, params
@@ -203,13 +222,14 @@ class TrajectoryNLP:
             x[offset: offset + size] = v.T.reshape(-1) if len(shape) == 2 else v
         return x
 
-    def parameters(self, durations, references, rows=None) -> np.ndarray:
+    def parameters(self, durations, references, rows=None, sample_rows=None) -> np.ndarray:
         """The parameter vector: durations (unless free), each phase's reference, the row slots.
 
         Args:
             durations: Shape (P,), seconds.
             references: Shape (P, 3).
             rows: Per phase, Shape (N + 1, slots, 6): each knot's slot rows (zeros where empty).
+            sample_rows: Per phase, Shape (N between, sample slots, 6): the same at the samples.
         """
         p = np.zeros(self.np)
         if "T" in self.params:
@@ -223,15 +243,26 @@ class TrajectoryNLP:
                 o, n = self.params[name]
                 # each knot's (slots, 6) block, column-major as casadi's reshape reads it
                 p[o: o + n] = np.concatenate([b.T.reshape(-1) for b in block])
+        for q, block in enumerate(sample_rows or []):
+            name = f"S{q}"
+            if name in self.params:
+                o, n = self.params[name]
+                p[o: o + n] = np.concatenate([b.T.reshape(-1) for b in block])
         return p
 
-    def row_bounds(self, active) -> tuple[np.ndarray, np.ndarray]:
-        """lbg, ubg with each phase's slots on (bound 0) where `active[p]` (Shape (N + 1, slots)) says so."""
+    def row_bounds(self, active, sample_active=None) -> tuple[np.ndarray, np.ndarray]:
+        """lbg, ubg with each slot on (bound 0) where `active` says so, off (-inf) elsewhere.
+
+        Args:
+            active: Per phase, Shape (N + 1, slots) booleans for its knots.
+            sample_active: Per phase, Shape (N between, sample slots) for its samples.
+        """
         lbg, ubg = self._lbg0.copy(), self._ubg0.copy()
-        for p, (offset, n) in enumerate(self._row_blocks):
-            if not n:
-                continue
-            lbg[offset: offset + n * (self.structure.knots_per_phase + 1)] = np.where(active[p].reshape(-1), 0.0, -NO_BOUND)
+        for p, blocks in enumerate(self._row_blocks):
+            for (offset, n, points), on in zip(blocks, (active[p] if active else None,
+                                                         sample_active[p] if sample_active else None), strict=True):
+                if n and on is not None:
+                    lbg[offset: offset + n * points] = np.where(on.reshape(-1), 0.0, -NO_BOUND)
         return lbg, ubg
 
     # -- solving ---------------------------------------------------------------------------------
