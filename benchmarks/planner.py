@@ -9,7 +9,7 @@ plan. Reported: medians and p90 of each, IPOPT iterations, lazy rounds, rows imp
 the LP check of the plan (every knot and 10 points inside every interval). Ratios are of medians
 in the same run. The machine is named in the JSON.
 
-Usage: python benchmarks/planner.py [--knots N] [--runs R] [--fast S] [--json PATH]
+Usage: python benchmarks/planner.py [--knots N] [--runs R] [--fast S] [--linear-solver NAME] [--json PATH]
 """
 
 from __future__ import annotations
@@ -59,13 +59,13 @@ def _stats(values: list[float]) -> dict:
     return {"median": float(np.median(values)), "p90": float(np.percentile(values, 90)), "min": float(np.min(values))}
 
 
-def bench_case(label, problem, extra: dict, knots: int, runs: int) -> dict:
+def bench_case(label, problem, extra: dict, knots: int, runs: int, linear_solver: str = "mumps") -> dict:
     out = {"case": label, "knots_per_phase": knots, "phases": len(problem.phases)}
     plans = {}
     for name, formulation, rows in FORMULATIONS:
         if formulation == "forces" and extra.get("robustness_weight"):
             continue  # the robustness objective is the WCM's rows; forces have none to maximise
-        options = PlannerOptions(knots_per_phase=knots, rows=rows, **extra)
+        options = PlannerOptions(knots_per_phase=knots, rows=rows, linear_solver=linear_solver, **extra)
         first, built, replan, build = [], [], [], []
         for _ in range(runs):
             planner = CoMPlanner(problem.phases, problem.mass, problem.start, problem.goal,
@@ -105,20 +105,32 @@ def bench_case(label, problem, extra: dict, knots: int, runs: int) -> dict:
     return out
 
 
-def linear_solvers() -> dict:
-    """Which of IPOPT's linear solvers load here (a tiny NLP solved with each)."""
-    import casadi as ca
+PROBE = """
+import casadi as ca
+x = ca.SX.sym("x")
+solver = ca.nlpsol("probe", "ipopt", {"x": x, "f": (x - 1) ** 2},
+                   {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.linear_solver": %r})
+solver(x0=0)
+print(solver.stats()["return_status"])
+"""
 
-    x = ca.SX.sym("x")
+
+def linear_solvers() -> dict:
+    """Which of IPOPT's linear solvers work here: a one-variable NLP solved with each, each in its
+    own process (asking IPOPT for a solver whose library is missing can kill the process)."""
+    import subprocess
+    import sys
+
     found = {}
     for name in LINEAR_SOLVERS:
-        try:
-            solver = ca.nlpsol("probe", "ipopt", {"x": x, "f": (x - 1) ** 2},
-                               {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.linear_solver": name})
-            solver(x0=0)
-            found[name] = bool(solver.stats()["success"])
-        except RuntimeError as exc:
-            found[name] = f"unavailable: {str(exc).strip().splitlines()[-1][:120]}"
+        run = subprocess.run([sys.executable, "-c", PROBE % name], capture_output=True, text=True, timeout=120)
+        if run.returncode == 0 and "Solve_Succeeded" in run.stdout:
+            found[name] = "ok"
+        elif run.returncode < 0:
+            found[name] = f"the process died (signal {-run.returncode})"
+        else:
+            last = (run.stdout + run.stderr).strip().splitlines()
+            found[name] = "fails: " + (last[-1][:120] if last else f"exit {run.returncode}")
     return found
 
 
@@ -148,15 +160,18 @@ def main(argv=None) -> int:
     parser.add_argument("--knots", type=int, default=20, help="intervals per phase (default 20)")
     parser.add_argument("--runs", type=int, default=3, help="planners per formulation and case (medians reported)")
     parser.add_argument("--fast", type=float, default=0.15, help="seconds per phase of the fast case (default 0.15)")
+    parser.add_argument("--linear-solver", default="mumps", help="IPOPT's linear solver (default mumps; spral loads too)")
     parser.add_argument("--json", metavar="PATH", help="write the results as JSON")
     args = parser.parse_args(argv)
-    results = [bench_case(label, problem, extra, args.knots, args.runs) for label, problem, extra in cases(args.fast)]
+    results = [bench_case(label, problem, extra, args.knots, args.runs, args.linear_solver)
+               for label, problem, extra in cases(args.fast)]
     print(table(results))
     solvers = linear_solvers()
-    print("IPOPT linear solvers: " + ", ".join(f"{k} {'ok' if v is True else v}" for k, v in solvers.items()))
+    print("IPOPT linear solvers: " + "; ".join(f"{k}: {v}" for k, v in solvers.items()))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({"machine": machine(), "linear_solvers": solvers, "runs": args.runs, "results": results}, fh, indent=1)
+            json.dump({"machine": machine(), "linear_solver": args.linear_solver, "linear_solvers": solvers, "runs": args.runs,
+                       "results": results}, fh, indent=1)
         print(f"results: {args.json}")
     return 0
 

@@ -110,6 +110,20 @@ def test_plan_json_has_knots_and_phases(capsys, tmp_path):
     assert all({"name", "contacts", "mass"} <= set(p) for p in out["phases"])
     assert {"name", "position", "rotation", "mu", "sides"} <= set(out["phases"][0]["contacts"][0])
     assert out["verification"]["passed"] and (tmp_path / "p.png").stat().st_size > 10_000
+    assert out["reach"] == {"checked": False} and k["reach_error_m"] is None
+    assert out["stats"]["rows"] == "lazy" and sum(out["stats"]["rows_per_knot"]) == out["stats"]["rows_used"]
+    assert all(isinstance(knot["margin"], float) and knot["margin"] >= 0 for knot in out["knots"])
+
+
+@pytest.mark.slow  # Pinocchio, IPOPT and IK at every knot
+def test_plan_reach_checks_every_knot_by_ik(capsys):
+    assert cli.main(["plan", "chimney", "--json", "--knots", "2", "--reach"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    errors = [k["reach_error_m"] for k in out["knots"]]
+    assert len(errors) == 7 and all(e is None or 0 <= e < 1.0 for e in errors)
+    assert errors[0] < 1e-3 and errors[-1] < 1e-3  # the start and goal are the stances' own CoMs
+    r = out["reach"]
+    assert r["checked"] and r["knots"] == 7 and r["knots_within"] == sum(1 for e in errors if e is not None and e <= 1e-3)
 
 
 def test_plan_with_too_few_knots_is_a_usage_error():

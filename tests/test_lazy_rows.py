@@ -85,3 +85,21 @@ def test_bad_row_options_are_named():
         _planner(rows="some")
     with pytest.raises(mcwcm.InvalidArgument, match="initial_rows"):
         _planner(initial_rows=0)
+
+
+@pytest.mark.slow  # IPOPT
+def test_knot_boxes_bound_the_com_and_empty_ones_are_named():
+    planner = _planner()
+    K1 = planner.grid.n_knots
+    boxes = np.empty((K1, 2, 3))
+    boxes[:, 0], boxes[:, 1] = -np.inf, np.inf
+    boxes[5, 1, 1] = 0.02  # knot 5's CoM no further than 2 cm to the left
+    plan = planner.solve(knot_boxes=boxes, log=lambda line: None)
+    assert plan.com[5, 1] <= 0.02 + 1e-8
+    free = planner.solve(log=lambda line: None)
+    assert free.com[5, 1] > 0.02 + 1e-3  # so the box did bind
+    boxes[5, 0, 1] = 0.03
+    with pytest.raises(mcwcm.InvalidArgument, match="knot 5's CoM bounds are empty along y"):
+        planner.solve(knot_boxes=boxes)
+    with pytest.raises(mcwcm.InvalidArgument, match="knot_boxes"):
+        planner.solve(knot_boxes=boxes[:3])

@@ -21,7 +21,7 @@ from mcwcm.wcm import WCM
 
 from ..planning.com_planner import CoMPlanner, PlannerOptions
 from ..planning.plan import Plan
-from ..planning.reachability import com_regions, switch_stances
+from ..planning.reachability import com_regions, ik_check, switch_stances
 from ..planning.verification import PlanCheck, verify_plan
 
 #: Seconds per phase.
@@ -89,13 +89,33 @@ def planning_problem(name: str, duration: float = PHASE_DURATION, with_visuals: 
     return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
 
 
-def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:
-    """The plan as plain JSON data (see `mcwcm plan --json`)."""
+def reach_errors(problem: PlanningProblem, plan: Plan, knots=None) -> list[float | None]:
+    """Per knot, the IK reach error in metres (None where IK found no stance at all).
+
+    The error is how far the CoM of the nearest stance IK finds (the phase's contacts, the planned
+    CoM as target) is from the plan's. About 0.7 s of IK per knot on Talos (`reachability.ik_check`).
+    """
+    from mcwcm.robots.scenarios import scenario
+
+    phases = scenario(problem.name).phases()
+    stances = [r.stance for r in problem.results]
+    checks = ik_check(problem.robot, problem.scene, phases, stances, plan, range(len(plan.times)) if knots is None else knots)
+    return [c["com_error_m"] for c in checks]
+
+
+def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck, reach: list | None = None) -> dict:
+    """The plan as plain JSON data (see `mcwcm plan --json`).
+
+    Per knot: its time, phase, CoM and derivatives, the smallest row value of its phases' WCMs in
+    units of the weight (`margin`, None where no row applies) and, when `reach` is given, the IK
+    reach error (`reach_error_m`, metres; None where IK found no stance).
+    """
     knots = [
         {"t": float(t), "phase": int(p), "com": c.tolist(), "com_velocity": v.tolist(), "com_acceleration": a.tolist(),
-         "angular_momentum_rate": ld.tolist(), "margin": _finite(m)}
-        for t, p, c, v, a, ld, m in zip(plan.times, plan.phase_of_knot, plan.com, plan.com_velocity, plan.com_acceleration,
-                                        plan.angular_momentum_rate, plan.knot_margins, strict=True)
+         "angular_momentum_rate": ld.tolist(), "margin": _finite(m), "reach_error_m": e}
+        for t, p, c, v, a, ld, m, e in zip(plan.times, plan.phase_of_knot, plan.com, plan.com_velocity, plan.com_acceleration,
+                                           plan.angular_momentum_rate, plan.knot_margins,
+                                           reach if reach is not None else [None] * len(plan.times), strict=True)
     ]
     phases = [
         {"name": ph.name, "duration": float(d), "mass": problem.mass, "region": region.tolist(), "margin": _finite(m),
@@ -103,21 +123,33 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck) -> dict:
          "contacts": contacts_json(ph.contact_set)}
         for ph, d, region, m, r in zip(problem.phases, plan.durations, problem.regions, plan.margins, problem.results, strict=True)
     ]
+    reach_summary = None
+    if reach is not None:
+        known = [e for e in reach if e is not None]
+        reach_summary = {"checked": True, "tolerance_m": REACH_TOL, "knots_within": sum(1 for e in known if e <= REACH_TOL),
+                         "knots": len(reach), "worst_m": max(known, default=None), "not_found": len(reach) - len(known)}
     return {"scenario": problem.name, "mass": problem.mass, "cost": plan.cost, "stats": plan.stats,
             "switch_stances_found": [s is not None for s in problem.switches],
-            "verification": check.to_json(), "phases": phases, "knots": knots}
+            "verification": check.to_json(), "reach": reach_summary or {"checked": False}, "phases": phases, "knots": knots}
+
+
+#: A knot counts as reached when IK's nearest stance has its CoM within this of the plan's, metres.
+REACH_TOL = 1e-3
 
 
 def _finite(x: float):
     return None if not np.isfinite(x) else float(x)
 
 
-def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None) -> dict:
-    """Plan a scenario, verify it by the LP, optionally plot it; the plan's JSON report."""
+def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reach: bool = False) -> dict:
+    """Plan a scenario, verify it by the LP (and, with `reach`, every knot by IK), optionally plot it.
+
+    Returns the plan's JSON report (`plan_report`).
+    """
     problem = planning_problem(name)
     plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
     check = verify_plan(plan, problem.phases, problem.mass)
-    report = plan_report(problem, plan, check)
+    report = plan_report(problem, plan, check, reach_errors(problem, plan) if reach else None)
     if plot:
         from .plot import plot_plan
 
@@ -136,6 +168,11 @@ def plan_summary(report: dict) -> str:
         f"({s['variables']} variables, {s['constraints']} constraints)",
         f"LP check: {v['points']} points ({v['knots']} at knots), {v['failures']} infeasible, worst residual {v['worst_residual']:.2g}",
     ]
+    r = report.get("reach", {"checked": False})
+    if r["checked"]:
+        worst = "none found" if r["worst_m"] is None else f"worst {1e3 * r['worst_m']:.2f} mm"
+        lines.append(f"IK reach: {r['knots_within']} of {r['knots']} knots within {1e3 * r['tolerance_m']:g} mm of a stance IK "
+                     f"finds ({worst}; no stance at {r['not_found']})")
     for p in report["phases"]:
         margin = "any wrench (no rows)" if p["margin"] is None else f"margin {p['margin']:.4f} x weight"
         lines.append(f"  {p['name']:<58} {p['duration']:.2f} s  {p['rows']:>4} rows  {margin}")

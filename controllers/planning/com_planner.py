@@ -134,7 +134,7 @@ class CoMPlanner:
         self.grid = KnotGrid(self.options.knots_per_phase, P)
         self.weight = self.mass * float(np.linalg.norm(GRAVITY))
         self._nlps: dict = {}  # NLPStructure -> TrajectoryNLP, built once each
-        self._solve_start = self.start
+        self._solve_start, self._solve_boxes = self.start, None
         self.build_s = 0.0  # seconds spent building NLPs so far
 
     def initial_guess(self) -> np.ndarray:
@@ -145,7 +145,7 @@ class CoMPlanner:
                           for p in range(len(self.phases))])
 
     def solve(self, warm_start: Plan | None = None, log=None, progress_after_s: float = PROGRESS_AFTER_S,
-              start=None) -> Plan:
+              start=None, knot_boxes=None) -> Plan:
         """Solve the NLP (see the module docstring).
 
         The NLP is built on the first solve and kept: a second solve of this planner (a re-plan
@@ -155,6 +155,8 @@ class CoMPlanner:
             warm_start: A plan of the same phases and knots: its trajectory, multipliers and
                 working set start this solve (a re-plan after a small change).
             start: Shape (3,): this solve's start CoM (at rest) instead of the planner's.
+            knot_boxes: Shape (K + 1, 2, 3): a lower and upper corner per knot, on top of the
+                phases' regions (a knot's CoM kept where IK has shown it reachable); None: none.
             log: Called with a line per round once the solve has run `progress_after_s`
                 (default: stderr).
             progress_after_s: Seconds after which each round is reported.
@@ -170,6 +172,12 @@ class CoMPlanner:
         log = log or (lambda line: sys.stderr.write(line + "\n"))
         started = time.perf_counter()
         self._solve_start = self.start if start is None else real_array(start, (3,), "start", InvalidArgument)
+        self._solve_boxes = None
+        if knot_boxes is not None:
+            boxes = np.array(knot_boxes, dtype=float)  # ±inf allowed: a side left open
+            if boxes.shape != (self.grid.n_knots, 2, 3) or np.isnan(boxes).any():
+                raise InvalidArgument(f"knot_boxes must have shape ({self.grid.n_knots}, 2, 3) without NaN, got shape {boxes.shape}")
+            self._solve_boxes = boxes
         if self.formulation == "forces" or self.options.rows == "all":
             return self._solve_once(warm_start, started)
         return self._solve_lazy(warm_start, started, log, progress_after_s)
@@ -204,8 +212,15 @@ class CoMPlanner:
                 knots = list(self.grid.knots_of(p))
                 lo_c[knots] = np.maximum(lo_c[knots], region[0])
                 hi_c[knots] = np.minimum(hi_c[knots], region[1])
+        if self._solve_boxes is not None:
+            lo_c, hi_c = np.maximum(lo_c, self._solve_boxes[:, 0]), np.minimum(hi_c, self._solve_boxes[:, 1])
         lo_c[0] = hi_c[0] = self._solve_start
         lo_c[-1] = hi_c[-1] = self.goal
+        crossed = np.argwhere(lo_c > hi_c)
+        if crossed.size:  # IPOPT would refuse the problem as ill-posed; say which knot and why
+            k, i = (int(v) for v in crossed[0])
+            raise InvalidArgument(f"knot {k}'s CoM bounds are empty along {'xyz'[i]}: [{lo_c[k, i]:.6g}, {hi_c[k, i]:.6g}] m "
+                                  "(its phase's region, knot_boxes, and the start or goal at the ends)")
         lo_v, hi_v = np.full((K1, 3), -inf), np.full((K1, 3), inf)
         lo_v[0] = hi_v[0] = lo_v[-1] = hi_v[-1] = 0.0
         lower, upper = {"C": lo_c.T, "V": lo_v.T}, {"C": hi_c.T, "V": hi_v.T}  # blocks are (3, K + 1)
@@ -243,7 +258,11 @@ class CoMPlanner:
         args = {"x0": x0, "p": p, "lbx": lbx, "ubx": ubx, "lbg": lbg, "ubg": ubg}
         if warm:
             args.update({"lam_g0": lam_g0, "lam_x0": lam_x0})
-        out = solver(**args)
+        try:
+            out = solver(**args)
+        except RuntimeError as exc:  # CasADi refuses the call (it does not, for IPOPT's own failures)
+            raise SolverError(f"IPOPT could not be called: {str(exc).strip().splitlines()[-1]}", solver="ipopt",
+                              status="call_failed") from None
         stats = solver.stats()
         return {"x": np.asarray(out["x"]).reshape(-1), "lam_g": np.asarray(out["lam_g"]).reshape(-1),
                 "lam_x": np.asarray(out["lam_x"]).reshape(-1), "f": float(out["f"]), "success": bool(stats["success"]),
