@@ -137,59 +137,70 @@ class TrajectoryNLP:
         rows_par = [parameter(f"W{p}", 6 * k * (N + 1)) for p, k in enumerate(st.slots)] if lazy else []
 
         g, lbg, ubg = [], [], []
-        cost = 0
-        for k in range(K1 - 1):
-            h = T[st.grid.phase_of_interval(k)] / N
-            g += [C[:, k + 1] - (C[:, k] + h * V[:, k] + h**2 / 2 * A[:, k] + h**3 / 6 * J[:, k]),
-                  V[:, k + 1] - (V[:, k] + h * A[:, k] + h**2 / 2 * J[:, k]),
-                  A[:, k + 1] - (A[:, k] + h * J[:, k])]
-            lbg += [np.zeros(9)]
-            ubg += [np.zeros(9)]
-            cost += h * ca.sumsqr(J[:, k])
-            if Ld is not None:
-                cost += w_L * h * ca.sumsqr(Ld[:, k])
-        gravity = ca.DM(GRAVITY)
+
+        def constrain(expr, lower: float, upper: float) -> int:
+            """Append expr's entries (column-major) to g with these bounds; returns their offset."""
+            offset = sum(len(b) for b in lbg)
+            g.append(ca.vec(expr))
+            lbg.append(np.full(expr.numel(), lower))
+            ubg.append(np.full(expr.numel(), upper))
+            return offset
+
+        # the triple integrator, all intervals at once: h_k = T_p / N along the intervals
+        h = ca.repmat(ca.horzcat(*[T[st.grid.phase_of_interval(k)] / N for k in range(K1 - 1)]), 3, 1)
+        C0, V0, A0 = C[:, :-1], V[:, :-1], A[:, :-1]
+        constrain(ca.vertcat(C[:, 1:] - (C0 + h * V0 + h**2 / 2 * A0 + h**3 / 6 * J),
+                             V[:, 1:] - (V0 + h * A0 + h**2 / 2 * J), A[:, 1:] - (A0 + h * J)), 0.0, 0.0)
+        cost = ca.sum2(h[0, :] * ca.sum1(J**2))
+        if Ld is not None:
+            cost += w_L * ca.sum2(h[0, :] * ca.sum1(Ld[:, :-1] ** 2))
+        gravity = ca.repmat(ca.DM(GRAVITY), 1, 1)
         sample_slots = st.sample_slots or (0,) * P
         sample_par = [parameter(f"S{p}", 6 * n * N * st.between) if n else None for p, n in enumerate(sample_slots)]
+        lam = np.arange(1, st.between + 1) / (st.between + 1) if st.between else np.zeros(0)
         self._row_blocks = []  # per phase: [(offset in g, slots, points)] of its knot and sample row blocks
         for p in range(P):
             knots = list(st.grid.knots_of(p))
-            blocks_p = []
-            if st.generators:
+            Cp, Ap = C[:, knots], A[:, knots]
+            Lp = None if Ld is None else Ld[:, knots]
+            if st.generators:  # Υ α = F / (m |g|), Γ₀ α = (c × F + L̇) / (m |g|), all knots of the phase
+                F = self.mass * (Ap - ca.repmat(gravity, 1, len(knots)))
+                moment = ca.cross(Cp, F, 1) + (0 if Lp is None else Lp)
                 U = ca.DM(contact_sets[p].force_generators())
                 G0 = ca.DM(contact_sets[p].wrench_generators(np.zeros(3))[3:])
-                for j, k in enumerate(knots):
-                    F = self.mass * (A[:, k] - gravity)
-                    moment = ca.cross(C[:, k], F) + (Ld[:, k] if Ld is not None else 0)
-                    a = alphas[p][:, j]
-                    g += [ca.mtimes(U, a) - F / self.weight, ca.mtimes(G0, a) - moment / self.weight]
-                    lbg += [np.zeros(6)]
-                    ubg += [np.zeros(6)]
+                constrain(ca.vertcat(ca.mtimes(U, alphas[p]) - F / self.weight,
+                                     ca.mtimes(G0, alphas[p]) - moment / self.weight), 0.0, 0.0)
                 continue
-            points = [(C[:, k], A[:, k], None if Ld is None else Ld[:, k]) for k in knots]
-            samples = []
-            if sample_slots[p]:
-                h = T[p] / N
-                for k in knots[:-1]:
-                    for b in range(1, st.between + 1):
-                        tau = b * h / (st.between + 1)
-                        c = C[:, k] + tau * V[:, k] + tau**2 / 2 * A[:, k] + tau**3 / 6 * J[:, k]
-                        lam = b / (st.between + 1)
-                        samples.append((c, A[:, k] + tau * J[:, k], None if Ld is None else (1 - lam) * Ld[:, k] + lam * Ld[:, k + 1]))
-            for group, n, par, robust in ((points, st.slots[p], rows_par[p] if rows_par else None, s is not None),
-                                          (samples, sample_slots[p], sample_par[p], False)):
-                if n == 0 or not group:
-                    blocks_p.append((None, 0, len(group)))
+            groups = [((Cp, Ap, Lp), st.slots[p], rows_par[p] if rows_par else None, s is not None)]
+            if sample_slots[p]:  # the cubic at τ = λ h inside each of the phase's intervals
+                kk = [k for k in knots[:-1] for _ in lam]
+                tau = ca.repmat((T[p] / N) * ca.DM(np.tile(lam, N)).T, 3, 1)
+                Cs = C[:, kk] + tau * V[:, kk] + tau**2 / 2 * A[:, kk] + tau**3 / 6 * J[:, kk]
+                As = A[:, kk] + tau * J[:, kk]
+                w = ca.repmat(ca.DM(np.tile(lam, N)).T, 3, 1)
+                Ls = None if Ld is None else (1 - w) * Ld[:, kk] + w * Ld[:, [k + 1 for k in kk]]
+                groups.append(((Cs, As, Ls), sample_slots[p], sample_par[p], False))  # between knots: >= 0
+            else:
+                groups.append((None, 0, None, False))
+            blocks_p = []
+            for points, n, par, robust in groups:
+                count = 0 if points is None else points[0].shape[1]
+                if n == 0 or count == 0:
+                    blocks_p.append((None, 0, count))
                     continue
-                blocks_p.append((sum(len(b) for b in lbg), n, len(group)))
-                for j, (c, acc, ld) in enumerate(group):
-                    F = self.mass * (acc - gravity)
-                    moment = ca.cross(c - refs[:, p], F) + (ld if ld is not None else 0)
-                    Wk = ca.DM(wcms[p]) if st.fixed_rows else ca.reshape(par[6 * n * j: 6 * n * (j + 1)], n, 6)
-                    r = ca.mtimes(Wk, ca.vertcat(F, moment)) / self.weight
-                    g += [r - s[p] if robust else r]  # between knots: >= 0, the LP check's bound
-                    lbg += [np.zeros(n)]  # the solve sets each slot's bound (0, or -inf when empty)
-                    ubg += [np.full(n, NO_BOUND)]
+                c, acc, ld = points
+                F = self.mass * (acc - ca.repmat(gravity, 1, count))
+                moment = ca.cross(c - ca.repmat(refs[:, p], 1, count), F, 1) + (0 if ld is None else ld)
+                y = ca.vertcat(F, moment) / self.weight  # Shape (6, points)
+                if st.fixed_rows:
+                    r = ca.mtimes(ca.DM(wcms[p]), y)  # Shape (k, points)
+                else:  # slot j of point i: Σ_c W[c][j, i] y[c, i], W[c] one (slots, points) block each
+                    r = sum(ca.reshape(par[c * n * count: (c + 1) * n * count], n, count) * ca.repmat(y[c, :], n, 1)
+                            for c in range(6))
+                if robust:
+                    r = r - s[p]
+                # the solve sets each slot's bound (0, or -inf when empty)
+                blocks_p.append((constrain(r, 0.0, NO_BOUND), n, count))
             self._row_blocks.append(blocks_p)
         if s is not None:
             cost -= w_s * ca.sum1(s)
@@ -204,7 +215,7 @@ class TrajectoryNLP:
     # -- pieces of x -----------------------------------------------------------------------------
 
     def unpack(self, x: np.ndarray) -> dict[str, np.ndarray]:
-        """X split into its named blocks (matrices as (3, K + 1) etc.)."""
+        """The named blocks of x, each in its variable's shape (C: (3, K + 1), α_p: (generators, N + 1), ...)."""
         out = {}
         for name, (offset, shape) in self.blocks.items():
             size = int(np.prod(shape))
@@ -241,13 +252,12 @@ class TrajectoryNLP:
             name = f"W{q}"
             if name in self.params and self.structure.slots[q]:
                 o, n = self.params[name]
-                # each knot's (slots, 6) block, column-major as casadi's reshape reads it
-                p[o: o + n] = np.concatenate([b.T.reshape(-1) for b in block])
+                p[o: o + n] = _component_blocks(block)
         for q, block in enumerate(sample_rows or []):
             name = f"S{q}"
             if name in self.params:
                 o, n = self.params[name]
-                p[o: o + n] = np.concatenate([b.T.reshape(-1) for b in block])
+                p[o: o + n] = _component_blocks(block)
         return p
 
     def row_bounds(self, active, sample_active=None) -> tuple[np.ndarray, np.ndarray]:
@@ -280,3 +290,11 @@ class TrajectoryNLP:
             options.update({f"ipopt.{k}": v for k, v in self._ipopt.items()})
             self._solvers[key] = self.ca.nlpsol("com_plan", "ipopt", self._nlp, options)
         return self._solvers[key]
+
+
+def _component_blocks(rows: np.ndarray) -> np.ndarray:
+    """Slot rows Shape (points, slots, 6) as the NLP reads them.
+
+    For each of the 6 components a (slots, points) block, column-major (point by point).
+    """
+    return np.concatenate([rows[:, :, c].reshape(-1) for c in range(6)])
