@@ -5,7 +5,7 @@ import itertools
 
 import numpy as np
 import pytest
-from conftest import compare_with_lp, sample_wrenches
+from conftest import cdd_inequalities, certify_facet, compare_with_lp, rows_match, sample_wrenches
 
 from mcwcm.robots import load_talos, wall_top
 from mcwcm.robots.scenario import analyze_phase, solve_phases
@@ -99,3 +99,18 @@ def test_rows_do_not_depend_on_the_ik_noise(results):
         request = {t.surface.name: (t.normal, t.mu) for t in r.stance.targets}
         moved = robot.contact_set(q, request).wcm(r.stance.com)
         assert moved.k == r.wcm.k, r.phase.name
+
+
+def test_every_row_is_a_facet_and_cdd_finds_only_ours(results):
+    """Table I's rows against cdd's double description of the same cone: every row of ours is a
+    facet certified by the generators it touches, and every row cdd reports is one of ours (where
+    the counts differ, cdd's float mode has dropped facets)."""
+    for r in results:
+        point = r.stance.com
+        G = r.contact_set.wrench_generators(point)
+        Gs = G / np.linalg.norm(G, axis=0)
+        W = r.contact_set.wcm(point).W
+        assert all(certify_facet(row, Gs) for row in W), r.phase.name
+        cdd = cdd_inequalities(G)
+        if cdd is not None:
+            assert rows_match(cdd[0], W), r.phase.name
