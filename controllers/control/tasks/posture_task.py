@@ -22,7 +22,7 @@ class PostureTask:
     name: str = "posture"
 
     def rows(self, terms, ref) -> tuple[TaskRows, ...]:
-        """Nv - 6 rows, the identity on the joints' columns (the free-flyer's first 6 excluded)."""
+        """One row per joint (nv - 6 of them), the identity on the joints' columns of q̈."""
         kp, kd = self.gains
         q, v = terms.q[7:], terms.v[6:]
         b = ref.posture_acceleration + kp * (ref.posture - q) + kd * (ref.posture_velocity - v)
