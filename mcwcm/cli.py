@@ -93,8 +93,8 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
     pl.add_argument("--plot", metavar="PNG", help="write the CoM trajectory and margins as a figure")
     pl.add_argument("--knots", type=int, default=20, metavar="N", help=f"intervals per phase (default 20, 2 to {MAX_KNOTS})")
-    pl.add_argument("--reach", action="store_true",
-                    help="also check every knot by IK and report its reach error (about 0.7 s per knot on Talos)")
+    pl.add_argument("--no-reach", action="store_true",
+                    help="skip checking every knot by IK for its reach error (about 0.7 s per knot on Talos)")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
     b.add_argument("--json", metavar="PATH", help="write the results as JSON")
     b.add_argument("--plot", metavar="PNG", help="write a log-log plot of time against generators")
@@ -171,7 +171,8 @@ def _plan(args) -> int:
 
     if not 2 <= args.knots <= MAX_KNOTS:
         raise ConfigError(f"--knots must be 2 to {MAX_KNOTS}, got {args.knots}")
-    report = run_plan(args.name, args.knots, plot=args.plot, reach=args.reach)
+    report = run_plan(args.name, args.knots, plot=args.plot, reach=not args.no_reach,
+                      log=lambda line: sys.stderr.write(line + "\n"))
     print(json.dumps(report) if args.json else plan_summary(report))
     return 0
 

@@ -102,7 +102,7 @@ def test_scenario_wall_top_prints_the_paper_beside_ours(capsys):
 
 @pytest.mark.slow  # Pinocchio, IPOPT or the closed loop
 def test_plan_json_has_knots_and_phases(capsys, tmp_path):
-    assert cli.main(["plan", "wall-top", "--json", "--knots", "4", "--plot", str(tmp_path / "p.png")]) == 0
+    assert cli.main(["plan", "wall-top", "--json", "--knots", "4", "--no-reach", "--plot", str(tmp_path / "p.png")]) == 0
     out = json.loads(capsys.readouterr().out)
     assert len(out["knots"]) == 6 * 4 + 1 and len(out["phases"]) == 6
     k = out["knots"][5]
@@ -117,7 +117,7 @@ def test_plan_json_has_knots_and_phases(capsys, tmp_path):
 
 @pytest.mark.slow  # Pinocchio, IPOPT and IK at every knot
 def test_plan_reach_checks_every_knot_by_ik(capsys):
-    assert cli.main(["plan", "chimney", "--json", "--knots", "2", "--reach"]) == 0
+    assert cli.main(["plan", "chimney", "--json", "--knots", "2"]) == 0
     out = json.loads(capsys.readouterr().out)
     errors = [k["reach_error_m"] for k in out["knots"]]
     assert len(errors) == 7 and all(e is None or 0 <= e < 1.0 for e in errors)

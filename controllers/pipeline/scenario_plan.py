@@ -141,7 +141,7 @@ def _finite(x: float):
     return None if not np.isfinite(x) else float(x)
 
 
-def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reach: bool = False) -> dict:
+def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reach: bool = True) -> dict:
     """Plan a scenario, verify it by the LP (and, with `reach`, every knot by IK), optionally plot it.
 
     Returns the plan's JSON report (`plan_report`).
@@ -149,6 +149,8 @@ def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reac
     problem = planning_problem(name)
     plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
     check = verify_plan(plan, problem.phases, problem.mass)
+    if reach and log is not None:
+        log(f"checking {len(plan.times)} knots by IK (about 0.7 s each; --no-reach skips it)")
     report = plan_report(problem, plan, check, reach_errors(problem, plan) if reach else None)
     if plot:
         from .plot import plot_plan
