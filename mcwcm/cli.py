@@ -94,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--plot", metavar="PNG", help="write the CoM trajectory and margins as a figure")
     pl.add_argument("--knots", type=int, default=20, metavar="N", help=f"intervals per phase (default 20, 2 to {MAX_KNOTS})")
     pl.add_argument("--no-reach", action="store_true",
-                    help="skip checking every knot by IK for its reach error (about 0.7 s per knot on Talos)")
+                    help="skip checking every knot by IK for its reach error (about 0.45 s per knot on Talos)")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
     b.add_argument("--json", metavar="PATH", help="write the results as JSON")
     b.add_argument("--plot", metavar="PNG", help="write a log-log plot of time against generators")

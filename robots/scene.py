@@ -155,6 +155,31 @@ class Scene:
         except (KeyError, TypeError):
             raise UnknownName(f"scene {self.name!r} has no surface {name!r}; its surfaces are {sorted(self._surfaces)}") from None
 
+    def depth_within(self, points: np.ndarray, band: float) -> tuple[np.ndarray, np.ndarray]:
+        """`depth`, exact where it is >= -band; elsewhere -band and no way out (zeros).
+
+        A point farther than `band` outside a block (along any of the block's axes) lies outside
+        the world-axis box around the block grown by `band`, so only the points inside such a box
+        are transformed: the IK, which cares about the few vertices near the scene, skips the
+        thousands far from it.
+
+        Args:
+            points: Shape (p, 3), world frame.
+            band: Metres, > 0.
+        """
+        depth = np.full(len(points), -band)
+        out = np.zeros((len(points), 3))
+        for block in self.blocks:
+            reach = np.abs(block.rotation) @ (block.size / 2.0 + band)  # half extents of the grown box, world axes
+            inside = np.all(np.abs(points - block.center) <= reach, axis=1)
+            idx = np.flatnonzero(inside)
+            if idx.size == 0:
+                continue
+            d, o = block.depth(points[idx])
+            deeper = d > depth[idx]
+            depth[idx[deeper]], out[idx[deeper]] = d[deeper], o[deeper]
+        return depth, out
+
     def depth(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The deepest penetration of each point into any block, and the way out.
 

@@ -45,6 +45,10 @@ VIOLATION_SLACK = 1e-4
 POSTURE_WEIGHT = 0.05
 #: Below this contact residual (metres + radians) the posture pull fades out linearly.
 FADE_RESIDUAL = 1e-3
+#: Vertex depths are computed exactly down to this far outside the blocks, metres; farther ones
+#: are only known to be farther (`Scene.depth_within`). Well beyond CLEARANCE + CLEARANCE_BAND,
+#: the deepest a vertex can be and still get no row.
+DEPTH_BAND = 0.05
 #: Joint limits are kept with this margin, radians, so that a stance is strictly inside them.
 LIMIT_MARGIN = 1e-4
 
@@ -147,6 +151,7 @@ class StanceProblem:
         self.contact_joints = sorted({int(j) for c in self.contact_carriers for j in model.subtrees[c]}
                                      | _ancestors(model, self.contact_carriers))
         self.vertices: MeshVertices = mesh_vertices(robot)
+        self._limit = self._checked = None
         self.lower = model.lowerPositionLimit[7:] + LIMIT_MARGIN
         self.upper = model.upperPositionLimit[7:] - LIMIT_MARGIN
 
@@ -163,9 +168,11 @@ class StanceProblem:
         pin.updateFramePlacements(model, data)
         rows, errors, pos_res, rot_res = _contact_rows(pin, model, data, self.frames, self.targets)
         points, owner = self.vertices.world(data)
-        depth, out = self.scene.depth(points)
-        limit = np.where(np.isin(owner, self.contact_joints), PUSH_DEPTH, -CLEARANCE)
-        clearance = Clearance(points, owner, depth, out, limit, ~np.isin(owner, self.contact_carriers))
+        depth, out = self.scene.depth_within(points, DEPTH_BAND)
+        if self._limit is None:  # each vertex's owner never changes: its limit and check neither
+            self._limit = np.where(np.isin(owner, self.contact_joints), PUSH_DEPTH, -CLEARANCE)
+            self._checked = ~np.isin(owner, self.contact_carriers)
+        clearance = Clearance(points, owner, depth, out, self._limit, self._checked)
         e = np.concatenate(errors)
         return Iterate(q, np.vstack(rows), e, pos_res, rot_res, float(depth.max()), clearance,
                        float(np.linalg.norm(e)) + VIOLATION_WEIGHT * clearance.violation)

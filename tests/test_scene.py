@@ -31,6 +31,21 @@ def test_chimney_walls_face_each_other():
     assert_close(s.surface("left_wall").center[1] - s.surface("right_wall").center[1], 1.0)
 
 
+def test_depth_within_a_band_is_exact_there_and_a_floor_beyond():
+    """Random points around a scene with a rotated block (the incline): where the depth is above
+    -band the banded depth is the full one, bit for bit; beyond, it is -band with no way out."""
+    s = wall_top_scene(wall_x=0.55)
+    rng = np.random.default_rng(3)
+    points = rng.uniform([-0.5, -0.8, -0.3], [1.5, 0.8, 1.6], size=(20000, 3))
+    for band in (0.01, 0.05, 0.3):
+        full, out_full = s.depth(points)
+        near, out_near = s.depth_within(points, band)
+        kept = full >= -band
+        assert 0 < kept.sum() < len(points)
+        assert np.array_equal(near[kept], full[kept]) and np.array_equal(out_near[kept], out_full[kept])
+        assert np.all(near[~kept] == -band) and np.all(out_near[~kept] == 0.0)
+
+
 def test_depth_inside_and_outside():
     s = wall_top_scene(wall_x=0.55)
     depth, out = s.depth(np.array([[0.0, 0.0, -0.01], [0.0, 0.0, 0.1], [0.6, 0.0, 1.0]]))

@@ -93,7 +93,7 @@ def reach_errors(problem: PlanningProblem, plan: Plan, knots=None) -> list[float
     """Per knot, the IK reach error in metres (None where IK found no stance at all).
 
     The error is how far the CoM of the nearest stance IK finds (the phase's contacts, the planned
-    CoM as target) is from the plan's. About 0.7 s of IK per knot on Talos (`reachability.ik_check`).
+    CoM as target) is from the plan's. About 0.45 s of IK per knot on Talos (`reachability.ik_check`).
     """
     from mcwcm.robots.scenarios import scenario
 
@@ -150,7 +150,7 @@ def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reac
     plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
     check = verify_plan(plan, problem.phases, problem.mass)
     if reach and log is not None:
-        log(f"checking {len(plan.times)} knots by IK (about 0.7 s each; --no-reach skips it)")
+        log(f"checking {len(plan.times)} knots by IK (about 0.45 s each; --no-reach skips it)")
     report = plan_report(problem, plan, check, reach_errors(problem, plan) if reach else None)
     if plot:
         from .plot import plot_plan
