@@ -17,38 +17,30 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import platform
 import time
 
 import numpy as np
 
+from mcwcm import benchmark
 from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
 from mcwcm.controllers.pipeline.scenario_plan import planning_problem
 
 FORMULATIONS = (("lazy", "wcm", "lazy"), ("all rows", "wcm", "all"), ("forces", "forces", "all"))
 #: The re-plan's start moves this far (metres, along x).
 REPLAN_SHIFT = 0.02
-#: IPOPT linear solvers tried (the first that loads is used; the rest are reported as missing).
+#: IPOPT linear solvers probed: which of them work here is reported beside the results.
 LINEAR_SOLVERS = ("mumps", "ma27", "ma57", "ma86", "ma97", "pardiso", "spral")
 
 
 def machine() -> dict:
-    """Processor, cores, Python and CasADi versions."""
+    """The machine (`mcwcm.benchmark.machine`) and CasADi's version."""
     import casadi
 
-    model = platform.processor()
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as fh:
-            model = next(line.split(":", 1)[1].strip() for line in fh if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    import os
-
-    return {"processor": model, "cores": os.cpu_count(), "python": platform.python_version(), "casadi": casadi.__version__}
+    return {**benchmark.machine(), "casadi": casadi.__version__}
 
 
-def cases(fast: float) -> list[tuple[str, object, PlannerOptions]]:
-    """(label, problem, extra options) of each case."""
+def cases(fast: float) -> list[tuple[str, object, dict]]:
+    """(label, planning problem, extra `PlannerOptions` fields) of each case."""
     wall = planning_problem("wall-top")
     quick = dataclasses.replace(wall, phases=tuple(dataclasses.replace(p, duration=fast) for p in wall.phases))
     return [("wall-top", wall, {}), ("wall-top robust", wall, {"robustness_weight": 1.0}),

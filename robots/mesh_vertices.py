@@ -10,7 +10,12 @@ from .robot import Robot
 
 
 class MeshVertices:
-    """Every collision-mesh vertex of the robot, kept in its joint's frame."""
+    """Every collision-mesh vertex of the robot, kept in its joint's frame.
+
+    Attributes:
+        joints: The joint of each mesh. points: Per mesh, Shape (n, 3), in its joint's frame.
+        owner: Shape (p,): the joint of every vertex, in `world`'s order (it never changes).
+    """
 
     def __init__(self, robot: Robot) -> None:
         geometry = robot.collision_model
@@ -27,12 +32,12 @@ class MeshVertices:
             points.append(V @ M.rotation.T + M.translation)
         self.joints = joints
         self.points = points
+        self.owner = np.concatenate([np.full(len(P), j) for j, P in zip(joints, points, strict=True)])
 
     def world(self, data) -> tuple[np.ndarray, np.ndarray]:
-        """All vertices in the world frame, Shape (p, 3), and the joint of each, Shape (p,)."""
+        """All vertices in the world frame, Shape (p, 3), and the joint of each (`owner`), Shape (p,)."""
         out = [P @ data.oMi[j].rotation.T + data.oMi[j].translation for j, P in zip(self.joints, self.points, strict=True)]
-        owner = np.concatenate([np.full(len(P), j) for j, P in zip(self.joints, self.points, strict=True)])
-        return np.concatenate(out), owner
+        return np.concatenate(out), self.owner
 
 
 def _primitive_corners(geometry) -> np.ndarray | None:

@@ -151,7 +151,9 @@ class StanceProblem:
         self.contact_joints = sorted({int(j) for c in self.contact_carriers for j in model.subtrees[c]}
                                      | _ancestors(model, self.contact_carriers))
         self.vertices: MeshVertices = mesh_vertices(robot)
-        self._limit = self._checked = None
+        owner = self.vertices.owner  # each vertex's limit and whether it is checked never change
+        self._limit = np.where(np.isin(owner, self.contact_joints), PUSH_DEPTH, -CLEARANCE)
+        self._checked = ~np.isin(owner, self.contact_carriers)
         self.lower = model.lowerPositionLimit[7:] + LIMIT_MARGIN
         self.upper = model.upperPositionLimit[7:] - LIMIT_MARGIN
 
@@ -169,9 +171,6 @@ class StanceProblem:
         rows, errors, pos_res, rot_res = _contact_rows(pin, model, data, self.frames, self.targets)
         points, owner = self.vertices.world(data)
         depth, out = self.scene.depth_within(points, DEPTH_BAND)
-        if self._limit is None:  # each vertex's owner never changes: its limit and check neither
-            self._limit = np.where(np.isin(owner, self.contact_joints), PUSH_DEPTH, -CLEARANCE)
-            self._checked = ~np.isin(owner, self.contact_carriers)
         clearance = Clearance(points, owner, depth, out, self._limit, self._checked)
         e = np.concatenate(errors)
         return Iterate(q, np.vstack(rows), e, pos_res, rot_res, float(depth.max()), clearance,

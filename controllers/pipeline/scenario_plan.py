@@ -95,10 +95,7 @@ def reach_errors(problem: PlanningProblem, plan: Plan, knots=None) -> list[float
     The error is how far the CoM of the nearest stance IK finds (the phase's contacts, the planned
     CoM as target) is from the plan's. About 0.45 s of IK per knot on Talos (`reachability.ik_check`).
     """
-    from mcwcm.robots.scenarios import scenario
-
-    phases = scenario(problem.name).phases()
-    stances = [r.stance for r in problem.results]
+    phases, stances = [r.phase for r in problem.results], [r.stance for r in problem.results]
     checks = ik_check(problem.robot, problem.scene, phases, stances, plan, range(len(plan.times)) if knots is None else knots)
     return [c["com_error_m"] for c in checks]
 

@@ -134,7 +134,6 @@ class CoMPlanner:
         self.grid = KnotGrid(self.options.knots_per_phase, P)
         self.weight = self.mass * float(np.linalg.norm(GRAVITY))
         self._nlps: dict = {}  # NLPStructure -> TrajectoryNLP, built once each
-        self._solve_start, self._solve_boxes = self.start, None
         self.build_s = 0.0  # seconds spent building NLPs so far
 
     def initial_guess(self) -> np.ndarray:
@@ -171,16 +170,10 @@ class CoMPlanner:
             raise MissingDependency("the planner needs casadi: pip install casadi") from exc
         log = log or (lambda line: sys.stderr.write(line + "\n"))
         started = time.perf_counter()
-        self._solve_start = self.start if start is None else real_array(start, (3,), "start", InvalidArgument)
-        self._solve_boxes = None
-        if knot_boxes is not None:
-            boxes = np.array(knot_boxes, dtype=float)  # ±inf allowed: a side left open
-            if boxes.shape != (self.grid.n_knots, 2, 3) or np.isnan(boxes).any():
-                raise InvalidArgument(f"knot_boxes must have shape ({self.grid.n_knots}, 2, 3) without NaN, got shape {boxes.shape}")
-            self._solve_boxes = boxes
+        bounds = self._com_bounds(self.start if start is None else real_array(start, (3,), "start", InvalidArgument), knot_boxes)
         if self.formulation == "forces" or self.options.rows == "all":
-            return self._solve_once(warm_start, started)
-        return self._solve_lazy(warm_start, started, log, progress_after_s)
+            return self._solve_once(warm_start, started, bounds)
+        return self._solve_lazy(warm_start, started, bounds, log, progress_after_s)
 
     # -- the NLPs ------------------------------------------------------------------------------
 
@@ -203,8 +196,14 @@ class CoMPlanner:
             self.build_s += time.perf_counter() - t
         return nlp
 
-    def _bounds(self, nlp: TrajectoryNLP) -> tuple[np.ndarray, np.ndarray]:
-        """lbx, ubx: start and goal at rest, the CoM boxes (a switch knot in both), α >= 0, T, s."""
+    def _com_bounds(self, start: np.ndarray, knot_boxes) -> tuple[np.ndarray, np.ndarray]:
+        """Each knot's CoM bounds, lower and upper, Shape (K + 1, 3) each.
+
+        The regions (a switch knot in both), `knot_boxes` on top, the start and goal fixed.
+
+        Raises:
+            InvalidArgument: `knot_boxes` malformed, or a knot's bounds empty (named by knot and axis).
+        """
         K1, inf = self.grid.n_knots, np.inf
         lo_c, hi_c = np.full((K1, 3), -inf), np.full((K1, 3), inf)
         for p, region in enumerate(self.regions):
@@ -212,22 +211,30 @@ class CoMPlanner:
                 knots = list(self.grid.knots_of(p))
                 lo_c[knots] = np.maximum(lo_c[knots], region[0])
                 hi_c[knots] = np.minimum(hi_c[knots], region[1])
-        if self._solve_boxes is not None:
-            lo_c, hi_c = np.maximum(lo_c, self._solve_boxes[:, 0]), np.minimum(hi_c, self._solve_boxes[:, 1])
-        lo_c[0] = hi_c[0] = self._solve_start
+        if knot_boxes is not None:
+            boxes = np.array(knot_boxes, dtype=float)  # ±inf allowed: a side left open
+            if boxes.shape != (K1, 2, 3) or np.isnan(boxes).any():
+                raise InvalidArgument(f"knot_boxes must have shape ({K1}, 2, 3) without NaN, got shape {boxes.shape}")
+            lo_c, hi_c = np.maximum(lo_c, boxes[:, 0]), np.minimum(hi_c, boxes[:, 1])
+        lo_c[0] = hi_c[0] = start
         lo_c[-1] = hi_c[-1] = self.goal
         crossed = np.argwhere(lo_c > hi_c)
         if crossed.size:  # IPOPT would refuse the problem as ill-posed; say which knot and why
             k, i = (int(v) for v in crossed[0])
             raise InvalidArgument(f"knot {k}'s CoM bounds are empty along {'xyz'[i]}: [{lo_c[k, i]:.6g}, {hi_c[k, i]:.6g}] m "
                                   "(its phase's region, knot_boxes, and the start or goal at the ends)")
+        return lo_c, hi_c
+
+    def _bounds(self, nlp: TrajectoryNLP, com_bounds) -> tuple[np.ndarray, np.ndarray]:
+        """lbx, ubx: the CoM bounds, start and goal at rest, α >= 0, T and s within their ranges."""
+        K1, inf = self.grid.n_knots, np.inf
         lo_v, hi_v = np.full((K1, 3), -inf), np.full((K1, 3), inf)
         lo_v[0] = hi_v[0] = lo_v[-1] = hi_v[-1] = 0.0
-        lower, upper = {"C": lo_c.T, "V": lo_v.T}, {"C": hi_c.T, "V": hi_v.T}  # blocks are (3, K + 1)
-        given = np.array([p.duration for p in self.phases])
+        lower = {"C": com_bounds[0].T, "V": lo_v.T}  # blocks are (3, K + 1)
+        upper = {"C": com_bounds[1].T, "V": hi_v.T}
         if "T" in nlp.blocks:
             low, high = self.options.duration_bounds
-            lower["T"], upper["T"] = low * given, high * given
+            lower["T"], upper["T"] = low * self._durations(), high * self._durations()
         if "s" in nlp.blocks:
             lower["s"], upper["s"] = 0.0, 1.0
         for p in range(len(self.phases)):
@@ -246,7 +253,7 @@ class CoMPlanner:
         else:
             values["C"] = self.initial_guess().T
         if "T" in nlp.blocks:
-            values["T"] = np.array([p.duration for p in self.phases]) if warm_start is None else warm_start.durations
+            values["T"] = self._durations() if warm_start is None else warm_start.durations
         for p, phase in enumerate(self.phases):
             if f"alpha{p}" in nlp.blocks:
                 values[f"alpha{p}"] = 1.0 / phase.contact_set.n_generators
@@ -268,24 +275,24 @@ class CoMPlanner:
                 "lam_x": np.asarray(out["lam_x"]).reshape(-1), "f": float(out["f"]), "success": bool(stats["success"]),
                 "status": str(stats["return_status"]), "iterations": int(stats["iter_count"])}
 
-    def _solve_once(self, warm_start: Plan | None, started: float) -> Plan:
+    def _solve_once(self, warm_start: Plan | None, started: float, com_bounds) -> Plan:
         """Forces, or every row of every phase at every knot: one NLP, one solve."""
         slots = [] if self.formulation == "forces" else [w.k for w in self.wcms]
         nlp = self._nlp(self._structure(slots, fixed_rows=self.formulation == "wcm"))
-        lbx, ubx = self._bounds(nlp)
+        lbx, ubx = self._bounds(nlp, com_bounds)
         active = None if self.formulation == "forces" else [np.ones((self.grid.knots_per_phase + 1, w.k), bool) for w in self.wcms]
         lbg, ubg = nlp.row_bounds(active or [])
         p = nlp.parameters(self._durations(), self.references)
         state = warm_start.solver_state if warm_start is not None else None
         same = state is not None and state.get("structure") == nlp.structure
-        result = self._run(nlp, self._start(nlp, warm_start), state["lam_g"] if same else None,
+        result = self._run(nlp, self._start(nlp, warm_start), warm_start.duals if same else None,
                            state["lam_x"] if same else None, p, lbx, ubx, lbg, ubg)
         if not result["success"]:
             raise self._failure(nlp, result)
         return self._plan(nlp, result, started, rounds=1, rows_used=None if active is None else sum(int(a.sum()) for a in active),
-                          solver_state={"structure": nlp.structure, "lam_g": result["lam_g"], "lam_x": result["lam_x"]})
+                          solver_state={"structure": nlp.structure, "lam_x": result["lam_x"]})
 
-    def _solve_lazy(self, warm_start: Plan | None, started: float, log, progress_after_s: float) -> Plan:
+    def _solve_lazy(self, warm_start: Plan | None, started: float, com_bounds, log, progress_after_s: float) -> Plan:
         """Constraint generation (`working_set`) until no row is violated.
 
         Solve with each knot's working set of rows, add the rows the answer violates at the knots
@@ -305,11 +312,11 @@ class CoMPlanner:
             structure = self._structure(slots, sample_slots=sample_slots)
             if nlp is None or nlp.structure != structure:
                 previous, nlp = nlp, self._nlp(structure)
-                lbx, ubx = self._bounds(nlp)
+                lbx, ubx = self._bounds(nlp, com_bounds)
                 if previous is None:
                     x = self._start(nlp, warm_start)
                     if state is not None and state.get("structure") == structure:
-                        lam_g, lam_x = state["lam_g"], state["lam_x"]
+                        lam_g, lam_x = warm_start.duals, state["lam_x"]
                 else:  # the trajectory carries over; the slots moved, so the multipliers start again
                     x, lam_g, lam_x = _carry(previous, nlp, x), None, None
             Ws = [w.W for w in self.wcms]
@@ -338,9 +345,9 @@ class CoMPlanner:
                 raise SolverError(f"the lazy rows did not settle in {o.max_rounds} rounds ({added} rows still violated)",
                                   solver="ipopt", status="max_rounds")
         return self._plan(nlp, {**result, "iterations": iterations}, started, rounds=rounds, rows_used=knots.size + samples.size,
-                          solver_state={"structure": nlp.structure, "lam_g": lam_g, "lam_x": lam_x, "working": knots,
+                          solver_state={"structure": nlp.structure, "lam_x": lam_x, "working": knots,
                                         "samples": samples},
-                          rows_per_knot=knots.per_knot(self.grid.knots_of), rows_between=samples.size)
+                          rows_per_knot=knots.per_knot(self.grid), rows_between=samples.size)
 
     def _slots(self, working: WorkingSet, initial: int) -> tuple[int, ...]:
         """Per phase, the slots its points need (0 where none needs one; never more than W's rows)."""
@@ -365,15 +372,19 @@ class CoMPlanner:
 
     def _values(self, C: np.ndarray, A: np.ndarray, Ld: np.ndarray) -> list[np.ndarray | None]:
         """Per phase, Shape (k, N + 1): every row at its knots, units of the weight (None: no rows)."""
-        out = []
-        for p, wcm in enumerate(self.wcms):
-            knots = list(self.grid.knots_of(p))
-            if wcm.k == 0:
-                out.append(None)
-                continue
-            F = self.mass * (A[knots].T - np.asarray(GRAVITY)[:, None])
-            out.append(wcm_rows_numeric(wcm.W, self.references[p], C[knots].T, F, Ld[knots].T) / self.weight)
-        return out
+        knots = [list(self.grid.knots_of(p)) for p in range(len(self.phases))]
+        return [self._rows_at(p, C[k], A[k], Ld[k]) for p, k in enumerate(knots)]
+
+    def _rows_at(self, p: int, c: np.ndarray, a: np.ndarray, ld: np.ndarray) -> np.ndarray | None:
+        """Shape (k, n): phase p's rows at n points, in units of the weight (None: no rows).
+
+        c, a, ld: Shape (n, 3) each: the CoM, its acceleration and L̇ at the points.
+        """
+        wcm = self.wcms[p]
+        if wcm.k == 0:
+            return None
+        F = self.mass * (a.T - np.asarray(GRAVITY)[:, None])
+        return wcm_rows_numeric(wcm.W, self.references[p], c.T, F, ld.T) / self.weight
 
     def _slack(self, nlp: TrajectoryNLP, x: np.ndarray) -> tuple[list, list]:
         """Every row less its bound at the NLP's answer (at knots the phase's robustness level, else 0).
@@ -382,42 +393,40 @@ class CoMPlanner:
             At the knots, per phase Shape (k, N + 1), and at the points between them, Shape
             (k, N between) (None for a phase without rows).
         """
-        v = nlp.unpack(x)
-        C, V, A, J = v["C"].T, v["V"].T, v["A"].T, v["J"].T
-        Ld = v["Ld"].T if "Ld" in v else np.zeros_like(C)
-        level = v["s"] if "s" in v else np.zeros(len(self.phases))
-        durations = v["T"] if "T" in v else self._durations()
+        C, V, A, J, Ld, durations, level = self._trajectory(nlp, x)
         at_knots = self._values(C, A, Ld)
         between = self._between_values(C, V, A, J, Ld, durations)
         # between knots the rows are held >= 0 (what the LP check asks), not >= the knots' level
         return [None if r is None else r - level[p] for p, r in enumerate(at_knots)], between
 
+    def _trajectory(self, nlp: TrajectoryNLP, x: np.ndarray) -> tuple:
+        """The NLP's x as (C, V, A, J, L̇, durations, robustness levels).
+
+        C, V, A, L̇ Shape (K + 1, 3), J (K, 3); L̇ zero, the durations as given and the levels 0
+        where they are not variables.
+        """
+        v = nlp.unpack(x)
+        C, V, A, J = (v[k].T for k in ("C", "V", "A", "J"))
+        return (C, V, A, J, v["Ld"].T if "Ld" in v else np.zeros_like(C), v["T"] if "T" in v else self._durations(),
+                v["s"] if "s" in v else np.zeros(len(self.phases)))
+
     def _between_values(self, C, V, A, J, Ld, durations) -> list[np.ndarray | None]:
         """Per phase, Shape (k, N between): every row at the LP check's points inside its intervals."""
-        N, out = self.grid.knots_per_phase, []
-        lam = np.arange(1, BETWEEN + 1) / (BETWEEN + 1)
-        for p, wcm in enumerate(self.wcms):
-            if wcm.k == 0:
-                out.append(None)
-                continue
+        N = self.grid.knots_per_phase
+        lam = np.tile(np.arange(1, BETWEEN + 1) / (BETWEEN + 1), N)[:, None]
+        out = []
+        for p in range(len(self.phases)):
             k = np.repeat(np.arange(p * N, (p + 1) * N), BETWEEN)
-            tau = np.tile(lam * durations[p] / N, N)[:, None]
+            tau = lam * durations[p] / N  # the cubic of each interval (`com_trajectory`), L̇ linear
             c = C[k] + tau * V[k] + tau**2 / 2 * A[k] + tau**3 / 6 * J[k]
-            a = A[k] + tau * J[k]
-            w = np.tile(lam, N)[:, None]
-            ld = (1 - w) * Ld[k] + w * Ld[k + 1]
-            F = self.mass * (a.T - np.asarray(GRAVITY)[:, None])
-            out.append(wcm_rows_numeric(wcm.W, self.references[p], c.T, F, ld.T) / self.weight)
+            out.append(self._rows_at(p, c, A[k] + tau * J[k], (1 - lam) * Ld[k] + lam * Ld[k + 1]))
         return out
 
     # -- results -------------------------------------------------------------------------------
 
     def _plan(self, nlp: TrajectoryNLP, result: dict, started: float, rounds: int, rows_used: int | None,
               solver_state: dict, rows_per_knot: np.ndarray | None = None, rows_between: int = 0) -> Plan:
-        v = nlp.unpack(result["x"])
-        C, V, A, J = (v[k].T for k in ("C", "V", "A", "J"))
-        Ld = v["Ld"].T if "Ld" in v else np.zeros_like(C)
-        durations = v["T"] if "T" in v else self._durations()
+        C, V, A, J, Ld, durations, _ = self._trajectory(nlp, result["x"])
         times = knot_times(self.grid, durations)
         per_phase, per_knot = self.margins(C, A, Ld)
         if rows_per_knot is None and self.formulation == "wcm":
@@ -451,9 +460,7 @@ class CoMPlanner:
     def _failure(self, nlp: TrajectoryNLP, result: dict) -> SolverError:
         """IPOPT's failure as a SolverError naming the phase and knot most violated at its last iterate."""
         status = result["status"]
-        v = nlp.unpack(result["x"])
-        C, A = v["C"].T, v["A"].T
-        Ld = v["Ld"].T if "Ld" in v else np.zeros_like(C)
+        C, _, A, _, Ld, _, _ = self._trajectory(nlp, result["x"])
         table = self._row_minima(C, A, Ld)
         p, k = np.unravel_index(int(np.argmin(table)), table.shape)  # the first of equal minima, phase order
         value = float(table[p, k])

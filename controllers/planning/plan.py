@@ -33,8 +33,8 @@ class Plan:
             phases'; inf where no row applies).
         stats: ``{"formulation", "status", "iterations", "solve_s", "variables", "constraints"}``.
         duals: Shape (constraints,): IPOPT's multipliers, for a warm start of the same problem.
-        solver_state: What a warm re-solve of the same planner reuses: the NLP's structure, its
-            multipliers (constraints and bounds) and, for lazy rows, each knot's working set.
+        solver_state: What a warm re-solve of the same planner reuses besides `duals`: the NLP's
+            structure, the bounds' multipliers and, for lazy rows, each knot's working set.
     """
 
     times: np.ndarray

@@ -154,7 +154,7 @@ class TrajectoryNLP:
         cost = ca.sum2(h[0, :] * ca.sum1(J**2))
         if Ld is not None:
             cost += w_L * ca.sum2(h[0, :] * ca.sum1(Ld[:, :-1] ** 2))
-        gravity = ca.repmat(ca.DM(GRAVITY), 1, 1)
+        gravity = ca.DM(GRAVITY)
         sample_slots = st.sample_slots or (0,) * P
         sample_par = [parameter(f"S{p}", 6 * n * N * st.between) if n else None for p, n in enumerate(sample_slots)]
         lam = np.arange(1, st.between + 1) / (st.between + 1) if st.between else np.zeros(0)

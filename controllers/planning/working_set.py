@@ -90,14 +90,12 @@ class WorkingSet:
             active.append(on)
         return rows, active
 
-    def per_knot(self, knots_of) -> np.ndarray:
-        """Shape (K + 1,): rows imposed at each knot (a switch knot: both phases')."""
-        n = max((k for p in range(len(self.rows)) for k in knots_of(p)), default=-1) + 1
-        out = np.zeros(n, int)
+    def per_knot(self, grid) -> np.ndarray:
+        """Shape (K + 1,): rows imposed at each knot of `grid` (a `KnotGrid`; a switch knot: both phases')."""
+        out = np.zeros(grid.n_knots, int)
         for p, phase in enumerate(self.rows):
-            for j, k in enumerate(knots_of(p)):
-                if j < len(phase):
-                    out[k] += len(phase[j])
+            for k, knot in zip(grid.knots_of(p), phase, strict=False):  # a phase without rows has no knot lists
+                out[k] += len(knot)
         return out
 
     @property
