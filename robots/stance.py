@@ -36,8 +36,6 @@ ORIENTATION_TOL = 1e-6
 #: the search stops when the radius falls below MIN_STEP.
 MAX_STEP = 0.3
 MIN_STEP = 1e-9
-#: With `min_iterations`, below this merit every step is accepted until then (metres + radians).
-SETTLE_MERIT = 1e-3
 #: Below this merit every step is accepted: the contacts are met to a tenth of POSITION_TOL, and
 #: what is left to do is level 2's.
 MERIT_FLOOR = 1e-7
@@ -99,7 +97,6 @@ def solve_stance(
     com_target=None,
     q_posture=None,
     max_iterations: int = 300,
-    min_iterations: int = 0,
 ) -> Stance:
     """Find q with the given surfaces on their placements, within joint limits, off the scene.
 
@@ -112,8 +109,6 @@ def solve_stance(
             space (level 2).
         q_posture: Shape (nq,): the posture pulled towards on level 2 (default: q_start).
         max_iterations: Iteration budget.
-        min_iterations: Keep iterating at least this long even once the contacts are met, for the
-            level-2 tasks (a CoM pulled as far as the contacts allow).
 
     Raises:
         UnknownName: A robot or scene surface does not exist.
@@ -127,18 +122,18 @@ def solve_stance(
     model = robot.model
     q = robot.configuration(robot.q_reference if q_start is None else q_start).copy()
     q_post = q.copy() if q_posture is None else robot.configuration(q_posture)
-    problem = StanceProblem(robot, scene, placements, q_post, com_target, min_iterations)
+    problem = StanceProblem(robot, scene, placements, q_post, com_target)
     state = best = problem.measure(problem.within_limits(q))
     radius = MAX_STEP
     for iteration in range(max_iterations + 1):
         met = state.met(POSITION_TOL, ORIENTATION_TOL, PENETRATION_TOL)
         out_of_steps = iteration == max_iterations or radius < MIN_STEP
-        if met and (iteration >= min_iterations or out_of_steps):
+        if met:
             return _stance(problem, state, iteration)
         if out_of_steps:
             break
-        trial = problem.measure(problem.within_limits(pin.integrate(model, state.q, problem.step(state, iteration, radius))))
-        if _accepted(trial, state, iteration, min_iterations):
+        trial = problem.measure(problem.within_limits(pin.integrate(model, state.q, problem.step(state, radius))))
+        if _accepted(trial, state):
             state = trial
             radius = min(MAX_STEP, 2.0 * radius)
             if state.closer_than(best):
@@ -148,14 +143,9 @@ def solve_stance(
     raise _unreachable(problem, best, placements, max_iterations)
 
 
-def _accepted(trial: Iterate, state: Iterate, iteration: int, min_iterations: int) -> bool:
-    """Whether a step is taken: it lowers the merit, or the merit is below the floor.
-
-    While level 2 is still being served (min_iterations), its steps may open the contacts by up
-    to SETTLE_MERIT; the steps after it close them again.
-    """
-    floor = SETTLE_MERIT if iteration < min_iterations else MERIT_FLOOR
-    return trial.merit <= state.merit or trial.merit < floor
+def _accepted(trial: Iterate, state: Iterate) -> bool:
+    """Whether a step is taken: it lowers the merit, or the merit is below the floor."""
+    return trial.merit <= state.merit or trial.merit < MERIT_FLOOR
 
 
 def _stance(problem: StanceProblem, s: Iterate, iteration: int) -> Stance:

@@ -120,7 +120,6 @@ class StanceProblem:
         robot, scene, placements: As `solve_stance`'s.
         q_posture: Shape (nq,): the posture level 2 pulls towards.
         com_target: Shape (2,), (3,) or None: level 2's CoM target.
-        min_iterations: Until then level 2's CoM is served fully, then held weakly.
 
     Raises:
         UnknownName: A robot or scene surface does not exist.
@@ -128,8 +127,7 @@ class StanceProblem:
         InvalidArgument: A malformed `com_target`.
     """
 
-    def __init__(self, robot: Robot, scene: Scene, placements: list[Placement], q_posture: np.ndarray, com_target,
-                 min_iterations: int) -> None:
+    def __init__(self, robot: Robot, scene: Scene, placements: list[Placement], q_posture: np.ndarray, com_target) -> None:
         import pinocchio as pin
 
         if not placements:
@@ -142,7 +140,7 @@ class StanceProblem:
         self.com_target = None if com_target is None else np.asarray(com_target, dtype=float).reshape(-1)
         if self.com_target is not None and len(self.com_target) not in (2, 3):
             raise InvalidArgument(f"com_target must have 2 or 3 coordinates, got {len(self.com_target)}")
-        self.q_posture, self.min_iterations = q_posture, min_iterations
+        self.q_posture = q_posture
         model = robot.model
         self.frames = [robot.frame_id(t.surface.name) for t in self.targets]
         # the joints that carry a contact surface (their pose is the contact task's); the ones they
@@ -176,21 +174,19 @@ class StanceProblem:
         return Iterate(q, np.vstack(rows), e, pos_res, rot_res, float(depth.max()), clearance,
                        float(np.linalg.norm(e)) + VIOLATION_WEIGHT * clearance.violation)
 
-    def step(self, s: Iterate, iteration: int, radius: float) -> np.ndarray:
+    def step(self, s: Iterate, radius: float) -> np.ndarray:
         """The next step dq, Shape (nv,), within `radius` of s and the joint limits.
 
-        Level 1 is the contact task; level 2 the CoM target (while it is served) and the posture
-        pull, which fades near the answer so that the last steps are plain Gauss-Newton.
+        Level 1 is the contact task; level 2 the CoM target (if any) and the posture pull, which
+        fades near the answer so that the last steps are plain Gauss-Newton.
         """
         pin, model, data = self.pin, self.robot.model, self.robot.data
         C, d = _clearance_rows(pin, model, data, s.clearance)
         w = POSTURE_WEIGHT * min(1.0, (s.position_residual + s.rotation_residual) / FADE_RESIDUAL)
         secondary_J = [w * np.eye(model.nv)]
         secondary_e = [w * pin.difference(model, s.q, self.q_posture)]
-        # with min_iterations the CoM is served until then, and then held only weakly, so that the
-        # contacts close where the CoM got to (an unreachable target then yields the nearest stance)
         c = self.com_target
-        if c is not None and (self.min_iterations == 0 or iteration < self.min_iterations):
+        if c is not None:
             Jc = pin.jacobianCenterOfMass(model, data, s.q, False)
             secondary_J.insert(0, Jc[: len(c)])
             secondary_e.insert(0, c - data.com[0][: len(c)])

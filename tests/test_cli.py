@@ -120,10 +120,10 @@ def test_plan_reach_checks_every_knot_by_ik(capsys):
     assert cli.main(["plan", "chimney", "--json", "--knots", "2"]) == 0
     out = json.loads(capsys.readouterr().out)
     errors = [k["reach_error_m"] for k in out["knots"]]
-    assert len(errors) == 7 and all(e is None or 0 <= e < 1.0 for e in errors)
-    assert errors[0] < 1e-3 and errors[-1] < 1e-3  # the start and goal are the stances' own CoMs
+    assert len(errors) == 7 and all(e is not None and 0 <= e <= 1e-3 for e in errors)
     r = out["reach"]
-    assert r["checked"] and r["knots"] == 7 and r["knots_within"] == sum(1 for e in errors if e is not None and e <= 1e-3)
+    assert r["checked"] and r["knots"] == r["knots_within"] == 7 and r["worst_m"] == max(errors)
+    assert r["plans"] >= 1 and len(r["cuts_per_phase"]) == 3
 
 
 def test_plan_with_too_few_knots_is_a_usage_error():

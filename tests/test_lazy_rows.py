@@ -103,3 +103,23 @@ def test_knot_boxes_bound_the_com_and_empty_ones_are_named():
         planner.solve(knot_boxes=boxes)
     with pytest.raises(mcwcm.InvalidArgument, match="knot_boxes"):
         planner.solve(knot_boxes=boxes[:3])
+
+
+@pytest.mark.slow  # IPOPT
+@pytest.mark.parametrize("rows", ["lazy", "all"])
+def test_cuts_hold_at_every_knot_of_their_phase_and_bad_ones_are_named(rows):
+    """A half-space y >= 0.06 m on phase 1 (the left foot only): the free plan crosses into that
+    phase at y = 0.05, so the cut binds, holds at each of the phase's knots (the switch knot
+    included) and leaves the rest of phase 0 alone."""
+    planner = _planner(rows)
+    free = planner.solve(log=lambda line: None)
+    phase0, phase1 = list(planner.grid.knots_of(0))[:-1], list(planner.grid.knots_of(1))
+    assert free.com[phase1, 1].min() < 0.06 - 1e-3  # so the cut has something to bind
+    plan = planner.solve(cuts=[None, [[0.0, -1.0, 0.0, -0.06]]], log=lambda line: None)
+    assert np.all(plan.com[phase1, 1] >= 0.06 - 1e-8)
+    assert plan.com[phase0, 1].min() < 0.06 - 1e-3 and plan.cost > free.cost * (1 + 1e-3)
+    assert verify_plan(plan, _step_sideways(), MASS).passed
+    for bad, match in (([[[0.0, -1.0, 0.0, -0.06]]], "one entry per phase"), ([None, [[0.0, 2.0, 0.0, 0.04]]], "unit vector"),
+                       ([None, [[0.0, 1.0, 0.0]]], r"cuts\[1\]")):
+        with pytest.raises(mcwcm.InvalidArgument, match=match):
+            planner.solve(cuts=bad)

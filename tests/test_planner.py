@@ -116,19 +116,17 @@ def test_standing_still_is_planned_at_rest():
 
 def test_switch_stances_exist_and_ik_reaches_the_plan_on_the_feet(wall_top):
     """Every switch of the wall-top sequence has an IK stance with both phases' contacts, and IK
-    puts the CoM exactly where the plan does at knots it reaches (measured: 43 of 61; see the
-    README for the others)."""
-    from mcwcm.controllers.planning.reachability import ik_check
-    from mcwcm.robots import load_talos
-    from mcwcm.robots import wall_top as scenario
+    puts the CoM exactly where the plan does at knots of four phases (`tests/test_reach.py` checks
+    every knot)."""
+    from mcwcm.controllers.pipeline.scenario_plan import reach_checks
 
     problem, plan = wall_top
     assert all(s is not None and s.position_residual < 1e-6 for s in problem.switches)
     for region, s in zip(problem.regions[:-1], problem.switches, strict=True):
         assert np.all(region[0] <= s.com) and np.all(s.com <= region[1])
-    checks = ik_check(load_talos(), scenario.scene(), scenario.phases(), [r.stance for r in problem.results], plan, [3, 15, 35, 58])
-    assert [c["phase"] for c in checks] == [0, 1, 3, 5]
-    assert all(c["com_error_m"] is not None and c["com_error_m"] < 1e-5 for c in checks)
+    checks = reach_checks(problem, plan, [3, 15, 35, 58])
+    assert [c.phase for c in checks] == [0, 1, 3, 5]
+    assert all(c.error_m is not None and c.error_m < 1e-9 for c in checks)
 
 
 def _own_margins(problem, plan):

@@ -21,11 +21,18 @@ from mcwcm.wcm import WCM
 
 from ..planning.com_planner import CoMPlanner, PlannerOptions
 from ..planning.plan import Plan
-from ..planning.reachability import com_regions, ik_check, switch_stances
+from ..planning.reachability import KnotReach, com_regions, reach_check, reach_cuts, switch_stances
 from ..planning.verification import PlanCheck, verify_plan
 
 #: Seconds per phase.
 PHASE_DURATION = 1.0
+#: A knot counts as reached when IK's nearest stance has its CoM within this of the plan's, metres.
+REACH_TOL = 1e-3
+#: A knot missed by more than this, metres, cuts its phase: half the tolerance, so that a knot
+#: moved onto its cut lands well inside it.
+CUT_TOL = 0.5 * REACH_TOL
+#: Plans before `reachable_plan` gives up (each adds a cut per missed knot).
+REACH_ROUNDS = 8
 
 
 @dataclass(frozen=True, eq=False)
@@ -89,30 +96,71 @@ def planning_problem(name: str, duration: float = PHASE_DURATION, with_visuals: 
     return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
 
 
-def reach_errors(problem: PlanningProblem, plan: Plan, knots=None) -> list[float | None]:
-    """Per knot, the IK reach error in metres (None where IK found no stance at all).
-
-    The error is how far the CoM of the nearest stance IK finds (the phase's contacts, the planned
-    CoM as target) is from the plan's. About 0.45 s of IK per knot on Talos (`reachability.ik_check`).
-    """
+def reach_checks(problem: PlanningProblem, plan: Plan, knots=None) -> list[KnotReach]:
+    """Per knot (all, or `knots`), the nearest stance IK finds to its CoM (`reachability.reach_check`)."""
     phases, stances = [r.phase for r in problem.results], [r.stance for r in problem.results]
-    checks = ik_check(problem.robot, problem.scene, phases, stances, plan, range(len(plan.times)) if knots is None else knots)
-    return [c["com_error_m"] for c in checks]
+    return reach_check(problem.robot, problem.scene, phases, stances, plan, knots)
 
 
-def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck, reach: list | None = None) -> dict:
+@dataclass(frozen=True, eq=False)
+class ReachablePlan:
+    """A plan every knot of which IK has checked.
+
+    Attributes:
+        plan: The last plan.
+        checks: Its knots' `KnotReach`, in order.
+        rounds: Plans solved (1: the first plan was within reach).
+        cuts: Per phase, Shape (m, 4): the half-spaces the last plan was solved with.
+    """
+
+    plan: Plan
+    checks: list[KnotReach]
+    rounds: int
+    cuts: tuple[np.ndarray, ...]
+
+    @property
+    def errors(self) -> list[float | None]:
+        """Per knot, the reach error in metres (None where IK met the contacts nowhere)."""
+        return [c.error_m for c in self.checks]
+
+
+def reachable_plan(problem: PlanningProblem, planner: CoMPlanner, log=None, rounds: int = REACH_ROUNDS) -> ReachablePlan:
+    """Plan, check every knot by IK, and re-plan with a cut at each miss until IK reaches every knot.
+
+    A knot IK misses by more than `CUT_TOL` gives its phase a half-space through the nearest
+    stance's CoM (`reachability.reach_cuts`); the cuts accumulate, and each re-plan starts from the
+    last plan. After `rounds` plans the last one is returned as it is, its misses in `checks`.
+    """
+    say = log or (lambda line: None)
+    plan = planner.solve(log=log)
+    cuts = [np.zeros((0, 4)) for _ in problem.phases]
+    for round_ in range(1, rounds + 1):
+        say(f"checking {len(plan.times)} knots by IK (about 0.1 s each; --no-reach skips it)")
+        checks = reach_checks(problem, plan)
+        new = reach_cuts(checks, plan, CUT_TOL)
+        if not new or round_ == rounds:
+            return ReachablePlan(plan, checks, round_, tuple(cuts))
+        for p, c in new.items():
+            cuts[p] = np.vstack([cuts[p], c])
+        say(f"{sum(len(c) for c in new.values())} knots out of reach: re-planning with {sum(len(c) for c in cuts)} cuts")
+        plan = planner.solve(warm_start=plan, log=log, cuts=cuts)
+    raise AssertionError("unreachable: the last round returns")  # pragma: no cover
+
+
+def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck, reached: ReachablePlan | None = None) -> dict:
     """The plan as plain JSON data (see `mcwcm plan --json`).
 
     Per knot: its time, phase, CoM and derivatives, the smallest row value of its phases' WCMs in
-    units of the weight (`margin`, None where no row applies) and, when `reach` is given, the IK
-    reach error (`reach_error_m`, metres; None where IK found no stance).
+    units of the weight (`margin`, None where no row applies) and, when `reached` is given, the IK
+    reach error (`reach_error_m`, metres; None where IK found no stance); the report's `reach`
+    says how many knots are within `REACH_TOL`, the worst, the plans solved and the cuts per phase.
     """
     knots = [
         {"t": float(t), "phase": int(p), "com": c.tolist(), "com_velocity": v.tolist(), "com_acceleration": a.tolist(),
          "angular_momentum_rate": ld.tolist(), "margin": _finite(m), "reach_error_m": e}
         for t, p, c, v, a, ld, m, e in zip(plan.times, plan.phase_of_knot, plan.com, plan.com_velocity, plan.com_acceleration,
                                            plan.angular_momentum_rate, plan.knot_margins,
-                                           reach if reach is not None else [None] * len(plan.times), strict=True)
+                                           reached.errors if reached is not None else [None] * len(plan.times), strict=True)
     ]
     phases = [
         {"name": ph.name, "duration": float(d), "mass": problem.mass, "region": region.tolist(), "margin": _finite(m),
@@ -121,17 +169,17 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck, reach: l
         for ph, d, region, m, r in zip(problem.phases, plan.durations, problem.regions, plan.margins, problem.results, strict=True)
     ]
     reach_summary = None
-    if reach is not None:
-        known = [e for e in reach if e is not None]
+    if reached is not None:
+        known = [e for e in reached.errors if e is not None]
         reach_summary = {"checked": True, "tolerance_m": REACH_TOL, "knots_within": sum(1 for e in known if e <= REACH_TOL),
-                         "knots": len(reach), "worst_m": max(known, default=None), "not_found": len(reach) - len(known)}
+                         "knots": len(reached.errors), "worst_m": max(known, default=None),
+                         "not_found": len(reached.errors) - len(known), "plans": reached.rounds,
+                         "cuts_per_phase": [len(c) for c in reached.cuts]}
     return {"scenario": problem.name, "mass": problem.mass, "cost": plan.cost, "stats": plan.stats,
             "switch_stances_found": [s is not None for s in problem.switches],
             "verification": check.to_json(), "reach": reach_summary or {"checked": False}, "phases": phases, "knots": knots}
 
 
-#: A knot counts as reached when IK's nearest stance has its CoM within this of the plan's, metres.
-REACH_TOL = 1e-3
 
 
 def _finite(x: float):
@@ -144,11 +192,11 @@ def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reac
     Returns the plan's JSON report (`plan_report`).
     """
     problem = planning_problem(name)
-    plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
+    planner = problem.planner(PlannerOptions(knots_per_phase=knots))
+    reached = reachable_plan(problem, planner, log) if reach else None
+    plan = planner.solve(log=log) if reached is None else reached.plan
     check = verify_plan(plan, problem.phases, problem.mass)
-    if reach and log is not None:
-        log(f"checking {len(plan.times)} knots by IK (about 0.45 s each; --no-reach skips it)")
-    report = plan_report(problem, plan, check, reach_errors(problem, plan) if reach else None)
+    report = plan_report(problem, plan, check, reached)
     if plot:
         from .plot import plot_plan
 
@@ -171,7 +219,8 @@ def plan_summary(report: dict) -> str:
     if r["checked"]:
         worst = "none found" if r["worst_m"] is None else f"worst {1e3 * r['worst_m']:.2f} mm"
         lines.append(f"IK reach: {r['knots_within']} of {r['knots']} knots within {1e3 * r['tolerance_m']:g} mm of a stance IK "
-                     f"finds ({worst}; no stance at {r['not_found']})")
+                     f"finds ({worst}; no stance at {r['not_found']}; {r['plans']} plans, "
+                     f"{sum(r['cuts_per_phase'])} cuts)")
     for p in report["phases"]:
         margin = "any wrench (no rows)" if p["margin"] is None else f"margin {p['margin']:.4f} x weight"
         lines.append(f"  {p['name']:<58} {p['duration']:.2f} s  {p['rows']:>4} rows  {margin}")

@@ -87,6 +87,33 @@ class PlannerOptions:
     linear_solver: str = "mumps"
 
 
+#: A cut's normal must be a unit vector to this (a row of b in metres needs |n| = 1).
+UNIT_TOL = 1e-9
+#: Cut slots per phase come in multiples of this, so that a cut more rarely rebuilds the NLP.
+CUT_SLOTS = 4
+
+
+@dataclass(frozen=True, eq=False)
+class CoMLimits:
+    """Where one solve lets the CoM go.
+
+    Attributes:
+        lower, upper: Shape (K + 1, 3): each knot's box (start and goal pinned).
+        cuts: Per phase, Shape (m, 4): half-spaces n·c <= b at each of its knots.
+    """
+
+    lower: np.ndarray
+    upper: np.ndarray
+    cuts: tuple[np.ndarray, ...]
+
+    @property
+    def cut_slots(self) -> tuple[int, ...]:
+        """Per phase, its cuts rounded up to `CUT_SLOTS` (() without any cut)."""
+        if not any(len(c) for c in self.cuts):
+            return ()
+        return tuple(-(-len(c) // CUT_SLOTS) * CUT_SLOTS for c in self.cuts)
+
+
 class CoMPlanner:
     """Plans the CoM through a sequence of contact phases.
 
@@ -144,7 +171,7 @@ class CoMPlanner:
                           for p in range(len(self.phases))])
 
     def solve(self, warm_start: Plan | None = None, log=None, progress_after_s: float = PROGRESS_AFTER_S,
-              start=None, knot_boxes=None) -> Plan:
+              start=None, knot_boxes=None, cuts=None) -> Plan:
         """Solve the NLP (see the module docstring).
 
         The NLP is built on the first solve and kept: a second solve of this planner (a re-plan
@@ -156,6 +183,9 @@ class CoMPlanner:
             start: Shape (3,): this solve's start CoM (at rest) instead of the planner's.
             knot_boxes: Shape (K + 1, 2, 3): a lower and upper corner per knot, on top of the
                 phases' regions (a knot's CoM kept where IK has shown it reachable); None: none.
+            cuts: None, or per phase None or Shape (m, 4): half-spaces n·c <= b (rows n, b; n a
+                unit vector, world frame, b metres) on the CoM at every knot of the phase (where
+                IK has shown the CoM cannot go, `reachability.reach_cuts`).
             log: Called with a line per round once the solve has run `progress_after_s`
                 (default: stderr).
             progress_after_s: Seconds after which each round is reported.
@@ -171,18 +201,39 @@ class CoMPlanner:
         log = log or (lambda line: sys.stderr.write(line + "\n"))
         started = time.perf_counter()
         bounds = self._com_bounds(self.start if start is None else real_array(start, (3,), "start", InvalidArgument), knot_boxes)
+        limits = CoMLimits(bounds[0], bounds[1], self._cuts(cuts))
         if self.formulation == "forces" or self.options.rows == "all":
-            return self._solve_once(warm_start, started, bounds)
-        return self._solve_lazy(warm_start, started, bounds, log, progress_after_s)
+            return self._solve_once(warm_start, started, limits)
+        return self._solve_lazy(warm_start, started, limits, log, progress_after_s)
 
     # -- the NLPs ------------------------------------------------------------------------------
 
-    def _structure(self, slots=(), fixed_rows: bool = False, sample_slots=()) -> NLPStructure:
+    def _structure(self, limits: CoMLimits, slots=(), fixed_rows: bool = False, sample_slots=()) -> NLPStructure:
         o = self.options
         generators = tuple(p.contact_set.n_generators for p in self.phases) if self.formulation == "forces" else ()
         return NLPStructure(o.knots_per_phase, len(self.phases), tuple(slots), generators, o.free_angular_momentum,
                             o.duration_bounds is not None, o.robustness_weight > 0 and self.formulation == "wcm", fixed_rows,
-                            tuple(sample_slots) if any(sample_slots) else (), BETWEEN if any(sample_slots) else 0)
+                            tuple(sample_slots) if any(sample_slots) else (), BETWEEN if any(sample_slots) else 0,
+                            limits.cut_slots)
+
+    def _cuts(self, cuts) -> tuple[np.ndarray, ...]:
+        """Per phase, Shape (m, 4) (m may be 0), checked.
+
+        Raises:
+            InvalidArgument: Not one entry per phase, or an entry not rows (n, b) with |n| = 1.
+        """
+        P = len(self.phases)
+        if cuts is None:
+            return tuple(np.zeros((0, 4)) for _ in range(P))
+        if len(cuts) != P:
+            raise InvalidArgument(f"cuts must have one entry per phase ({P}), got {len(cuts)}")
+        out = []
+        for p, c in enumerate(cuts):
+            c = np.zeros((0, 4)) if c is None or len(c) == 0 else real_array(c, (len(c), 4), f"cuts[{p}]", InvalidArgument)
+            if not np.allclose(np.linalg.norm(c[:, :3], axis=1), 1.0, atol=UNIT_TOL):
+                raise InvalidArgument(f"cuts[{p}]: each row's normal n must be a unit vector")
+            out.append(c)
+        return tuple(out)
 
     def _nlp(self, structure: NLPStructure) -> TrajectoryNLP:
         """The NLP of this structure, built on first use and kept (a re-plan reuses it)."""
@@ -225,13 +276,13 @@ class CoMPlanner:
                                   "(its phase's region, knot_boxes, and the start or goal at the ends)")
         return lo_c, hi_c
 
-    def _bounds(self, nlp: TrajectoryNLP, com_bounds) -> tuple[np.ndarray, np.ndarray]:
+    def _bounds(self, nlp: TrajectoryNLP, limits: CoMLimits) -> tuple[np.ndarray, np.ndarray]:
         """lbx, ubx: the CoM bounds, start and goal at rest, α >= 0, T and s within their ranges."""
         K1, inf = self.grid.n_knots, np.inf
         lo_v, hi_v = np.full((K1, 3), -inf), np.full((K1, 3), inf)
         lo_v[0] = hi_v[0] = lo_v[-1] = hi_v[-1] = 0.0
-        lower = {"C": com_bounds[0].T, "V": lo_v.T}  # blocks are (3, K + 1)
-        upper = {"C": com_bounds[1].T, "V": hi_v.T}
+        lower = {"C": limits.lower.T, "V": lo_v.T}  # blocks are (3, K + 1)
+        upper = {"C": limits.upper.T, "V": hi_v.T}
         if "T" in nlp.blocks:
             low, high = self.options.duration_bounds
             lower["T"], upper["T"] = low * self._durations(), high * self._durations()
@@ -275,14 +326,14 @@ class CoMPlanner:
                 "lam_x": np.asarray(out["lam_x"]).reshape(-1), "f": float(out["f"]), "success": bool(stats["success"]),
                 "status": str(stats["return_status"]), "iterations": int(stats["iter_count"])}
 
-    def _solve_once(self, warm_start: Plan | None, started: float, com_bounds) -> Plan:
+    def _solve_once(self, warm_start: Plan | None, started: float, limits: CoMLimits) -> Plan:
         """Forces, or every row of every phase at every knot: one NLP, one solve."""
         slots = [] if self.formulation == "forces" else [w.k for w in self.wcms]
-        nlp = self._nlp(self._structure(slots, fixed_rows=self.formulation == "wcm"))
-        lbx, ubx = self._bounds(nlp, com_bounds)
+        nlp = self._nlp(self._structure(limits, slots, fixed_rows=self.formulation == "wcm"))
+        lbx, ubx = self._bounds(nlp, limits)
         active = None if self.formulation == "forces" else [np.ones((self.grid.knots_per_phase + 1, w.k), bool) for w in self.wcms]
         lbg, ubg = nlp.row_bounds(active or [])
-        p = nlp.parameters(self._durations(), self.references)
+        p = nlp.parameters(self._durations(), self.references, cuts=limits.cuts)
         state = warm_start.solver_state if warm_start is not None else None
         same = state is not None and state.get("structure") == nlp.structure
         result = self._run(nlp, self._start(nlp, warm_start), warm_start.duals if same else None,
@@ -292,7 +343,7 @@ class CoMPlanner:
         return self._plan(nlp, result, started, rounds=1, rows_used=None if active is None else sum(int(a.sum()) for a in active),
                           solver_state={"structure": nlp.structure, "lam_x": result["lam_x"]})
 
-    def _solve_lazy(self, warm_start: Plan | None, started: float, com_bounds, log, progress_after_s: float) -> Plan:
+    def _solve_lazy(self, warm_start: Plan | None, started: float, limits: CoMLimits, log, progress_after_s: float) -> Plan:
         """Constraint generation (`working_set`) until no row is violated.
 
         Solve with each knot's working set of rows, add the rows the answer violates at the knots
@@ -309,10 +360,10 @@ class CoMPlanner:
         while True:
             rounds += 1
             slots, sample_slots = self._slots(knots, o.initial_rows), self._slots(samples, o.initial_rows)
-            structure = self._structure(slots, sample_slots=sample_slots)
+            structure = self._structure(limits, slots, sample_slots=sample_slots)
             if nlp is None or nlp.structure != structure:
                 previous, nlp = nlp, self._nlp(structure)
-                lbx, ubx = self._bounds(nlp, com_bounds)
+                lbx, ubx = self._bounds(nlp, limits)
                 if previous is None:
                     x = self._start(nlp, warm_start)
                     if state is not None and state.get("structure") == structure:
@@ -324,7 +375,7 @@ class CoMPlanner:
             sample_rows, sample_active = samples.slot_rows(Ws, list(sample_slots))
             lbg, ubg = nlp.row_bounds(active, sample_active)
             imposed = knots.size + samples.size
-            p = nlp.parameters(self._durations(), self.references, rows, sample_rows)
+            p = nlp.parameters(self._durations(), self.references, rows, sample_rows, limits.cuts)
             result = self._run(nlp, x, lam_g, lam_x, p, lbx, ubx, lbg, ubg)
             iterations += result["iterations"]
             if not result["success"]:

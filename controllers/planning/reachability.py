@@ -12,6 +12,8 @@ IK, after planning, for stances at sampled knots with the planned CoM, and says 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 #: Horizontal inflation of each box, metres.
@@ -59,25 +61,73 @@ def com_regions(stance_coms, switch_coms) -> list[np.ndarray]:
     return regions
 
 
-def ik_check(robot, scene, phases, stances, plan, knots, iterations: int = 150) -> list[dict]:
-    """For each knot, IK with its phase's contacts pulling the CoM to the planned one.
+@dataclass(frozen=True)
+class KnotReach:
+    """How near IK gets a knot's CoM with its phase's contacts.
 
-    Returns:
-        Per knot: ``{"knot", "phase", "com_error_m"}``: how far the CoM of the nearest stance IK
-        found (contacts met to the stance tolerances) is from the plan's; None where IK found none.
+    Attributes:
+        knot: The knot's index. phase: Its phase.
+        error_m: Distance from the plan's CoM to the nearest stance's, metres (None: IK met the
+            contacts nowhere).
+        reached: Shape (3,) or None: that stance's CoM, world frame.
+        q: Shape (nq,) or None: that stance.
+    """
+
+    knot: int
+    phase: int
+    error_m: float | None
+    reached: np.ndarray | None
+    q: np.ndarray | None
+
+
+def reach_check(robot, scene, phases, stances, plan, knots=None) -> list[KnotReach]:
+    """Per knot (all, or `knots` in the order given), the nearest stance to its CoM (`nearest_stance`).
+
+    The search is local, so it follows the plan: each knot starts from the answer of the knot
+    checked before it in the same phase (a few millimetres away), the first from the phase's
+    stance; a knot not met to `EXACT` from there is tried again from the stance, and the nearer
+    answer counts. About 0.1 s per knot on Talos.
     """
     from mcwcm.exceptions import UnreachableStance
-    from mcwcm.robots.stance import solve_stance
+    from mcwcm.robots.nearest_stance import nearest_stance
 
-    out = []
-    for k in knots:
-        p = int(plan.phase_of_knot[k])
-        start = stances[p]
+    def nearest(p, k, q0):
         try:
-            st = solve_stance(robot, scene, start.as_met(phases[p].placements), q_start=start.q, com_target=plan.com[k],
-                              max_iterations=2 * iterations, min_iterations=iterations)
-            error = float(np.linalg.norm(st.com - plan.com[k]))
+            st = nearest_stance(robot, scene, stances[p].as_met(phases[p].placements), plan.com[k], q_start=q0, q_posture=stances[p].q)
         except UnreachableStance:
-            error = None
-        out.append({"knot": int(k), "phase": p, "com_error_m": error})
+            return KnotReach(int(k), p, None, None, None)
+        c = st.com
+        return KnotReach(int(k), p, float(np.linalg.norm(c - plan.com[k])), c, st.q)
+
+    out, last = [], {}
+    for k in range(len(plan.times)) if knots is None else knots:
+        p = int(plan.phase_of_knot[k])
+        r = nearest(p, k, last.get(p, stances[p].q))
+        if (r.error_m is None or r.error_m > EXACT) and p in last:
+            again = nearest(p, k, stances[p].q)
+            if again.error_m is not None and (r.error_m is None or again.error_m < r.error_m):
+                r = again
+        if r.q is not None:
+            last[p] = r.q
+        out.append(r)
     return out
+
+
+def reach_cuts(checks: list[KnotReach], plan, tol: float) -> dict[int, list[np.ndarray]]:
+    """Per phase, a half-space n·c <= b (Shape (4,): n, b) for each knot IK missed by more than `tol`.
+
+    The plane passes through the nearest stance's CoM r, normal to the miss n = (c - r) / |c - r|:
+    the CoM set IK reaches lies on r's side of it where that set is convex about r (the nearest
+    point of a convex set separates it from any point outside). Knots IK met nowhere get no cut.
+    """
+    cuts: dict[int, list[np.ndarray]] = {}
+    for r in checks:
+        if r.error_m is None or r.error_m <= tol:
+            continue
+        n = (plan.com[r.knot] - r.reached) / r.error_m
+        cuts.setdefault(r.phase, []).append(np.append(n, n @ r.reached))
+    return cuts
+
+
+#: A knot IK meets to this, metres, is reached (the nearest stance's CoM is then exact to rounding).
+EXACT = 1e-6

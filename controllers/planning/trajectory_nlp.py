@@ -51,6 +51,9 @@ class NLPStructure:
             interval (lazy rows only; () or 0: none). The points are the LP check's: the cubic
             between knots at τ = b h / (between + 1), b = 1 .. between.
         between: Sample points per interval.
+        cuts: Per phase, half-space slots n·c <= b on the CoM at each of its knots (() or 0:
+            none): where IK has shown the CoM cannot go (`reachability.reach_cuts`). An empty
+            slot holds 0·c <= 1.
     """
 
     knots_per_phase: int
@@ -63,6 +66,7 @@ class NLPStructure:
     fixed_rows: bool = False
     sample_slots: tuple[int, ...] = ()
     between: int = 0
+    cuts: tuple[int, ...] = ()
 
     @property
     def grid(self) -> KnotGrid:
@@ -159,10 +163,14 @@ class TrajectoryNLP:
         sample_par = [parameter(f"S{p}", 6 * n * N * st.between) if n else None for p, n in enumerate(sample_slots)]
         lam = np.arange(1, st.between + 1) / (st.between + 1) if st.between else np.zeros(0)
         self._row_blocks = []  # per phase: [(offset in g, slots, points)] of its knot and sample row blocks
+        cut_slots = st.cuts or (0,) * P
         for p in range(P):
             knots = list(st.grid.knots_of(p))
             Cp, Ap = C[:, knots], A[:, knots]
             Lp = None if Ld is None else Ld[:, knots]
+            if cut_slots[p]:  # b - n·c >= 0 per slot and knot, the slots' (n, b) as columns of 4
+                H = ca.reshape(parameter(f"H{p}", 4 * cut_slots[p]), 4, cut_slots[p])
+                constrain(ca.repmat(H[3, :].T, 1, len(knots)) - ca.mtimes(H[:3, :].T, Cp), 0.0, NO_BOUND)
             if st.generators:  # Υ α = F / (m |g|), Γ₀ α = (c × F + L̇) / (m |g|), all knots of the phase
                 F = self.mass * (Ap - ca.repmat(gravity, 1, len(knots)))
                 moment = ca.cross(Cp, F, 1) + (0 if Lp is None else Lp)
@@ -233,14 +241,15 @@ class TrajectoryNLP:
             x[offset: offset + size] = v.T.reshape(-1) if len(shape) == 2 else v
         return x
 
-    def parameters(self, durations, references, rows=None, sample_rows=None) -> np.ndarray:
-        """The parameter vector: durations (unless free), each phase's reference, the row slots.
+    def parameters(self, durations, references, rows=None, sample_rows=None, cuts=None) -> np.ndarray:
+        """The parameter vector: durations (unless free), each phase's reference, the row and cut slots.
 
         Args:
             durations: Shape (P,), seconds.
             references: Shape (P, 3).
             rows: Per phase, Shape (N + 1, slots, 6): each knot's slot rows (zeros where empty).
             sample_rows: Per phase, Shape (N between, sample slots, 6): the same at the samples.
+            cuts: Per phase, Shape (m, 4): its half-spaces (n, b), m at most its cut slots.
         """
         p = np.zeros(self.np)
         if "T" in self.params:
@@ -258,6 +267,13 @@ class TrajectoryNLP:
             if name in self.params:
                 o, n = self.params[name]
                 p[o: o + n] = _component_blocks(block)
+        for q, block in enumerate(cuts or []):
+            name = f"H{q}"
+            if name in self.params:
+                o, n = self.params[name]
+                slots = np.tile([0.0, 0.0, 0.0, 1.0], (n // 4, 1))
+                slots[: len(block)] = block
+                p[o: o + n] = slots.reshape(-1)
         return p
 
     def row_bounds(self, active, sample_active=None) -> tuple[np.ndarray, np.ndarray]:
