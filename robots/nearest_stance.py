@@ -33,8 +33,8 @@ from .stance_problem import PENETRATION_TOL, Iterate, StanceProblem
 #: minimum keeps the contacts exact with a factor 10 to spare.
 REACH_WEIGHT = 0.1
 #: With the contacts met, a step that lowers the merit by less than this has converged, metres:
-#: the CoM then moves by less than 1e-11 m per step.
-STATIONARY = 1e-12
+#: the CoM then moves by less than 1e-9 m per step (the reach error is wanted to a micrometre).
+STATIONARY = 1e-10
 #: Iterations before giving up: a reachable target a few centimetres away takes 5-60.
 NEAREST_ITERATIONS = 300
 

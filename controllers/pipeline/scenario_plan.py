@@ -135,7 +135,7 @@ def reachable_plan(problem: PlanningProblem, planner: CoMPlanner, log=None, roun
     plan = planner.solve(log=log)
     cuts = [np.zeros((0, 4)) for _ in problem.phases]
     for round_ in range(1, rounds + 1):
-        say(f"checking {len(plan.times)} knots by IK (about 0.1 s each; --no-reach skips it)")
+        say(f"checking {len(plan.times)} knots by IK (0.05-0.4 s each; --no-reach skips it)")
         checks = reach_checks(problem, plan)
         new = reach_cuts(checks, plan, CUT_TOL)
         if not new or round_ == rounds:
