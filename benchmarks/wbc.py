@@ -1,11 +1,16 @@
-"""Benchmark the whole-body controllers: the WCM QP against the force-variable QP (TSID-style).
+"""Benchmark the whole-body controllers: the WCM QP, the force-variable QP, and TSID itself.
 
 Each scenario is planned once; then each controller runs the same plan in closed loop (1 kHz,
-Pinocchio constraint dynamics), in the same process, `--runs` times. Per controller: the tick's
-median and 90th percentile (Pinocchio terms and references + QP + force distribution + torques),
-its parts, the CoM tracking error, the worst contact-cone margin, and the largest distance
-between the two controllers' CoM paths. Then the force-variable controller with torque limits:
-how far it gets, and its largest torque ratio.
+Pinocchio constraint dynamics), `--runs` times. Per controller: the tick's median and 90th
+percentile, its parts, the CoM tracking error, the worst contact-cone margin, and the largest
+distance between its CoM path and the WCM controller's. Then the force-variable controller with
+torque limits: how far it gets, and its largest torque ratio.
+
+Our ticks are Pinocchio terms and references + QP + force distribution + torques. TSID's
+(`peers.TSIDController`, in its own environment: `python controllers/peers/tsid_environment.py` makes it) are
+what its server measures: references and `computeProblemData`, the HQP solve, reading q̈, τ and
+the forces out; the pipe between the processes is not counted. Without TSID's environment its
+rows say so and the rest runs.
 
 Usage: python benchmarks/wbc.py [--runs R] [--json PATH] [--no-limits]
 """
@@ -18,8 +23,12 @@ import platform
 
 import numpy as np
 
+from mcwcm.benchmark import machine
+from mcwcm.controllers.peers import tsid_python
 from mcwcm.controllers.pipeline.closed_loop import prepare, run_closed_loop, torque_answer
 from mcwcm.controllers.simulation.welded import TICK_PARTS
+
+CONTROLLERS = ("wcm", "forces", "tsid")
 
 
 def _summary(runs) -> dict:
@@ -35,18 +44,26 @@ def _summary(runs) -> dict:
             "full_solves": getattr(runs[0].controller.qp, "full_solves", None)}
 
 
-def bench(name: str, runs: int, limits: bool) -> dict:
+def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
     problem, plan = prepare(name)
     out = {"scenario": name, "phases": len(problem.phases), "duration_s": float(plan.durations.sum())}
     motions = {}
-    for formulation in ("wcm", "forces"):
+    for formulation in CONTROLLERS if with_tsid else CONTROLLERS[:2]:
         done = [run_closed_loop(problem, plan, formulation) for _ in range(runs)]
         out[formulation] = _summary(done)
         motions[formulation] = done[0]
+    if with_tsid:
+        out["tsid"]["version"] = motions["tsid"].controller.version
     w, f = out["wcm"], out["forces"]
     out["tick_ratio_forces_over_wcm"] = f["tick_ms_median"] / w["tick_ms_median"]
+    out["tick_p90_ratio_forces_over_wcm"] = f["tick_ms_p90"] / w["tick_ms_p90"]
     out["tracking_ratio_wcm_over_forces"] = w["tracking_error_rms_mm"] / f["tracking_error_rms_mm"]
     out["com_path_difference_mm"] = float(1e3 * np.abs(motions["wcm"].log.com - motions["forces"].log.com).max())
+    if with_tsid:
+        t = out["tsid"]
+        out["tick_ratio_tsid_over_wcm"] = t["tick_ms_median"] / w["tick_ms_median"]
+        out["tick_p90_ratio_tsid_over_wcm"] = t["tick_ms_p90"] / w["tick_ms_p90"]
+        out["com_path_difference_tsid_mm"] = float(1e3 * np.abs(motions["wcm"].log.com - motions["tsid"].log.com).max())
     out["torques_wcm"] = torque_answer(motions["wcm"])
     if limits:
         limited = run_closed_loop(problem, plan, "forces", torque_limits=True)
@@ -64,13 +81,18 @@ def table(results: list[dict]) -> str:
     lines = [f"{'scenario':<9} {'controller':<8} {'tick ms':>8} {'p90':>6} {'terms':>6} {'QP':>6} {'forces':>6} "
              f"{'torques':>7} {'track max mm':>12} {'rms mm':>7} {'contact':>8} {'fails':>5}"]
     for r in results:
-        for c in ("wcm", "forces"):
+        for c in (c for c in CONTROLLERS if c in r):
             s, p = r[c], r[c]["parts_ms_median"]
             lines.append(f"{r['scenario']:<9} {c:<8} {s['tick_ms_median']:>8.3f} {s['tick_ms_p90']:>6.3f} {p['terms']:>6.3f} "
                          f"{p['qp']:>6.3f} {p['forces']:>6.3f} {p['torques']:>7.3f} {s['tracking_error_max_mm']:>12.2f} "
                          f"{s['tracking_error_rms_mm']:>7.2f} {s['contact_margin_min']:>+8.4f} {s['qp_failures']:>5}")
         lines.append(f"{'':<9} forces/wcm tick time {r['tick_ratio_forces_over_wcm']:.3f}; wcm/forces RMS tracking "
                      f"{r['tracking_ratio_wcm_over_forces']:.4f}; CoM paths differ by {r['com_path_difference_mm']:.4f} mm")
+        if "tsid" in r:
+            lines.append(f"{'':<9} tsid/wcm tick time {r['tick_ratio_tsid_over_wcm']:.3f} (p90 {r['tick_p90_ratio_tsid_over_wcm']:.3f}); "
+                         f"CoM paths differ by {r['com_path_difference_tsid_mm']:.4f} mm")
+        else:
+            lines.append(f"{'':<9} tsid: not run (no TSID environment; python controllers/peers/tsid_environment.py makes it)")
         if "forces_torque_limits" in r:
             t = r["forces_torque_limits"]
             how = "ran through" if t["stopped"] is None else f"stopped at {t['stopped']['time']:.3f} s"
@@ -84,11 +106,13 @@ def main() -> None:
     ap.add_argument("--json", metavar="PATH", help="write the results as JSON")
     ap.add_argument("--no-limits", action="store_true", help="skip the torque-limited runs")
     args = ap.parse_args()
-    results = [bench(name, args.runs, not args.no_limits) for name in ("wall-top", "chimney")]
+    with_tsid = tsid_python() is not None
+    results = [bench(name, args.runs, not args.no_limits, with_tsid) for name in ("wall-top", "chimney")]
+    print(f"machine: {machine()['cpu']}, {machine()['cores']} cores")
     print(table(results))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({"machine": platform.platform(), "processor": platform.processor(), "runs": args.runs,
+            json.dump({"machine": platform.platform(), "processor": platform.processor(), "host": machine(), "runs": args.runs,
                        "results": results}, fh, indent=1)
 
 

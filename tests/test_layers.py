@@ -3,7 +3,7 @@
 Each layer may import the layers below it and never one above:
 
     mcwcm (core) < mcwcm.robots < controllers.planning < controllers.control
-        < controllers.simulation < controllers.pipeline
+        < controllers.peers < controllers.simulation < controllers.pipeline
 
 The one exception is `mcwcm/cli.py`, which reaches up into robots and controllers inside the
 subcommands that need them (imports inside functions), so that `import mcwcm` stays light. The
@@ -19,7 +19,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 LAYERS = ["mcwcm", "mcwcm.robots", "mcwcm.controllers.planning", "mcwcm.controllers.control",
-          "mcwcm.controllers.simulation", "mcwcm.controllers.pipeline"]
+          "mcwcm.controllers.peers", "mcwcm.controllers.simulation", "mcwcm.controllers.pipeline"]
 FOLDERS = {"mcwcm": ROOT / "mcwcm", "mcwcm.robots": ROOT / "robots", "mcwcm.controllers": ROOT / "controllers"}
 HEAVY = {"pinocchio", "casadi", "proxsuite", "mujoco", "dask", "distributed", "meshcat", "matplotlib", "quadprog"}
 

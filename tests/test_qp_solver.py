@@ -68,3 +68,22 @@ def test_an_infeasible_qp_says_so():
                                  np.array([[1.0, 0.0]]), np.array([-INFINITY]), np.array([0.0]))
     assert not sol.solved
     assert sol.status in ("PROXQP_PRIMAL_INFEASIBLE", "PROXQP_MAX_ITER_REACHED", "PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE")
+
+
+def test_a_warm_start_that_stalls_is_solved_again_from_cold():
+    """A QP whose last answer had many rows on their bounds, then one whose answer has none: with
+    3 iterations allowed the warm start does not get there, the equality-constrained guess does
+    (at once: the unconstrained minimum is inside every row)."""
+    rng = np.random.default_rng(0)
+    n, m = 20, 30
+    Q = rng.standard_normal((n, n))
+    H, C = Q @ Q.T + np.eye(n), rng.standard_normal((m, n))
+    lower, upper = np.full(m, -1.0), np.full(m, 1.0)
+    qp = DenseQP(n, 0, m)
+    first = qp.solve(H, 100 * rng.standard_normal(n), np.zeros((0, n)), np.zeros(0), C, lower, upper)
+    assert first.solved and np.sum(np.isclose(np.abs(C @ first.x), 1.0, atol=1e-6)) >= 5
+    qp._qp.settings.max_iter = 3
+    g = np.full(n, 1e-3)
+    second = qp.solve(H, g, np.zeros((0, n)), np.zeros(0), C, lower, upper)
+    assert second.solved and qp.cold_retries == 1
+    np.testing.assert_allclose(second.x, np.linalg.solve(H, -g), atol=1e-5)  # proxsuite's EPS_ABS

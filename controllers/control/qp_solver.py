@@ -85,6 +85,7 @@ class DenseQP:
         self._qp.settings.max_iter = MAX_ITER
         self._qp.settings.verbose = False
         self._started = False
+        self.cold_retries = 0  # warm-started solves that failed and were solved again from cold
         self.no_upper = np.full(n_in, INFINITY)  # for rows bounded below only
         self.no_upper.flags.writeable = False
 
@@ -101,6 +102,13 @@ class DenseQP:
         else:
             qp.update(*args, *box)
             qp.solve()
+            if qp.results.info.status != self._proxqp.QPSolverOutput.PROXQP_SOLVED:
+                # a warm start far from this tick's answer can stall where a cold one converges:
+                # try once more from the equality-constrained guess before reporting the status
+                self.cold_retries += 1
+                qp.settings.initial_guess = self._proxqp.InitialGuess.EQUALITY_CONSTRAINED_INITIAL_GUESS
+                qp.solve()
+                qp.settings.initial_guess = self._proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
         r = qp.results
         x, y, z = np.array(r.x), np.array(r.y), np.array(r.z)
         z_in, z_box = (z[: self.n_in], z[self.n_in:]) if self.box else (z, None)

@@ -15,11 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mcwcm.exceptions import SolverError
+from mcwcm.exceptions import InvalidArgument, SolverError
 
 from ..control.controller import WholeBodyController
 from ..control.motion_reference import MotionReference
 from ..control.torques import ContactPoints, point_jacobians
+from ..peers.tsid_controller import TSIDController
 from ..planning.plan import Plan
 from ..simulation.welded import SimulationLog, simulate
 from .scenario_plan import PlanningProblem
@@ -34,9 +35,9 @@ class ClosedLoopRun:
 
     Attributes:
         scenario: The scenario's name.
-        formulation: ``"wcm"`` or ``"forces"``; torque_limits: whether the controller had them.
+        formulation: ``"wcm"``, ``"forces"`` or ``"tsid"``; torque_limits: whether the controller had them.
         problem, plan: What was tracked (`PlanningProblem`, `Plan`).
-        controller: The `WholeBodyController`.
+        controller: The `WholeBodyController` (or `TSIDController`).
         log: The `SimulationLog`.
         wall_s: Seconds the simulation took.
     """
@@ -46,7 +47,7 @@ class ClosedLoopRun:
     torque_limits: bool
     problem: PlanningProblem
     plan: Plan
-    controller: WholeBodyController
+    controller: WholeBodyController | TSIDController
     log: SimulationLog
     wall_s: float
 
@@ -68,15 +69,28 @@ def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False):
 
 def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
                     duration: float | None = None) -> ClosedLoopRun:
-    """Simulate a controller along `plan` from the first stance (see `simulation.simulate`)."""
+    """Simulate a controller along `plan` from the first stance (see `simulation.simulate`).
+
+    `formulation`: ``"wcm"`` or ``"forces"`` (`WholeBodyController`), or ``"tsid"`` (TSID itself,
+    `peers.TSIDController`; needs TSID's environment, and no torque limits).
+    """
     robot = problem.robot
     stances = [r.stance for r in problem.results]
     contact_sets = [r.contact_set for r in problem.results]
     reference = MotionReference(robot, stances, plan)
-    controller = WholeBodyController(robot, reference, contact_sets, formulation, torque_limits)
+    if formulation == "tsid":
+        if torque_limits:
+            raise InvalidArgument("the TSID peer runs without torque limits, as the WCM controller")
+        controller = TSIDController(robot, reference, contact_sets)
+    else:
+        controller = WholeBodyController(robot, reference, contact_sets, formulation, torque_limits)
     t = time.perf_counter()
-    log = simulate(robot, controller, reference, contact_sets, problem.wcms,
-                   [p.name for p in problem.phases], duration, progress)
+    try:
+        log = simulate(robot, controller, reference, contact_sets, problem.wcms,
+                       [p.name for p in problem.phases], duration, progress)
+    finally:
+        if formulation == "tsid":
+            controller.close()
     return ClosedLoopRun(problem.name, formulation, torque_limits, problem, plan, controller, log, time.perf_counter() - t)
 
 
