@@ -6,7 +6,8 @@ percentile, its parts, the CoM tracking error, the worst contact-cone margin, an
 distance between its CoM path and the WCM controller's. Then the force-variable controller with
 torque limits: how far it gets, and its largest torque ratio.
 
-Our ticks are Pinocchio terms and references + QP + force distribution + torques. TSID's
+Our ticks are Pinocchio terms and references + QP + force distribution + torques; a WCM
+controller made with ``torques=False`` skips the last two, and its tick is the first two parts. TSID's
 (`peers.TSIDController`, in its own environment: `python controllers/peers/tsid_environment.py` makes it) are
 what its server measures: references and `computeProblemData`, the HQP solve, reading q̈, τ and
 the forces out; the pipe between the processes is not counted. Without TSID's environment its
@@ -36,7 +37,10 @@ def _summary(runs) -> dict:
     ticks = np.concatenate([r.log.tick_s for r in runs])
     parts = np.concatenate([r.log.tick_parts for r in runs])
     s = runs[0].log.summary()
+    cheap = parts[:, 0] + parts[:, 1]  # terms and references + QP: the tick of a caller who wants no torques
     return {"tick_ms_median": float(np.median(ticks) * 1e3), "tick_ms_p90": float(np.percentile(ticks, 90) * 1e3),
+            "tick_without_torques_ms_median": float(np.median(cheap) * 1e3),
+            "tick_without_torques_ms_p90": float(np.percentile(cheap, 90) * 1e3),
             "parts_ms_median": {p: float(np.median(parts[:, i]) * 1e3) for i, p in enumerate(TICK_PARTS)},
             "tracking_error_max_mm": 1e3 * s["tracking_error_max_m"], "tracking_error_rms_mm": 1e3 * s["tracking_error_rms_m"],
             "contact_margin_min": s["contact_margin_min"], "violations": s["violations"], "qp_failures": s["qp_failures"],
@@ -86,6 +90,9 @@ def table(results: list[dict]) -> str:
             lines.append(f"{r['scenario']:<9} {c:<8} {s['tick_ms_median']:>8.3f} {s['tick_ms_p90']:>6.3f} {p['terms']:>6.3f} "
                          f"{p['qp']:>6.3f} {p['forces']:>6.3f} {p['torques']:>7.3f} {s['tracking_error_max_mm']:>12.2f} "
                          f"{s['tracking_error_rms_mm']:>7.2f} {s['contact_margin_min']:>+8.4f} {s['qp_failures']:>5}")
+        w = r["wcm"]
+        lines.append(f"{'':<9} wcm without torques (terms + QP of the same ticks): {w['tick_without_torques_ms_median']:.3f} ms, "
+                     f"p90 {w['tick_without_torques_ms_p90']:.3f}")
         lines.append(f"{'':<9} forces/wcm tick time {r['tick_ratio_forces_over_wcm']:.3f}; wcm/forces RMS tracking "
                      f"{r['tracking_ratio_wcm_over_forces']:.4f}; CoM paths differ by {r['com_path_difference_mm']:.4f} mm")
         if "tsid" in r:

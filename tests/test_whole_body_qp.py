@@ -145,3 +145,26 @@ def test_both_qps_satisfy_the_solver_protocol(wall_top_run):
     assert isinstance(wall_top_run.controller.qp, WholeBodyQPSolver)
     forces = ForceQP.__new__(ForceQP)  # the protocol is structural: a ForceQP has solve(terms, ref)
     assert isinstance(forces, WholeBodyQPSolver) and not isinstance(object(), WholeBodyQPSolver)
+
+
+def test_without_torques_the_wcm_tick_skips_forces_and_torques_and_keeps_its_qdd(wall_top_problem):
+    from mcwcm.controllers.control.controller import WholeBodyController
+    from mcwcm.controllers.control.motion_reference import MotionReference
+    from mcwcm.controllers.simulation.welded import simulate
+
+    problem, plan = wall_top_problem
+    robot = problem.robot
+    stances, sets = [r.stance for r in problem.results], [r.contact_set for r in problem.results]
+    full = WholeBodyController(robot, MotionReference(robot, stances, plan), sets)
+    cheap = WholeBodyController(robot, MotionReference(robot, stances, plan), sets, torques=False)
+    q, v = stances[0].q.copy(), np.zeros(robot.nv)
+    v[6:] = 0.1 * np.sin(np.arange(robot.nv - 6))
+    a, b = full.tick(0.3, q, v), cheap.tick(0.3, q, v)
+    assert a.tau is not None and b.tau is None and b.forces is None and b.distribution == "skipped"
+    np.testing.assert_array_equal(a.qdd, b.qdd)
+    np.testing.assert_array_equal(a.wrench, b.wrench)
+    assert b.timing["forces"] == b.timing["torques"] == 0.0 and a.timing["forces"] > 0.0
+    with pytest.raises(mcwcm.InvalidArgument, match="torques=False"):
+        WholeBodyController(robot, MotionReference(robot, stances, plan), sets, "forces", torques=False)
+    with pytest.raises(mcwcm.InvalidArgument, match="torques=True"):
+        simulate(robot, cheap, cheap.reference, sets)

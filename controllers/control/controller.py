@@ -36,22 +36,24 @@ class Command:
     """What one tick commands, and why.
 
     Attributes:
-        tau: Shape (nv - 6,): joint torques, N m.
+        tau: Shape (nv - 6,): joint torques, N m (None from a WCM controller made with
+            ``torques=False``).
         qdd: Shape (nv,): the accelerations the QP chose.
-        forces: Shape (n, 3), world frame, N: the contact forces at the phase's contacts.
+        forces: Shape (n, 3), world frame, N: the contact forces at the phase's contacts (None
+            where `tau` is).
         wrench: Shape (6,): the contact wrench q̈ needs, about the CoM.
         step: The QP's `QPStep` (its status, iterations and KKT residuals).
-        distribution: ``"ok"``, ``"nearest"`` (the wrench was outside the cone) or ``"qp"`` (the
-            forces came from the force-variable QP).
+        distribution: ``"ok"``, ``"nearest"`` (the wrench was outside the cone), ``"qp"`` (the
+            forces came from the force-variable QP) or ``"skipped"`` (no torques asked for).
         phase: The phase index.
         reference: The `Reference` tracked.
         terms: The `DynamicsTerms` at the measured state.
         timing: Seconds spent on ``terms``, ``qp``, ``forces`` and ``torques``.
     """
 
-    tau: np.ndarray
+    tau: np.ndarray | None
     qdd: np.ndarray
-    forces: np.ndarray
+    forces: np.ndarray | None
     wrench: np.ndarray
     step: QPStep
     distribution: str
@@ -84,6 +86,8 @@ class WholeBodyController:
         settings: Task gains, weights and priorities.
         dt: Control period, seconds.
         friction_safety: In (0, 1]: the share of μ the controller uses (`FRICTION_SAFETY`).
+        torques: With ``"wcm"``: False skips the force distribution and inverse dynamics, for a
+            caller that wants q̈ (and the certified wrench) only; its commands have no τ.
 
     Attributes:
         contact_sets: Per phase, the contacts with μ scaled by `friction_safety`.
@@ -92,14 +96,16 @@ class WholeBodyController:
 
     def __init__(self, robot, reference: MotionReference, contact_sets, formulation: str = "wcm",
                  torque_limits: bool = False, settings: TaskSettings | None = None, dt: float = 1e-3,
-                 friction_safety: float = FRICTION_SAFETY) -> None:
+                 friction_safety: float = FRICTION_SAFETY, torques: bool = True) -> None:
         if formulation not in FORMULATIONS:
             raise InvalidArgument(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
         if torque_limits and formulation != "forces":
             raise InvalidArgument("torque_limits needs the force variables: use formulation='forces'")
+        if not torques and formulation != "wcm":
+            raise InvalidArgument("torques=False is the WCM controller's: the force-variable QP makes its forces anyway")
         if not 0.0 < friction_safety <= 1.0:
             raise InvalidArgument(f"friction_safety must be in (0, 1], got {friction_safety!r}")
-        self.robot, self.reference, self.formulation = robot, reference, formulation
+        self.robot, self.reference, self.formulation, self.torques = robot, reference, formulation, torques
         self.contact_sets = [ContactSet(dataclasses.replace(c, mu=c.mu * friction_safety) for c in cs)
                              for cs in contact_sets]
         self.wcms = [cs.wcm(st.com) for cs, st in zip(self.contact_sets, reference.stances, strict=True)]
@@ -138,11 +144,13 @@ class WholeBodyController:
         t2 = time.perf_counter()
         if step.forces is not None:
             forces, how, tau, t3 = step.forces, "qp", step.torques, t2
+        elif not self.torques:
+            forces, how, tau, t3 = None, "skipped", None, t2
         else:
             split = self._distributors[k].distribute_checked(step.wrench, terms.com)
             forces, how = split.forces, split.status
             t3 = time.perf_counter()
             tau = inverse_dynamics(self.robot, terms, step.qdd, self._points[k], forces)[6:]
-        t4 = time.perf_counter()
+        t4 = time.perf_counter() if tau is not None else t3
         return Command(tau, step.qdd, forces, step.wrench, step, how, k, ref, terms,
                        {"terms": t1 - t0, "qp": t2 - t1, "forces": t3 - t2, "torques": t4 - t3})

@@ -21,6 +21,10 @@ import numpy as np
 #: proxsuite's absolute tolerance on the primal and dual residuals: 1e-6 of a newton (or m s⁻²)
 #: is far below anything a motor or a contact feels, and tighter costs iterations.
 EPS_ABS = 1e-6
+#: proxsuite's dense factorisation. Its `Automatic` choice picks PrimalLDLT once there are more
+#: inequality rows than variables, which is every whole-body QP here; PrimalDualLDLT measured
+#: faster on both (benchmarks/wbc.py, docs/solvers.md).
+DENSE_BACKEND = "PrimalDualLDLT"
 #: A warm-started tick needs a handful of iterations; a problem that needs more than this is not
 #: converging and gets its status back instead of stalling the control loop.
 MAX_ITER = 200
@@ -79,7 +83,7 @@ class DenseQP:
 
         self.n, self.n_eq, self.n_in, self.box = n, n_eq, n_in, box
         self._proxqp = proxqp
-        self._qp = proxqp.dense.QP(n, n_eq, n_in, box)
+        self._qp = proxqp.dense.QP(n, n_eq, n_in, box, dense_backend=getattr(proxqp.dense.DenseBackend, DENSE_BACKEND))
         self._qp.settings.eps_abs = EPS_ABS
         self._qp.settings.eps_rel = 0.0
         self._qp.settings.max_iter = MAX_ITER

@@ -20,6 +20,8 @@ import time
 
 import numpy as np
 
+from mcwcm.exceptions import InvalidArgument
+
 from ..control.torques import torque_limits
 from .log import DT, FRAME_EVERY, TICK_PARTS, SimulationLog
 from .progress import print_progress
@@ -63,6 +65,8 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
     """
     import pinocchio as pin
 
+    if not getattr(controller, "torques", True):
+        raise InvalidArgument("the simulation drives the motors: make the controller with torques=True")
     model = robot.model
     welds = ContactWelds(robot, model.createData())
     q, v = reference.stances[0].q.copy(), np.zeros(model.nv)
