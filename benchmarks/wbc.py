@@ -33,19 +33,25 @@ CONTROLLERS = ("wcm", "forces", "tsid")
 
 
 def _summary(runs) -> dict:
-    """Medians over repeated runs of one controller (the motion is the same every run)."""
-    ticks = np.concatenate([r.log.tick_s for r in runs])
+    """Medians over repeated runs of one controller (the motion is the same every run).
+
+    TSID's tick is the sum of the parts its server measured (`round_trip_ms_median` adds the pipe,
+    the pickling and this process's terms for the log); ours is the whole `tick` call.
+    """
     parts = np.concatenate([r.log.tick_parts for r in runs])
+    round_trip = np.concatenate([r.log.tick_s for r in runs])
+    ticks = parts.sum(axis=1) if runs[0].formulation == "tsid" else round_trip
     s = runs[0].log.summary()
     cheap = parts[:, 0] + parts[:, 1]  # terms and references + QP: the tick of a caller who wants no torques
     return {"tick_ms_median": float(np.median(ticks) * 1e3), "tick_ms_p90": float(np.percentile(ticks, 90) * 1e3),
+            "round_trip_ms_median": float(np.median(round_trip) * 1e3),
             "tick_without_torques_ms_median": float(np.median(cheap) * 1e3),
             "tick_without_torques_ms_p90": float(np.percentile(cheap, 90) * 1e3),
             "parts_ms_median": {p: float(np.median(parts[:, i]) * 1e3) for i, p in enumerate(TICK_PARTS)},
             "tracking_error_max_mm": 1e3 * s["tracking_error_max_m"], "tracking_error_rms_mm": 1e3 * s["tracking_error_rms_m"],
             "contact_margin_min": s["contact_margin_min"], "violations": s["violations"], "qp_failures": s["qp_failures"],
             "stopped": s["stopped"], "steps": s["steps"], "sim_wall_s_median": float(np.median([r.wall_s for r in runs])),
-            "full_solves": getattr(runs[0].controller.qp, "full_solves", None)}
+            "full_solves": getattr(getattr(runs[0].controller, "qp", None), "full_solves", None)}
 
 
 def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:

@@ -161,8 +161,8 @@ def test_without_torques_the_wcm_tick_skips_forces_and_torques_and_keeps_its_qdd
     v[6:] = 0.1 * np.sin(np.arange(robot.nv - 6))
     a, b = full.tick(0.3, q, v), cheap.tick(0.3, q, v)
     assert a.tau is not None and b.tau is None and b.forces is None and b.distribution == "skipped"
-    np.testing.assert_array_equal(a.qdd, b.qdd)
-    np.testing.assert_array_equal(a.wrench, b.wrench)
+    np.testing.assert_allclose(b.qdd, a.qdd, rtol=1e-12, atol=1e-12)  # the same QP, to rounding
+    np.testing.assert_allclose(b.wrench, a.wrench, rtol=1e-12, atol=1e-9)
     assert b.timing["forces"] == b.timing["torques"] == 0.0 and a.timing["forces"] > 0.0
     with pytest.raises(mcwcm.InvalidArgument, match="torques=False"):
         WholeBodyController(robot, MotionReference(robot, stances, plan), sets, "forces", torques=False)

@@ -74,6 +74,35 @@ class Command:
 FRICTION_SAFETY = 0.9
 
 
+def phase_terms(robot, reference: MotionReference, t: float, q: np.ndarray, v: np.ndarray, started: int):
+    """A tick's start, shared by every controller: check the state, compute its terms, enter a new phase.
+
+    Args:
+        robot: The robot.
+        reference: The motion tracked.
+        t: Seconds.
+        q: Shape (nq,), the measured configuration.
+        v: Shape (nv,), the measured velocity.
+        started: The phase last started (`reference.start_phase` runs when t is in another).
+
+    Returns:
+        (the phase at t, the `DynamicsTerms` at (q, v) for its contacts and swinging surfaces).
+
+    Raises:
+        InvalidConfiguration: q or v has the wrong shape or is not finite (a bad state gets an
+            error, not a command computed from NaN).
+    """
+    finite = bool(np.isfinite(q).all() and np.isfinite(v).all())
+    if q.shape != (robot.nq,) or v.shape != (robot.nv,) or not finite:
+        raise InvalidConfiguration(f"q and v must be finite arrays of shape ({robot.nq},) and ({robot.nv},), "
+                                   f"got shapes {q.shape}, {v.shape}" + ("" if finite else " with non-finite entries"))
+    k = reference.phase_at(t)
+    terms = dynamics_terms(robot, q, v, reference.contacts[k] + reference.swing_surfaces(k))
+    if k != started:
+        reference.start_phase(k, terms.placements)
+    return k, terms
+
+
 class WholeBodyController:
     """The whole-body controller along a `MotionReference`.
 
@@ -128,17 +157,9 @@ class WholeBodyController:
                 error, not a command computed from NaN).
         """
         t0 = time.perf_counter()
-        finite = bool(np.isfinite(q).all() and np.isfinite(v).all())
-        if q.shape != (self.robot.nq,) or v.shape != (self.robot.nv,) or not finite:
-            raise InvalidConfiguration(f"q and v must be finite arrays of shape ({self.robot.nq},) and ({self.robot.nv},), "
-                                 f"got shapes {q.shape}, {v.shape}" + ("" if finite else " with non-finite entries"))
-        ref_obj = self.reference
-        k = ref_obj.phase_at(t)
-        terms = dynamics_terms(self.robot, q, v, ref_obj.contacts[k] + ref_obj.swing_surfaces(k))
-        if k != self._phase:
-            ref_obj.start_phase(k, terms.placements)
-            self._phase = k
-        ref = ref_obj.at(t)
+        k, terms = phase_terms(self.robot, self.reference, t, q, v, self._phase)
+        self._phase = k
+        ref = self.reference.at(t)
         t1 = time.perf_counter()
         step = self.qp.solve(terms, ref)
         t2 = time.perf_counter()

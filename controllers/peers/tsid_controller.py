@@ -2,11 +2,12 @@
 
 `TSIDController` has `WholeBodyController`'s `tick(t, q, v) -> Command`, so the simulator runs it
 unchanged. TSID itself runs in its own environment (`tsid_environment`), in a server process
-(`tsid_server`) this class starts and talks to each tick. The tick's `timing` is TSID's own,
-measured in the server: ``terms`` is setting the references and `computeProblemData`, ``qp`` the
-HQP solve (eiquadprog, `SolverHQuadProgFast`), ``forces`` reading q̈, τ and the forces out, and
-``torques`` 0 (TSID's τ comes with its solve). The pipe, pickling and this process's own
-Pinocchio terms (for the simulator's log) are not counted.
+(`tsid_server`) this class starts and talks to each tick. The tick's `timing` is the work TSID's
+tick does: ``terms`` is the references along the plan and the q̈ bounds (computed here, as our
+tick computes them) plus, measured in the server, setting them and `computeProblemData`; ``qp``
+the HQP solve (eiquadprog, `SolverHQuadProgFast`); ``forces`` reading q̈, τ and the forces out;
+``torques`` 0 (TSID's τ comes with its solve). The pipe, the pickling and this process's own
+Pinocchio terms (for the simulator's log and the phase switch) are not counted.
 
 How the problem maps onto TSID's:
 - each contact surface is a `Contact6d` on a frame added at the surface, its z the contacts'
@@ -29,16 +30,16 @@ import pickle
 import struct
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
 from mcwcm.contact_set import ContactSet
-from mcwcm.exceptions import InvalidArgument, InvalidConfiguration, MissingDependency, SolverError
+from mcwcm.exceptions import InvalidArgument, MissingDependency, SolverError
 
 from ..control.acceleration_problem import contact_wrench, fallback_acceleration
-from ..control.controller import FRICTION_SAFETY, Command
-from ..control.dynamics_terms import dynamics_terms
+from ..control.controller import FRICTION_SAFETY, Command, phase_terms
 from ..control.limits import JointLimits
 from ..control.motion_reference import MotionReference
 from ..control.qp_solver import QPSolution
@@ -149,18 +150,13 @@ class TSIDController:
             self.close()
 
     def tick(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:
-        """TSID's command for the measured state (as `WholeBodyController.tick`)."""
-        finite = bool(np.isfinite(q).all() and np.isfinite(v).all())
-        if q.shape != (self.robot.nq,) or v.shape != (self.robot.nv,) or not finite:
-            raise InvalidConfiguration(f"q and v must be finite arrays of shape ({self.robot.nq},) and ({self.robot.nv},)")
-        ref_obj = self.reference
-        k = ref_obj.phase_at(t)
-        terms = dynamics_terms(self.robot, q, v, ref_obj.contacts[k] + ref_obj.swing_surfaces(k))
-        if k != self._phase:
-            ref_obj.start_phase(k, terms.placements)
-            self._phase = k
-        ref = ref_obj.at(t)
+        """TSID's command for the measured state (as `WholeBodyController.tick`, and raising as it does)."""
+        k, terms = phase_terms(self.robot, self.reference, t, q, v, self._phase)
+        self._phase = k
+        t0 = time.perf_counter()
+        ref = self.reference.at(t)
         lo, hi = self.limits.acceleration_bounds(q, v, self.dt)
+        shared_s = time.perf_counter() - t0  # the same work our tick does for these, counted for TSID too
         swings = {name: (fr.rotation, fr.position, fr.velocity, fr.acceleration) for name, fr in ref.swings.items()}
         answer = self._call({"t": t, "phase": k, "q": q, "v": v, "bounds": (lo, hi), "ref": {
             "com": (ref.com, ref.com_velocity, ref.com_acceleration), "angular_momentum_rate": ref.angular_momentum_rate,
@@ -180,4 +176,4 @@ class TSIDController:
         step = QPStep(qdd, wrench, forces, solution, answer["tau"])
         ts = answer["time_s"]
         return Command(answer["tau"], qdd, forces, wrench, step, "qp", k, ref, terms,
-                       {"terms": ts["problem"], "qp": ts["solve"], "forces": ts["readout"], "torques": 0.0})
+                       {"terms": shared_s + ts["problem"], "qp": ts["solve"], "forces": ts["readout"], "torques": 0.0})

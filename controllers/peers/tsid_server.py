@@ -187,9 +187,9 @@ def main() -> None:
         try:
             if problem is None:
                 problem = _Problem(msg)
-                import tsid
+                from importlib.metadata import version
 
-                _write(stdout, {"ready": True, "tsid": getattr(tsid, "__version__", "?"), "nv": problem.model.nv})
+                _write(stdout, {"ready": True, "tsid": version("tsid"), "nv": problem.model.nv})
             else:
                 _write(stdout, problem.tick(msg))
         except Exception as exc:  # the client raises it, named; the server keeps serving
