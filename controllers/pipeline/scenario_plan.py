@@ -180,8 +180,6 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck, reached:
             "verification": check.to_json(), "reach": reach_summary or {"checked": False}, "phases": phases, "knots": knots}
 
 
-
-
 def _finite(x: float):
     return None if not np.isfinite(x) else float(x)
 
