@@ -30,12 +30,15 @@ class Robot:
         collision_model: Its collision `pinocchio.GeometryModel`.
         visual_model: Its visual `pinocchio.GeometryModel`, or None if not loaded.
         q_reference: Shape (nq,): the reference configuration (Talos: half-sitting).
+        urdf: The URDF file the model was built from (with a free-flyer root), or None: what a
+            peer in another environment (TSID) builds the same model from.
     """
 
-    def __init__(self, name: str, model, collision_model, surfaces: list[RobotSurface], q_reference, visual_model=None) -> None:
+    def __init__(self, name: str, model, collision_model, surfaces: list[RobotSurface], q_reference, visual_model=None,
+                 urdf: str | None = None) -> None:
         import pinocchio as pin
 
-        self.name = name
+        self.name, self.urdf = name, urdf
         self.model = model
         self.collision_model = collision_model
         self.visual_model = visual_model

@@ -170,4 +170,5 @@ def load_talos(with_visuals: bool = False):
     visual_model = built[2] if with_visuals else None
     pin.loadReferenceConfigurations(model, str(root / SRDF), False)
     q_reference = np.array(model.referenceConfigurations[REFERENCE_CONFIGURATION])
-    return Robot("talos", model, collision_model, measure_surfaces(model, collision_model, q_reference), q_reference, visual_model)
+    return Robot("talos", model, collision_model, measure_surfaces(model, collision_model, q_reference), q_reference, visual_model,
+                 str(root / URDF))

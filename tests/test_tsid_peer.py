@@ -108,3 +108,15 @@ def test_without_tsid_the_peer_says_how_to_get_it(monkeypatch, wall_top_problem)
     with pytest.raises(mcwcm.MissingDependency, match=r"tsid_environment\.py"):
         TSIDController(robot, MotionReference(robot, [r.stance for r in problem.results], plan),
                        [r.contact_set for r in problem.results])
+
+
+def test_a_robot_without_a_urdf_cannot_be_given_to_tsid(wall_top_problem):
+    import copy
+
+    problem, plan = wall_top_problem
+    robot = copy.copy(problem.robot)
+    robot.urdf = None
+    with pytest.raises(mcwcm.InvalidArgument, match=r"Robot\.urdf"):
+        TSIDController(robot, MotionReference(robot, [r.stance for r in problem.results], plan),
+                       [r.contact_set for r in problem.results])
+    assert problem.robot.urdf.endswith("talos_reduced.urdf")

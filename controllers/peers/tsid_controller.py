@@ -48,8 +48,8 @@ from ..control.tasks import TaskSettings
 from .tsid_environment import tsid_python
 
 SERVER = Path(__file__).with_name("tsid_server.py")
-#: Seconds the server may take to load the model and answer the setup.
-SETUP_TIMEOUT_S = 60.0
+#: TSID's model (the same URDF, read by Pinocchio 3.4) must weigh what ours does, to rounding.
+MASS_TOL = 1e-9
 
 
 class TSIDController:
@@ -61,15 +61,19 @@ class TSIDController:
 
     Raises:
         MissingDependency: No TSID environment was found.
+        InvalidArgument: The robot has no URDF to give TSID.
         InvalidArgument: A contact surface that is neither 2 nor 4 corners (TSID's `Contact6d`
             takes 4 points), or a pyramid not of 4 sides.
-        SolverError: The server could not set the problem up (its error in the message).
+        SolverError: The server could not set the problem up (its error in the message), or its
+            model is not ours (degrees of freedom or mass).
     """
 
     formulation = "tsid"
 
     def __init__(self, robot, reference: MotionReference, contact_sets, settings: TaskSettings | None = None,
                  dt: float = 1e-3, friction_safety: float = FRICTION_SAFETY, python: str | None = None) -> None:
+        if robot.urdf is None:
+            raise InvalidArgument(f"TSID builds the robot from its URDF, and robot {robot.name!r} has none (Robot.urdf)")
         python = python or tsid_python()
         if python is None:
             raise MissingDependency("no TSID environment: make one with `python controllers/peers/tsid_environment.py` "
@@ -82,12 +86,12 @@ class TSIDController:
         s = self.settings
         tasks = {"com_gains": s.com_gains, "angular_momentum_gain": s.angular_momentum_gain, "posture_gains": s.posture_gains,
                  "base_gains": s.base_gains, "swing_gains": s.swing_gains, "weights": dict(s.weights), "mass": robot.mass}
-        from mcwcm.robots.talos import URDF, data_directory
-
-        share = data_directory()
         self._proc = subprocess.Popen([python, str(SERVER)], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=sys.stderr)
-        answer = self._call({"urdf": str(share / "example-robot-data" / URDF), "package_dir": str(share), "frames": frames,
-                             "phases": phases, "tasks": tasks, "dt": dt})
+        answer = self._call({"urdf": robot.urdf, "frames": frames, "phases": phases, "tasks": tasks, "dt": dt})
+        if answer["nv"] != robot.nv or abs(answer["mass"] - robot.mass) > MASS_TOL * robot.mass:
+            self.close()
+            raise SolverError(f"TSID's model of {robot.urdf} has nv {answer['nv']} and {answer['mass']:.6g} kg, ours nv {robot.nv} "
+                              f"and {robot.mass:.6g} kg", solver="tsid", status="model_mismatch")
         self.version = answer.get("tsid")
         self._phase = -1
 

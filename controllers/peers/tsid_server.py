@@ -8,7 +8,8 @@ bytes, little-endian).
 
 The first message sets up the problem; every later one is a tick:
 
-- setup: ``{"urdf", "package_dir", "frames", "phases", "tasks", "dt"}``. `frames`: the contact
+- setup: ``{"urdf", "frames", "phases", "tasks", "dt"}``, answered with ``{"ready", "tsid" (its
+  version), "nv", "mass"}`` so that the client can check the model is its own. `frames`: the contact
   frames to add, ``(name, parent joint, R, p)`` each (placement in the joint, so that each frame's
   z is its contact normal and its x the contacts' tangent). `phases`: per phase, ``{"contacts":
   [{"name", "frame", "points" (3, 4) in the frame, "mu"}], "swings": [frame names]}``. `tasks`:
@@ -189,7 +190,8 @@ def main() -> None:
                 problem = _Problem(msg)
                 from importlib.metadata import version
 
-                _write(stdout, {"ready": True, "tsid": version("tsid"), "nv": problem.model.nv})
+                _write(stdout, {"ready": True, "tsid": version("tsid"), "nv": problem.model.nv,
+                                "mass": float(sum(i.mass for i in problem.model.inertias))})
             else:
                 _write(stdout, problem.tick(msg))
         except Exception as exc:  # the client raises it, named; the server keeps serving
