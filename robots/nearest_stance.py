@@ -25,8 +25,8 @@ from mcwcm.exceptions import InvalidArgument
 from .placement import Placement
 from .robot import Robot
 from .scene import Scene
-from .stance import MAX_STEP, MIN_STEP, ORIENTATION_TOL, POSITION_TOL, Stance, _stance, solve_stance
-from .stance_problem import PENETRATION_TOL, Iterate, StanceProblem
+from .stance import MAX_STEP, MIN_STEP, Stance, _stance, met, solve_stance, stance_problem
+from .stance_problem import Iterate
 
 #: Metres of contact error one metre of CoM distance is worth in the merit. Breaking a contact by
 #: δ moves the robot's CoM by at most about δ (the whole body shifted with it), so the merit's
@@ -61,36 +61,27 @@ def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_
         UnreachableStance: No stance meeting the contacts was found at all (the descent stalled
             with them open, and `solve_stance` from there could not close them).
     """
-    import pinocchio as pin
-
     target = np.asarray(com_target, dtype=float).reshape(-1)
     if target.shape != (3,) or not np.isfinite(target).all():
         raise InvalidArgument(f"com_target must be 3 finite coordinates, got {com_target!r}")
-    model = robot.model
-    q = robot.configuration(robot.q_reference if q_start is None else q_start).copy()
-    problem = StanceProblem(robot, scene, placements, q.copy() if q_posture is None else robot.configuration(q_posture), target)
+    problem, state = stance_problem(robot, scene, placements, q_start, q_posture, target)
 
     def merit(s: Iterate) -> float:
         return s.merit + REACH_WEIGHT * float(np.linalg.norm(robot.com(s.q) - target))
 
-    state = problem.measure(problem.within_limits(q))
     value, radius, iteration = merit(state), MAX_STEP, 0
     while iteration < max_iterations and radius >= MIN_STEP:
         iteration += 1
-        trial = problem.measure(problem.within_limits(pin.integrate(model, state.q, problem.step(state, radius))))
+        trial = problem.trial(state, radius)
         trial_value = merit(trial)
         if trial_value > value:  # a trust region: a step that makes things worse is retried shorter
             radius /= 4.0
             continue
-        settled = _met(state) and _met(trial) and value - trial_value < STATIONARY
+        settled = met(state) and met(trial) and value - trial_value < STATIONARY
         state, value, radius = trial, trial_value, min(MAX_STEP, 2.0 * radius)
         if settled:
             break
-    if not _met(state):  # the descent stalled with the contacts open: close them where the CoM got to
+    if not met(state):  # the descent stalled with the contacts open: close them where the CoM got to
         return solve_stance(robot, scene, placements, q_start=state.q, com_target=robot.com(state.q), q_posture=problem.q_posture,
                             max_iterations=max_iterations)
     return _stance(problem, state, iteration)
-
-
-def _met(s: Iterate) -> bool:
-    return s.met(POSITION_TOL, ORIENTATION_TOL, PENETRATION_TOL)

@@ -117,22 +117,14 @@ def solve_stance(
         InvalidConfiguration: `q_start` or `q_posture` is not a configuration of the robot.
         UnreachableStance: No configuration meeting the tolerances was found.
     """
-    import pinocchio as pin
-
-    model = robot.model
-    q = robot.configuration(robot.q_reference if q_start is None else q_start).copy()
-    q_post = q.copy() if q_posture is None else robot.configuration(q_posture)
-    problem = StanceProblem(robot, scene, placements, q_post, com_target)
-    state = best = problem.measure(problem.within_limits(q))
-    radius = MAX_STEP
+    problem, state = stance_problem(robot, scene, placements, q_start, q_posture, com_target)
+    best, radius = state, MAX_STEP
     for iteration in range(max_iterations + 1):
-        met = state.met(POSITION_TOL, ORIENTATION_TOL, PENETRATION_TOL)
-        out_of_steps = iteration == max_iterations or radius < MIN_STEP
-        if met:
+        if met(state):
             return _stance(problem, state, iteration)
-        if out_of_steps:
+        if iteration == max_iterations or radius < MIN_STEP:
             break
-        trial = problem.measure(problem.within_limits(pin.integrate(model, state.q, problem.step(state, radius))))
+        trial = problem.trial(state, radius)
         if _accepted(trial, state):
             state = trial
             radius = min(MAX_STEP, 2.0 * radius)
@@ -141,6 +133,20 @@ def solve_stance(
         else:  # a trust region: a step that makes things worse is retried shorter
             radius /= 4.0
     raise _unreachable(problem, best, placements, max_iterations)
+
+
+def stance_problem(robot: Robot, scene: Scene, placements: list[Placement], q_start=None, q_posture=None,
+                   com_target=None) -> tuple[StanceProblem, Iterate]:
+    """The IK problem of `solve_stance`'s arguments (the same defaults) and its first iterate."""
+    q = robot.configuration(robot.q_reference if q_start is None else q_start).copy()
+    q_post = q.copy() if q_posture is None else robot.configuration(q_posture)
+    problem = StanceProblem(robot, scene, placements, q_post, com_target)
+    return problem, problem.measure(problem.within_limits(q))
+
+
+def met(s: Iterate) -> bool:
+    """The iterate is a stance: contacts within `POSITION_TOL` and `ORIENTATION_TOL`, no deeper than `PENETRATION_TOL`."""
+    return s.met(POSITION_TOL, ORIENTATION_TOL, PENETRATION_TOL)
 
 
 def _accepted(trial: Iterate, state: Iterate) -> bool:

@@ -174,6 +174,10 @@ class StanceProblem:
         return Iterate(q, np.vstack(rows), e, pos_res, rot_res, float(depth.max()), clearance,
                        float(np.linalg.norm(e)) + VIOLATION_WEIGHT * clearance.violation)
 
+    def trial(self, s: Iterate, radius: float) -> Iterate:
+        """The iterate one `step` from s (clipped into the joint limits), measured."""
+        return self.measure(self.within_limits(self.pin.integrate(self.robot.model, s.q, self.step(s, radius))))
+
     def step(self, s: Iterate, radius: float) -> np.ndarray:
         """The next step dq, Shape (nv,), within `radius` of s and the joint limits.
 

@@ -74,6 +74,17 @@ class Command:
 FRICTION_SAFETY = 0.9
 
 
+def with_friction_safety(contact_sets, friction_safety: float) -> list[ContactSet]:
+    """Per phase, its contacts with μ scaled by `friction_safety` (what a controller works with).
+
+    Raises:
+        InvalidArgument: `friction_safety` not in (0, 1].
+    """
+    if not 0.0 < friction_safety <= 1.0:
+        raise InvalidArgument(f"friction_safety must be in (0, 1], got {friction_safety!r}")
+    return [ContactSet(dataclasses.replace(c, mu=c.mu * friction_safety) for c in cs) for cs in contact_sets]
+
+
 def phase_terms(robot, reference: MotionReference, t: float, q: np.ndarray, v: np.ndarray, started: int):
     """A tick's start, shared by every controller: check the state, compute its terms, enter a new phase.
 
@@ -132,11 +143,8 @@ class WholeBodyController:
             raise InvalidArgument("torque_limits needs the force variables: use formulation='forces'")
         if not torques and formulation != "wcm":
             raise InvalidArgument("torques=False is the WCM controller's: the force-variable QP makes its forces anyway")
-        if not 0.0 < friction_safety <= 1.0:
-            raise InvalidArgument(f"friction_safety must be in (0, 1], got {friction_safety!r}")
         self.robot, self.reference, self.formulation, self.torques = robot, reference, formulation, torques
-        self.contact_sets = [ContactSet(dataclasses.replace(c, mu=c.mu * friction_safety) for c in cs)
-                             for cs in contact_sets]
+        self.contact_sets = with_friction_safety(contact_sets, friction_safety)
         self.wcms = [cs.wcm(st.com) for cs, st in zip(self.contact_sets, reference.stances, strict=True)]
         self.settings = settings or TaskSettings()
         self.qp: WholeBodyQPSolver

@@ -25,7 +25,6 @@ TSID has no |q̈|² regularisation; its forces are regularised by `tsid_server.F
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import pickle
 import struct
 import subprocess
@@ -35,11 +34,10 @@ from pathlib import Path
 
 import numpy as np
 
-from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import InvalidArgument, MissingDependency, SolverError
 
 from ..control.acceleration_problem import contact_wrench, fallback_acceleration
-from ..control.controller import FRICTION_SAFETY, Command, phase_terms
+from ..control.controller import FRICTION_SAFETY, Command, phase_terms, with_friction_safety
 from ..control.limits import JointLimits
 from ..control.motion_reference import MotionReference
 from ..control.qp_solver import QPSolution
@@ -80,7 +78,7 @@ class TSIDController:
                                     "(or set MCWCM_TSID_PYTHON to its python)")
         self.robot, self.reference, self.dt = robot, reference, dt
         self.settings = settings or TaskSettings()
-        self.contact_sets = [ContactSet(dataclasses.replace(c, mu=c.mu * friction_safety) for c in cs) for cs in contact_sets]
+        self.contact_sets = with_friction_safety(contact_sets, friction_safety)
         self.limits = JointLimits(robot)
         frames, phases, self._layout = self._setup(reference)
         s = self.settings

@@ -28,14 +28,19 @@ def tsid_python() -> str | None:
     given = os.environ.get(ENV_VARIABLE)
     if given:
         return given if Path(given).exists() else None
-    python = DEFAULT_ENVIRONMENT / ("Scripts/python.exe" if sys.platform == "win32" else "bin/python")
+    python = _python_in(DEFAULT_ENVIRONMENT)
     return str(python) if python.exists() else None
+
+
+def _python_in(environment: Path) -> Path:
+    """A virtual environment's interpreter."""
+    return environment / ("Scripts/python.exe" if sys.platform == "win32" else "bin/python")
 
 
 def make_environment(path: Path = DEFAULT_ENVIRONMENT, python: str = sys.executable) -> str:
     """Create the environment at `path` (if it has no Python yet) and install `REQUIREMENTS`; its Python."""
     path = Path(path)
-    bin_python = path / ("Scripts/python.exe" if sys.platform == "win32" else "bin/python")
+    bin_python = _python_in(path)
     if not bin_python.exists():
         subprocess.run([python, "-m", "venv", str(path)], check=True)
     subprocess.run([str(bin_python), "-m", "pip", "install", "-q", "--only-binary", ":all:", *REQUIREMENTS], check=True)

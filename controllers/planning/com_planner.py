@@ -200,8 +200,7 @@ class CoMPlanner:
             raise MissingDependency("the planner needs casadi: pip install casadi") from exc
         log = log or (lambda line: sys.stderr.write(line + "\n"))
         started = time.perf_counter()
-        bounds = self._com_bounds(self.start if start is None else real_array(start, (3,), "start", InvalidArgument), knot_boxes)
-        limits = CoMLimits(bounds[0], bounds[1], self._cuts(cuts))
+        limits = self._limits(self.start if start is None else real_array(start, (3,), "start", InvalidArgument), knot_boxes, cuts)
         if self.formulation == "forces" or self.options.rows == "all":
             return self._solve_once(warm_start, started, limits)
         return self._solve_lazy(warm_start, started, limits, log, progress_after_s)
@@ -247,13 +246,15 @@ class CoMPlanner:
             self.build_s += time.perf_counter() - t
         return nlp
 
-    def _com_bounds(self, start: np.ndarray, knot_boxes) -> tuple[np.ndarray, np.ndarray]:
-        """Each knot's CoM bounds, lower and upper, Shape (K + 1, 3) each.
+    def _limits(self, start: np.ndarray, knot_boxes, cuts) -> CoMLimits:
+        """This solve's `CoMLimits`: each knot's box and each phase's cuts (`_cuts`).
 
-        The regions (a switch knot in both), `knot_boxes` on top, the start and goal fixed.
+        The boxes are the regions (a switch knot in both), `knot_boxes` on top, the start and goal
+        fixed.
 
         Raises:
-            InvalidArgument: `knot_boxes` malformed, or a knot's bounds empty (named by knot and axis).
+            InvalidArgument: `knot_boxes` malformed, a knot's bounds empty (named by knot and axis),
+                or bad cuts.
         """
         K1, inf = self.grid.n_knots, np.inf
         lo_c, hi_c = np.full((K1, 3), -inf), np.full((K1, 3), inf)
@@ -274,7 +275,7 @@ class CoMPlanner:
             k, i = (int(v) for v in crossed[0])
             raise InvalidArgument(f"knot {k}'s CoM bounds are empty along {'xyz'[i]}: [{lo_c[k, i]:.6g}, {hi_c[k, i]:.6g}] m "
                                   "(its phase's region, knot_boxes, and the start or goal at the ends)")
-        return lo_c, hi_c
+        return CoMLimits(lo_c, hi_c, self._cuts(cuts))
 
     def _bounds(self, nlp: TrajectoryNLP, limits: CoMLimits) -> tuple[np.ndarray, np.ndarray]:
         """lbx, ubx: the CoM bounds, start and goal at rest, α >= 0, T and s within their ranges."""
@@ -357,6 +358,7 @@ class CoMPlanner:
             knots, samples = self._initial_working_set(warm_start), self._empty_samples()
         nlp, x, lam_g, lam_x = None, None, None, None
         rounds = iterations = 0
+        Ws = [w.W for w in self.wcms]
         while True:
             rounds += 1
             slots, sample_slots = self._slots(knots, o.initial_rows), self._slots(samples, o.initial_rows)
@@ -370,7 +372,6 @@ class CoMPlanner:
                         lam_g, lam_x = warm_start.duals, state["lam_x"]
                 else:  # the trajectory carries over; the slots moved, so the multipliers start again
                     x, lam_g, lam_x = _carry(previous, nlp, x), None, None
-            Ws = [w.W for w in self.wcms]
             rows, active = knots.slot_rows(Ws, list(slots))
             sample_rows, sample_active = samples.slot_rows(Ws, list(sample_slots))
             lbg, ubg = nlp.row_bounds(active, sample_active)
