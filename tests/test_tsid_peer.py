@@ -64,6 +64,38 @@ def test_tsid_and_the_wcm_controller_make_the_same_qdd_on_a_static_stance(wall_t
 
 
 @needs_tsid
+def test_a_tick_tsid_fails_brakes_with_our_fallback_not_tsids_numbers(wall_top_problem):
+    """A failed HQP (here its answer replaced by one with status 1 and NaN everywhere): the command
+    is the braking fallback, with finite torques that balance it by inverse dynamics."""
+    from mcwcm.controllers.control.acceleration_problem import fallback_acceleration
+
+    problem, plan = wall_top_problem
+    _, peer = _controllers(problem, plan)
+    try:
+        robot = problem.robot
+        q, v = problem.results[0].stance.q.copy(), np.zeros(robot.nv)
+        v[6:] = 0.1 * np.sin(np.arange(robot.nv - 6))
+        good = peer.tick(0.0, q, v)
+        call = peer._call
+
+        def failing(message):
+            answer = call(message)
+            bad = {name: np.full_like(f, np.nan) for name, f in answer["forces"].items()}
+            return {**answer, "status": 1, "qdd": np.full_like(answer["qdd"], np.nan), "tau": np.full_like(answer["tau"], np.nan),
+                    "forces": bad}
+
+        peer._call = failing
+        cmd = peer.tick(0.0, q, v)
+        assert not cmd.solved and cmd.step.status == "HQP_STATUS_1"
+        np.testing.assert_allclose(cmd.qdd, fallback_acceleration(cmd.terms, cmd.reference.contacts))
+        assert np.isfinite(cmd.tau).all() and np.isfinite(cmd.forces).all() and cmd.distribution in ("ok", "nearest")
+        assert not np.allclose(cmd.tau, good.tau)
+    finally:
+        peer._call = call
+        peer.close()
+
+
+@needs_tsid
 def test_tsid_contacts_are_the_projects_pyramids_on_four_points(chimney_problem):
     """The chimney's feet edges (2 corners) become 4 points, each corner twice; μ' = 0.9 μ / √2,
     the tangential bound that makes TSID's square pyramid the project's 4-sided one."""

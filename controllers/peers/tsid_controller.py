@@ -20,6 +20,8 @@ How the problem maps onto TSID's:
   weights (the angular momentum weight divided by m²: TSID's rows are in N m s, ours per kg);
 - the project's q̈ bounds (`JointLimits`, computed here) as TSID's `TaskJointBounds`.
 TSID has no |q̈|² regularisation; its forces are regularised by `tsid_server.FORCE_REGULARIZATION`.
+A tick TSID fails commands what ours command then: the braking fallback, its wrench split over the
+contacts and its torques by inverse dynamics (`solved` False, TSID's status in `step`).
 """
 
 from __future__ import annotations
@@ -38,11 +40,13 @@ from mcwcm.exceptions import InvalidArgument, MissingDependency, SolverError
 
 from ..control.acceleration_problem import contact_wrench, fallback_acceleration
 from ..control.controller import FRICTION_SAFETY, Command, phase_terms, with_friction_safety
+from ..control.force_distribution import ForceDistributor
 from ..control.limits import JointLimits
 from ..control.motion_reference import MotionReference
 from ..control.qp_solver import QPSolution
 from ..control.qp_step import QPStep
 from ..control.tasks import TaskSettings
+from ..control.torques import ContactPoints, inverse_dynamics
 from .tsid_environment import tsid_python
 
 SERVER = Path(__file__).with_name("tsid_server.py")
@@ -80,6 +84,9 @@ class TSIDController:
         self.settings = settings or TaskSettings()
         self.contact_sets = with_friction_safety(contact_sets, friction_safety)
         self.limits = JointLimits(robot)
+        # for a tick TSID fails: the braking fallback's forces and torques, as our controllers make them
+        self._distributors = [ForceDistributor(cs) for cs in self.contact_sets]
+        self._points = [ContactPoints(cs) for cs in self.contact_sets]
         frames, phases, self._layout = self._setup(reference)
         s = self.settings
         tasks = {"com_gains": s.com_gains, "angular_momentum_gain": s.angular_momentum_gain, "posture_gains": s.posture_gains,
@@ -165,17 +172,27 @@ class TSIDController:
             "posture": (ref.posture, ref.posture_velocity, ref.posture_acceleration),
             "base": (ref.base.rotation, ref.base.velocity, ref.base.acceleration), "swings": swings}})
         solved = answer["status"] == 0  # eiquadprog's HQP_STATUS_OPTIMAL
-        qdd = answer["qdd"] if solved else fallback_acceleration(terms, ref.contacts)
+        status = "HQP_STATUS_OPTIMAL" if solved else f"HQP_STATUS_{answer['status']}"
+        ts = answer["time_s"]
+        timing = {"terms": shared_s + ts["problem"], "qp": ts["solve"], "forces": ts["readout"], "torques": 0.0}
+        if solved:
+            qdd, tau, forces, how = answer["qdd"], answer["tau"], self._forces(k, terms, answer["forces"]), "qp"
+        else:  # TSID's answer is not one: brake as our controllers do, with forces and torques to match
+            qdd = fallback_acceleration(terms, ref.contacts)
+            split = self._distributors[k].distribute_checked(contact_wrench(terms, qdd, self.robot.mass), terms.com)
+            forces, how = split.forces, split.status
+            tau = inverse_dynamics(self.robot, terms, qdd, self._points[k], forces)[6:]
+        wrench = contact_wrench(terms, qdd, self.robot.mass)
+        step = QPStep(qdd, wrench, forces if solved else None, QPSolution(qdd, np.zeros(0), np.zeros(0), None, solved, status, 0),
+                      tau if solved else None)
+        return Command(tau, qdd, forces, wrench, step, how, k, ref, terms, timing)
+
+    def _forces(self, k: int, terms, answer: dict) -> np.ndarray:
+        """TSID's contact forces (per Contact6d, Shape (4, 3) on its frame's axes) as ours, Shape (n, 3), world frame."""
         forces = np.zeros((len(self.contact_sets[k].contacts), 3))
         for name, surface, idx, R_rel in self._layout[k]:
-            local = answer["forces"][name]  # Shape (4, 3), the contact frame's axes (it moves with its link)
+            local = answer[name]  # the contact frame moves with its link
             if len(idx) == 2:
                 local = local[:2] + local[2:]
             forces[idx] = local @ (terms.placements[surface][0] @ R_rel).T
-        status = "HQP_STATUS_OPTIMAL" if solved else f"HQP_STATUS_{answer['status']}"
-        solution = QPSolution(qdd, np.zeros(0), np.zeros(0), None, solved, status, 0)
-        wrench = contact_wrench(terms, qdd, self.robot.mass)
-        step = QPStep(qdd, wrench, forces, solution, answer["tau"])
-        ts = answer["time_s"]
-        return Command(answer["tau"], qdd, forces, wrench, step, "qp", k, ref, terms,
-                       {"terms": shared_s + ts["problem"], "qp": ts["solve"], "forces": ts["readout"], "torques": 0.0})
+        return forces
