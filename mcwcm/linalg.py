@@ -20,6 +20,17 @@ def skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The cross product of two Shape (3,) vectors, a x b: `np.cross` for the one case a tick needs.
+
+    `np.cross` checks and broadcasts its arguments, which for two 3-vectors costs some ten times
+    the arithmetic.
+    """
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def span_and_complement(A: np.ndarray, rtol: float = RANK_RTOL) -> tuple[np.ndarray, np.ndarray]:
     """Orthonormal bases of the column space of A and of its orthogonal complement.
 

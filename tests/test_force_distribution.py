@@ -66,3 +66,35 @@ def test_bad_wrench_is_a_clear_error():
     cs = mcwcm.ContactSet([mcwcm.point_contact([0, 0, 0], [0, 0, 1], 0.8)])
     with pytest.raises(mcwcm.InvalidWrench, match="wrench"):
         distribute(cs, [0, 0, np.nan, 0, 0, 0], [0, 0, 0])
+
+
+def test_one_wrench_about_two_points_gets_the_same_forces_on_both_paths(rng):
+    """The distributor poses every wrench about its own fixed point: the same wrench written
+    about another point must give the same forces, cold (quadprog) and warm (the active set's map),
+    with the residual measured about the caller's point."""
+    from mcwcm.controllers.control.force_distribution import ForceDistributor
+    from mcwcm.linalg import cross3
+
+    for trial in range(40):
+        cs = random_contact_set(rng, int(rng.integers(2, 6)), FAMILIES[trial % len(FAMILIES)])
+        a, b = rng.normal(size=3), rng.normal(size=3) * 3
+        G = cs.wrench_generators(a)
+        warm = ForceDistributor(cs)
+        for _ in range(5):
+            w_a = G @ rng.exponential(size=G.shape[1]) * 100
+            w_b = w_a.copy()
+            w_b[3:] += cross3(a - b, w_a[:3])  # the moment about b
+            first, second = warm.distribute(w_a, a), warm.distribute(w_b, b)
+            cold = distribute(cs, w_b, b)
+            scale = 1e-7 * (1 + np.abs(w_a).max())
+            np.testing.assert_allclose(second.forces, first.forces, atol=scale)
+            np.testing.assert_allclose(cold.forces, first.forces, atol=scale)
+            assert second.status == cold.status == "ok" and second.residual <= 1e-9 * (1 + np.linalg.norm(w_b))
+
+
+def test_cross3_is_the_cross_product(rng):
+    from mcwcm.linalg import cross3
+
+    for _ in range(20):
+        u, v = rng.normal(size=3), rng.normal(size=3)
+        np.testing.assert_allclose(cross3(u, v), np.cross(u, v), rtol=1e-14, atol=1e-14)

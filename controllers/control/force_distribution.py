@@ -10,12 +10,14 @@ problem is strictly convex and well conditioned whatever the geometry.
 
 The equalities are taken on an orthonormal basis of their range when the contacts are degenerate
 (coplanar or collinear contacts make it rank-deficient), so a w in the cone is always feasible.
-quadprog solves the QP (dual active set, on the pyramid edges' weights, see `_solve`). A `ForceDistributor` serves many wrenches of
-one contact set, as a control loop does: it keeps the faces that were active at the last answer
-and first solves the KKT system on them, a single linear solve, accepting the result only when
-it meets every KKT condition (so it is the optimum exactly); otherwise quadprog runs. If w lies
-outside the cone by more than rounding, the nearest non-negative combination of the pyramid
-edges (NNLS) is returned with status ``"nearest"`` and its residual: the caller decides.
+quadprog solves the QP (dual active set, on the pyramid edges' weights, see `_solve`).
+
+A `ForceDistributor` serves many wrenches of one contact set, as a control loop does: it keeps the
+faces that were active at the last answer, whose KKT system makes the forces a linear map of the
+wrench (built once per active set), and accepts that map's result only when it meets every KKT
+condition (so it is the optimum exactly); otherwise quadprog runs. If w lies outside the cone by
+more than rounding, the nearest non-negative combination of the pyramid edges (NNLS) is returned
+with status ``"nearest"`` and its residual: the caller decides.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from scipy.optimize import nnls
 
 from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import InvalidWrench
-from mcwcm.linalg import skew
+from mcwcm.linalg import cross3, skew
 from mcwcm.validation import real_array
 
 #: ε of the edge-weight form's objective (quadprog's cold solve), relative to the force term.
@@ -104,8 +106,16 @@ def distribute(contact_set: ContactSet, wrench, point) -> ForceDistribution:
 class ForceDistributor:
     """`distribute` for one contact set, many wrenches (see the module docstring).
 
+    Every wrench is first moved to one fixed moment point, the contacts' centroid: the problem
+    is the same (the same forces make w about the caller's point and the moved w about the
+    centroid), and its matrices no longer depend on the caller's point, so they are built here
+    once, and an active set's solution map is built once when it is first met.
+
     Args:
         contact_set: The contacts.
+
+    Attributes:
+        point: Shape (3,), world frame: the moment point the problem is posed about.
     """
 
     def __init__(self, contact_set: ContactSet) -> None:
@@ -116,18 +126,32 @@ class ForceDistributor:
         contacts = list(contact_set)
         n = len(contacts)
         P = np.array([c.position for c in contacts])
+        self.point = P.mean(axis=0)  # lever arms no longer than the contacts' spread keep A well scaled
         self._sum = np.tile(np.eye(3), n)  # Shape (3, 3n): Σ f_i
         self._moment0 = np.hstack([skew(p) for p in P])  # Σ p_i x f_i, about the world origin, Shape (3, 3n)
         self._faces, self._face_owner = stacked_pyramid_faces(contact_set)
         self._edge_owner = contact_set.generator_owner
-        # moving the moment point is an invertible map of wrench space, so the rank is the same
-        # about every point: the range needs an SVD per call only for degenerate contacts
-        s = np.linalg.svd(self.equalities(np.zeros(3)), compute_uv=False)
+        self._A = self.equalities(self.point)  # Shape (6, 3n), fixed
+        s = np.linalg.svd(self._A, compute_uv=False)
         self._full_rank = bool(s[-1] > RANGE_RTOL * s[0])
         self._E = _edges_as_forces(contact_set)
+        self._G = self._A @ self._E  # [Υ; Γ] about `point`, Shape (6, N)
+        N = self._G.shape[1]
+        if self._full_rank:
+            self._range = None
+            A_eq = self._G
+        else:  # degenerate contacts: the equalities on an orthonormal basis Q of the range of G
+            Uq, sg, _ = np.linalg.svd(self._G, full_matrices=False)
+            self._range = Uq[:, sg > RANGE_RTOL * sg[0]]  # Shape (6, r)
+            A_eq = self._range.T @ self._G
+        self._n_eq = A_eq.shape[0]
+        self._qp_constraints = np.hstack([A_eq.T, np.eye(N)])  # quadprog's Cᵀ: equalities, then α >= 0
+        self._qp_zero = np.zeros(N)
+        self._edge_scale = np.linalg.norm(self._G, axis=0)
+        self._G_scaled = self._G / self._edge_scale
         H = self._E.T @ self._E  # Σ_i |f_i|² = αᵀ Eᵀ E α
         self._H_alpha = H + EDGE_DAMPING * np.trace(H) / H.shape[0] * np.eye(H.shape[0])
-        self._active: tuple | None = None  # the last answer's active set (`_active_set`)
+        self._active: _ActiveSet | None = None  # the last answer's active set
 
     def equalities(self, point: np.ndarray) -> np.ndarray:
         """Shape (6, 3n): the wrench of the forces (stacked) about `point`."""
@@ -147,24 +171,23 @@ class ForceDistributor:
 
     def distribute_checked(self, w: np.ndarray, point: np.ndarray) -> ForceDistribution:
         """`distribute` for arrays already known to be finite, Shape (6,) and (3,) (a control tick)."""
-        A = self.equalities(point)
+        d = point - self.point
+        w0 = w.copy()  # the same wrench about self.point: M + (point - self.point) x F
+        w0[3:] += cross3(d, w[:3])
         tol = RESIDUAL_TOL * (1.0 + np.linalg.norm(w))
-        if self._full_rank and self._active is not None:
-            found = self._on_active_set(A, w, tol, *self._active)
-            if found is not None:
-                f, residual = found
-                return ForceDistribution(f.reshape(-1, 3), "ok", residual, self.contact_set)
-        out = self._solve(A, w, tol)
-        self._active = self._active_set(out.forces) if out.status == "ok" else None
+        if self._active is not None:
+            f = self._active.forces(w0, tol)
+            if f is not None:
+                return ForceDistribution(f.reshape(-1, 3), "ok", _residual(self._A @ f - w0, d), self.contact_set)
+        out = self._solve(w0, d, tol)
+        self._active = self._active_set(out.forces) if out.status == "ok" and self._full_rank else None
         return out
 
-    def _active_set(self, forces: np.ndarray) -> tuple:
-        """An answer's active set, with the matrices `_on_active_set` needs (built once per set).
+    def _active_set(self, forces: np.ndarray) -> _ActiveSet | None:
+        """An answer's active set, with its solution map (see `_ActiveSet`); None when it has none.
 
         A contact carrying (to rounding) nothing is unloaded: all its faces are active, and
         they are dependent, so it leaves the linear system and is checked by its dual instead.
-        Returns (loaded columns, active faces on them, inactive faces, edges of unloaded contacts
-        or None).
         """
         norms = np.linalg.norm(forces, axis=1)
         unloaded = norms <= PYRAMID_FACE_TOL * (1.0 + norms.max())
@@ -172,75 +195,97 @@ class ForceDistributor:
         loaded_faces = ~unloaded[self._face_owner]
         active = (self._faces @ f <= PYRAMID_FACE_TOL * (1.0 + np.linalg.norm(f))) & loaded_faces
         cols = ~np.repeat(unloaded, 3)
-        edges = unloaded[self._edge_owner] if unloaded.any() else None
-        return cols, self._faces[active][:, cols], self._faces[~active & loaded_faces], edges
-
-    def _on_active_set(self, A: np.ndarray, w: np.ndarray, tol: float, cols: np.ndarray, Fa: np.ndarray,
-                       F_inactive: np.ndarray, unloaded_edges: np.ndarray | None) -> tuple | None:
-        """(forces, residual) if the last answer's active set holds; None when it does not.
-
-        With the loaded contacts' columns A_L and their active faces F_a, B = [A_L; F_a], the
-        KKT conditions on that set are f_L = Bᵀ y, B f_L = [w; 0], y = [λ; μ_a]. The answer is
-        the optimum exactly when μ_a >= 0, every inactive face holds, and each unloaded contact
-        i has no descent: A_iᵀ λ · e <= 0 for each edge e of its pyramid.
-        """
-        B = np.vstack([A[:, cols], Fa])
-        BBt = B @ B.T
-        rhs = np.concatenate([w, np.zeros(Fa.shape[0])])
+        B = np.vstack([self._A[:, cols], self._faces[active][:, cols]])
         try:
-            y = np.linalg.solve(BBt, rhs)
+            Y = np.linalg.solve(B @ B.T, np.eye(B.shape[0])[:, :6])
         except np.linalg.LinAlgError:
             return None
-        # y is a certificate only if it solves the system (B may have lost rank: then solve's
-        # answer can be anything, and the QP decides); B f - [w; 0] is that system's residual
-        error = BBt @ y - rhs
-        if not np.linalg.norm(error) <= tol:
-            return None
-        f = np.zeros(A.shape[1])
-        f[cols] = B.T @ y
-        scale = PYRAMID_FACE_TOL * (1.0 + np.abs(y).max())
-        if y[6:].min(initial=0.0) < -scale:
-            return None
-        if (F_inactive @ f).min(initial=0.0) < -PYRAMID_FACE_TOL * (1.0 + np.linalg.norm(f)):
-            return None
-        if unloaded_edges is not None:
-            descent = self._E.T @ (A.T @ y[:6])  # Shape (N,): each edge's A_iᵀ λ · e
-            if descent[unloaded_edges].max() > scale:
-                return None
-        return f, float(np.linalg.norm(error[:6]))
+        descent = (self._E.T @ self._A.T)[unloaded[self._edge_owner]] if unloaded.any() else None
+        return _ActiveSet(cols, B, Y, B.T @ Y, self._faces[~active & loaded_faces], descent)
 
-    def _solve(self, A: np.ndarray, w: np.ndarray, tol: float) -> ForceDistribution:
+    def _solve(self, w0: np.ndarray, d: np.ndarray, tol: float) -> ForceDistribution:
         """The QP by quadprog on the edge weights α >= 0 (f = E α), or NNLS outside the cone.
 
+        `w0` is the wrench about `point`, `d` the caller's point less `point` (for the residual).
         On the edge weights the inequalities are plain bounds, on which quadprog's dual active
         set never cycles (on the face form it can, with duplicate contacts). The objective gains
         `EDGE_DAMPING` |α|² to be strictly convex, which moves the forces by that much.
         """
-        G = A @ self._E  # [Υ; Γ] about `point`, Shape (6, N)
-        N = G.shape[1]
-        if self._full_rank:
-            A_eq, b_eq, in_range = G, w, True
+        G = self._G
+        if self._range is None:
+            b_eq, in_range = w0, True
         else:
-            Uq, s, _ = np.linalg.svd(G, full_matrices=False)
-            Q = Uq[:, s > RANGE_RTOL * s[0]]  # Shape (6, r): the range of G
-            A_eq, b_eq = Q.T @ G, Q.T @ w
-            in_range = np.linalg.norm(w - Q @ b_eq) <= tol
+            b_eq = self._range.T @ w0
+            in_range = np.linalg.norm(w0 - self._range @ b_eq) <= tol
         if in_range:
             try:
-                alpha = self._solve_qp(self._H_alpha, np.zeros(N), np.hstack([A_eq.T, np.eye(N)]),
-                                       np.concatenate([b_eq, np.zeros(N)]), A_eq.shape[0])[0]
+                alpha = self._solve_qp(self._H_alpha, self._qp_zero, self._qp_constraints,
+                                       np.concatenate([b_eq, self._qp_zero]), self._n_eq)[0]
             except ValueError:  # "constraints are inconsistent": w is outside the cone
                 alpha = None
             if alpha is not None and np.all(np.isfinite(alpha)):  # quadprog may give NaN when degenerate
                 alpha = np.maximum(alpha, 0.0)
-                residual = float(np.linalg.norm(G @ alpha - w))
+                residual = _residual(G @ alpha - w0, d)
                 if residual <= tol:
                     return ForceDistribution((self._E @ alpha).reshape(-1, 3), "ok", residual, self.contact_set)
-        scale = np.linalg.norm(G, axis=0)
-        alpha = nnls(G / scale, w)[0] / scale
-        residual = float(np.linalg.norm(G @ alpha - w))
+        alpha = nnls(self._G_scaled, w0)[0] / self._edge_scale
+        residual = _residual(G @ alpha - w0, d)
         return ForceDistribution((self._E @ alpha).reshape(-1, 3), "ok" if residual <= tol else "nearest", residual,
                                  self.contact_set)
+
+
+@dataclass(frozen=True, eq=False)
+class _ActiveSet:
+    """One active set of the distribution QP and the linear map it makes of the wrench.
+
+    With the loaded contacts' columns A_L of the equalities and their active faces F_a,
+    B = [A_L; F_a], the KKT conditions on that set are f_L = Bᵀ y, B f_L = [w; 0], y = [λ; μ_a]:
+    y = (B Bᵀ)⁻¹ [w; 0] = Y w and f_L = Bᵀ Y w, built once. The answer is the optimum exactly when
+    it solves that system (B may be near rank loss: then Y is not to be trusted), μ_a >= 0, every
+    inactive face holds, and each unloaded contact i has no descent: A_iᵀ λ · e <= 0 for each edge
+    e of its pyramid.
+
+    Attributes:
+        cols: Shape (3n,) bool: the loaded contacts' force components.
+        B: Shape (6 + a, loaded): the system.
+        Y: Shape (6 + a, 6): wrench -> multipliers.
+        K: Shape (loaded, 6): wrench -> loaded forces.
+        inactive: Shape (i, 3n): the loaded contacts' inactive faces.
+        descent: Shape (e, 6) or None: λ -> A_iᵀ λ · e for every edge of an unloaded contact.
+    """
+
+    cols: np.ndarray
+    B: np.ndarray
+    Y: np.ndarray
+    K: np.ndarray
+    inactive: np.ndarray
+    descent: np.ndarray | None
+
+    def forces(self, w: np.ndarray, tol: float) -> np.ndarray | None:
+        """Shape (3n,): the optimal stacked forces for `w` (about the distributor's point), or None."""
+        y = self.Y @ w
+        fl = self.K @ w
+        error = self.B @ fl
+        error[:6] -= w
+        if not np.linalg.norm(error) <= tol:
+            return None
+        scale = PYRAMID_FACE_TOL * (1.0 + np.abs(y).max())
+        if y[6:].min(initial=0.0) < -scale:
+            return None
+        f = np.zeros(self.cols.shape[0])
+        f[self.cols] = fl
+        if (self.inactive @ f).min(initial=0.0) < -PYRAMID_FACE_TOL * (1.0 + np.linalg.norm(f)):
+            return None
+        if self.descent is not None and (self.descent @ y[:6]).max() > scale:
+            return None
+        return f
+
+
+def _residual(r0: np.ndarray, d: np.ndarray) -> float:
+    """|r| for a wrench residual r0 about the distributor's point, measured about that point + d."""
+    r = r0.copy()
+    r[3:] -= cross3(d, r0[:3])
+    return float(np.linalg.norm(r))
 
 
 def _edges_as_forces(contact_set: ContactSet) -> np.ndarray:
