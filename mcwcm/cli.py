@@ -1,7 +1,7 @@
 """The ``mcwcm`` command: ``analyze``, ``demo``, ``scenario`` and ``bench``.
 
 Bad input prints one line, ``error: <what, naming the field>``, on stderr and exits with status 2;
-no traceback. A solver failure exits with status 3.
+no traceback. A solver failure exits with status 3; `mcwcm run` exits with 1 when the run falls or stops.
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ MAX_KNOTS = 100
 
 #: The output files each command writes, by the attribute argparse gives their flag, checked
 #: before the work starts (`mcwcm.output_paths`).
-_OUTPUT_FILES = {"scenario": ("html",), "plan": ("plot",), "bench": ("json", "plot")}
+_OUTPUT_FILES = {"scenario": ("html",), "plan": ("plot",), "bench": ("json", "plot"), "run": ("json",)}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -95,6 +95,15 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--knots", type=int, default=20, metavar="N", help=f"intervals per phase (default 20, 2 to {MAX_KNOTS})")
     pl.add_argument("--no-reach", action="store_true",
                     help="skip checking every knot by IK for its reach error (about 0.45 s per knot on Talos)")
+    r = sub.add_parser("run", help="one closed-loop run of a scenario: plan, then the WCM controller in a simulator")
+    r.add_argument("name", metavar="NAME|FILE", help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml)")
+    r.add_argument("--simulator", choices=("pinocchio", "mujoco"), default="pinocchio",
+                   help="pinocchio: contacts welded (nothing slips); mujoco: MuJoCo's own contact and friction (default pinocchio)")
+    r.add_argument("--controller", choices=("tracking",), default="tracking", help="tracking: follow the offline plan")
+    r.add_argument("--torque-limits", action="store_true", help="the simulated motors saturate at the URDF's effort limits")
+    r.add_argument("--cone", choices=("elliptic", "pyramidal"), default="elliptic", help="MuJoCo's friction cone (default elliptic)")
+    r.add_argument("--json", metavar="PATH", help="write the run's report as JSON")
+    r.add_argument("--out", metavar="DIR", help="write the control plot and the replay page here")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
     b.add_argument("--json", metavar="PATH", help="write the results as JSON")
     b.add_argument("--plot", metavar="PNG", help="write a log-log plot of time against generators")
@@ -115,6 +124,8 @@ def _check_outputs(args) -> None:
             writable_file(getattr(args, attr), f"--{attr}")
     if args.command == "demo":
         writable_folder(args.replay, "--out")
+    if args.command == "run" and args.out:
+        writable_folder(args.out, "--out")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -130,6 +141,8 @@ def main(argv: list[str] | None = None) -> int:
             return _scenario(args)
         if args.command == "plan":
             return _plan(args)
+        if args.command == "run":
+            return _run(args)
         from .benchmark import run_cli
 
         return run_cli(args)
@@ -175,6 +188,19 @@ def _plan(args) -> int:
                       log=lambda line: sys.stderr.write(line + "\n"))
     print(json.dumps(report) if args.json else plan_summary(report))
     return 0
+
+
+def _run(args) -> int:
+    from .controllers.pipeline.run_report import run_report, run_table
+
+    if args.cone != "elliptic" and args.simulator != "mujoco":
+        raise ConfigError("--cone is MuJoCo's: use --simulator mujoco")
+    report = run_report(args.name, args.simulator, args.torque_limits, args.cone, args.out,
+                        log=lambda line: sys.stderr.write(line + "\n"))
+    if args.json:
+        Path(args.json).write_text(json.dumps(report, indent=1))
+    print(run_table(report))
+    return 0 if report["completed"] and not report["fell"] else 1
 
 
 def _demo_motions(names, replay_dir: str, log) -> list[dict]:

@@ -304,3 +304,24 @@ def test_outputs_that_cannot_be_written_fail_before_any_work(command, where, tmp
     assert cli.main([*command, target]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"error: --{command[-1].lstrip('-')} "), err
+
+
+@pytest.mark.slow
+def test_run_in_mujoco_writes_the_report_and_exits_by_its_outcome(tmp_path, capsys):
+    pytest.importorskip("mujoco")
+    path = tmp_path / "run.json"
+    status = cli.main(["run", "wall-top", "--simulator", "mujoco", "--json", str(path)])
+    report = json.loads(path.read_text())
+    assert status == (0 if report["completed"] and not report["fell"] else 1)
+    assert report["simulator"] == "mujoco" and report["cone"] == "elliptic" and report["phases"]
+    if report["fell"]:  # a fall ends the run, and says what happened
+        assert not report["completed"] and ("leans on the scene" in report["stopped"] or "from its reference" in report["stopped"])
+    for p in report["phases"]:
+        assert {"name", "tracking_max_mm", "contact_margin_min", "slip_max_mm", "qp_failures"} <= set(p)
+        assert p["slip_max_mm"] is not None and p["slip_max_mm"] >= 0.0
+    assert "wall-top in mujoco" in capsys.readouterr().out
+
+
+def test_run_options_of_the_other_simulator_are_refused(capsys):
+    assert cli.main(["run", "wall-top", "--cone", "pyramidal"]) == 2
+    assert capsys.readouterr().err.strip() == "error: --cone is MuJoCo's: use --simulator mujoco"

@@ -67,13 +67,37 @@ def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False):
     return problem, plan
 
 
-def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
-                    duration: float | None = None) -> ClosedLoopRun:
-    """Simulate a controller along `plan` from the first stance (see `simulation.simulate`).
+#: The closed-loop simulators: welded contacts in Pinocchio, or MuJoCo's own contact and friction.
+SIMULATORS = ("pinocchio", "mujoco")
 
-    `formulation`: ``"wcm"`` or ``"forces"`` (`WholeBodyController`), or ``"tsid"`` (TSID itself,
-    `peers.TSIDController`; needs TSID's environment, and no torque limits).
+
+def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
+                    duration: float | None = None, simulator: str = "pinocchio", motor_limits: bool = False,
+                    cone: str = "elliptic", friction_scale: float = 1.0) -> ClosedLoopRun:
+    """Simulate a controller along `plan` from the first stance.
+
+    Args:
+        problem: The `PlanningProblem`.
+        plan: The `Plan` to track.
+        formulation: ``"wcm"`` or ``"forces"`` (`WholeBodyController`), or ``"tsid"`` (TSID
+            itself, `peers.TSIDController`; needs TSID's environment, and no torque limits).
+        torque_limits: The force-variable controller keeps its torques within the URDF's limits.
+        progress: Called with the fraction done.
+        duration: Seconds (default: the whole plan).
+        simulator: ``"pinocchio"`` (`simulation.welded.simulate`) or ``"mujoco"``
+            (`simulation.mujoco_sim.simulate_mujoco`).
+        motor_limits: The simulated motors saturate at the URDF's efforts (the controller is not
+            told: see `torque_limits` for one that plans within them).
+        cone: MuJoCo's friction cone (`mujoco_model`).
+        friction_scale: MuJoCo's μ times this.
+
+    Raises:
+        InvalidArgument: An unknown simulator, or an option the simulator does not have.
     """
+    if simulator not in SIMULATORS:
+        raise InvalidArgument(f"simulator must be one of {list(SIMULATORS)}, got {simulator!r}")
+    if simulator == "pinocchio" and (cone != "elliptic" or friction_scale != 1.0):
+        raise InvalidArgument("cone and friction_scale are MuJoCo's: use simulator='mujoco'")
     robot = problem.robot
     stances = [r.stance for r in problem.results]
     contact_sets = [r.contact_set for r in problem.results]
@@ -86,8 +110,15 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
         controller = WholeBodyController(robot, reference, contact_sets, formulation, torque_limits)
     t = time.perf_counter()
     try:
-        log = simulate(robot, controller, reference, contact_sets, problem.wcms,
-                       [p.name for p in problem.phases], duration, progress)
+        names = [p.name for p in problem.phases]
+        if simulator == "mujoco":
+            from ..simulation.mujoco_sim import simulate_mujoco
+
+            log = simulate_mujoco(robot, controller, reference, contact_sets, problem.scene, problem.wcms, names, duration,
+                                  progress, torque_limits_on=motor_limits, cone=cone, friction_scale=friction_scale)
+        else:
+            log = simulate(robot, controller, reference, contact_sets, problem.wcms, names, duration, progress,
+                           motor_limits=motor_limits)
     finally:
         if formulation == "tsid":
             controller.close()

@@ -38,6 +38,14 @@ class SimulationLog:
         frames: (time, q, {surface: (origin, force)}) every FRAME_EVERY steps, for the replay.
         phase_names: The phases' names.
         joint_names: The actuated joints' names.
+        simulator: ``"pinocchio"`` (welded contacts) or ``"mujoco"``.
+        slip: Shape (T,), metres: the largest tangential drift of a planned contact surface in
+            contact since it touched in its phase (MuJoCo; empty for the welded simulator, where
+            nothing can slip).
+        slip_surfaces: Per step, surface -> its drift (MuJoCo).
+        grazes: Shape (T,): the largest contact force on a link other than a surface, units of
+            the weight (MuJoCo; empty for the welded simulator).
+        fell: None, or (time, what happened) when the robot fell (MuJoCo).
     """
 
     times: list = field(default_factory=list)
@@ -62,6 +70,11 @@ class SimulationLog:
     phase_names: list = field(default_factory=list)
     joint_names: list = field(default_factory=list)
     stopped: tuple | None = None
+    simulator: str = "pinocchio"
+    slip: list = field(default_factory=list)
+    slip_surfaces: list = field(default_factory=list)
+    grazes: list = field(default_factory=list)
+    fell: tuple | None = None
 
     def record(self, t: float, q: np.ndarray, v: np.ndarray, command, tick_s: float, margins: dict, wcm_margin: float,
                torque_ratios: np.ndarray, slip_tol: float) -> None:
@@ -99,7 +112,7 @@ class SimulationLog:
     def arrays(self) -> None:
         """Turn the per-step lists into arrays (done once the run ends)."""
         for name in ("times", "q", "v", "qdd", "phase", "com", "com_reference", "wcm_margin", "contact_margin", "torque_ratio",
-                     "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts"):
+                     "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts", "slip", "grazes"):
             setattr(self, name, np.asarray(getattr(self, name)))
 
     @property
@@ -128,6 +141,8 @@ class SimulationLog:
                            "contact_margin_min": _finite(self.contact_margin[sel].min()),
                            "torque_ratio_max": float(ratios[j]), "torque_joint": self.joint_names[j],
                            "qp_failures": int((~self.solved[sel]).sum()),
+                           "slip_max_m": float(self.slip[sel].max()) if len(self.slip) else None,
+                           "graze_max": float(self.grazes[sel].max()) if len(self.grazes) else None,
                            "distribution_failures": int((~self.distribution_ok[sel]).sum())})
         return {"steps": len(self.times), "duration_s": float(self.times[-1] + DT) if len(self.times) else 0.0,
                 "tracking_error_max_m": float(self.tracking_error.max()),
@@ -135,6 +150,7 @@ class SimulationLog:
                 "contact_margin_min": _finite(self.contact_margin.min()), "violations": len(self.violations),
                 "qp_failures": int((~self.solved).sum()), "tick_ms_median": float(np.median(self.tick_s) * 1e3),
                 "stopped": None if self.stopped is None else {"time": self.stopped[0], "reason": self.stopped[1]},
+                "simulator": self.simulator, "fell": None if self.fell is None else {"time": self.fell[0], "reason": self.fell[1]},
                 "arrivals": self.arrivals, "phases": phases}
 
 

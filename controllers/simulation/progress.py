@@ -1,4 +1,4 @@
-"""A progress bar on stderr for long runs."""
+"""A progress bar on stderr for long runs, and the step counter that reports to it."""
 
 from __future__ import annotations
 
@@ -14,3 +14,23 @@ def print_progress(label: str):
             sys.stderr.write("\n")
         sys.stderr.flush()
     return show
+
+
+#: A simulation reports its progress every this many steps.
+PROGRESS_EVERY = 100
+
+
+def steps_with_progress(steps: int, progress=None):
+    """The step indices 0 .. steps - 1, reporting to `progress` (None: silent) as they go.
+
+    `progress` gets the fraction done every `PROGRESS_EVERY` steps and 1.0 once the loop ends
+    (also when the caller's loop breaks early).
+    """
+    try:
+        for i in range(steps):
+            yield i
+            if progress is not None and i % PROGRESS_EVERY == 0:
+                progress(i / steps)
+    finally:
+        if progress is not None:
+            progress(1.0)

@@ -24,7 +24,7 @@ from mcwcm.exceptions import InvalidArgument
 
 from ..control.torques import torque_limits
 from .log import DT, FRAME_EVERY, TICK_PARTS, SimulationLog
-from .progress import print_progress
+from .progress import print_progress, steps_with_progress
 from .surface_cones import cone_margins, surface_cones
 from .welds import CONTACT_KD, CONTACT_KP, ContactWelds
 
@@ -43,7 +43,7 @@ DIVERGED_SPEED = 100.0
 
 
 def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=None, duration: float | None = None,
-             progress=None, max_failed_ticks: int = MAX_FAILED_TICKS) -> SimulationLog:
+             progress=None, max_failed_ticks: int = MAX_FAILED_TICKS, motor_limits: bool = False) -> SimulationLog:
     """Run the controller in closed loop from the first stance at rest.
 
     Each step: switch the welds at a phase change (`_enter_phase`), tick the controller on the
@@ -62,6 +62,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
         progress: Called with the fraction done, every 100 steps (None: silent).
         max_failed_ticks: The run stops after this many consecutive ticks whose QP failed (the
             controller has no answer: with torque limits, the motors cannot make the motion).
+        motor_limits: The motors saturate at the URDF's effort limits (else any torque is applied).
     """
     import pinocchio as pin
 
@@ -75,7 +76,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
     log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
                         joint_names=[model.names[j] for j in range(2, model.njoints)])
     phase, cones, failed = -1, {}, 0
-    for i in range(steps):
+    for i in steps_with_progress(steps, progress):
         t = i * DT
         if reference.phase_at(t) != phase:
             phase = reference.phase_at(t)
@@ -83,7 +84,8 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
         t0 = time.perf_counter()
         command = controller.tick(t, q, v)
         tick_s = time.perf_counter() - t0
-        a, wrenches = welds.step(q, v, np.concatenate([np.zeros(6), command.tau]))
+        tau = np.clip(command.tau, -limits, limits) if motor_limits else command.tau
+        a, wrenches = welds.step(q, v, np.concatenate([np.zeros(6), tau]))
         wcm_margin = np.inf if wcms is None else wcms[phase].at(command.terms.com).margin(command.wrench) / weight
         log.record(t, q, v, command, tick_s, cone_margins(cones, wrenches, weight), wcm_margin,
                    np.abs(command.tau) / limits, SLIP_TOL)
@@ -96,10 +98,6 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
         if reason is not None:
             log.stopped = (t, reason)
             break
-        if progress is not None and i % 100 == 0:
-            progress(i / steps)
-    if progress is not None:
-        progress(1.0)
     log.arrays()
     return log
 

@@ -1,0 +1,195 @@
+"""Closed-loop simulation in MuJoCo: the same controller, torque-controlled, on independent physics.
+
+Every step the controller sees MuJoCo's state (mapped to Pinocchio's, `StateMap`) and returns
+joint torques, which drive MuJoCo's motors; MuJoCo's soft contacts with Coulomb friction decide
+what the robot does (`mujoco_model`). Nothing is welded: a foot can slip, a hand can slide off,
+the robot can fall. Contact switches follow the plan's times as in the welded simulator; a surface
+is *in contact* when MuJoCo reports a contact between its geom and the scene.
+
+Logged each step, besides what the welded simulator logs (`SimulationLog`):
+- **contact forces** MuJoCo computed, summed per surface into a wrench about the surface's origin
+  at the phase's start and checked against that surface's cone (its corner pyramids, true μ);
+- **slip**: per planned contact surface, the tangential drift (along the surface plane) of its
+  origin since the step it first touched in this phase;
+- **a fall**: a link other than a surface's leaning on the scene with more than `FALL_LOAD` of
+  the weight, or the CoM more than `FALL_DISTANCE` from its reference. A fall ends the run.
+  A lighter touch is logged (`SimulationLog.grazes`), not a fall: the stances themselves leave some
+  links touching the scene (the IK keeps the robot's mesh vertices out of the blocks, and MuJoCo's
+  convex hulls of those meshes reach up to 0.6 mm further: the wall top's left knee on the wall,
+  the chimney's forearms on its walls, the fingers beside a hand on the wall top).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from mcwcm.exceptions import InvalidArgument
+
+from ..control.torques import torque_limits
+from .log import DT, FRAME_EVERY, SimulationLog
+from .mujoco_model import TIMESTEP, build_model
+from .progress import steps_with_progress
+from .surface_cones import cone_margins, surface_cones
+from .welded import DIVERGED_SPEED, MAX_FAILED_TICKS, SLIP_TOL
+
+#: The CoM this far from its reference (metres) is a fall: the robot is no longer on the motion.
+FALL_DISTANCE = 0.10
+#: A link other than a surface's pressing on the scene with more than this share of the weight
+#: is a fall: the robot leans on something the plan did not give it. A link grazing the scene
+#: (the stances leave some within a millimetre) pushes with a few newtons at most.
+FALL_LOAD = 0.1
+
+
+def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None, phase_names=None,
+                    duration: float | None = None, progress=None, max_failed_ticks: int = MAX_FAILED_TICKS,
+                    torque_limits_on: bool = False, cone: str = "elliptic", friction_scale: float = 1.0) -> SimulationLog:
+    """Run the controller in MuJoCo from the first stance at rest (see the module docstring).
+
+    Args:
+        robot: The robot.
+        controller: A `WholeBodyController` (or TSID's) along `reference`, with torques.
+        reference: The `MotionReference`.
+        contact_sets: Per phase, the `ContactSet` the controller uses (true μ).
+        scene: The `Scene` the robot stands in.
+        wcms: Per phase, its WCM, for the logged margin of the commanded wrench (None: not logged).
+        phase_names: Per phase, its name.
+        duration: Seconds (default: the whole plan).
+        progress: Called with the fraction done, every 100 steps.
+        max_failed_ticks: The run stops after this many consecutive failed QP ticks.
+        torque_limits_on: The motors are limited to the URDF's efforts.
+        cone: MuJoCo's friction cone, ``"elliptic"`` or ``"pyramidal"`` (`mujoco_model`).
+        friction_scale: The scene's μ in MuJoCo times this (the controller keeps the true μ).
+
+    Returns:
+        The `SimulationLog`; its `slip` is per step, `fell` None or (time, what touched or how far).
+    """
+    import mujoco
+
+    if not getattr(controller, "torques", True):
+        raise InvalidArgument("the simulation drives the motors: make the controller with torques=True")
+    if abs(TIMESTEP - DT) > 1e-15:
+        raise InvalidArgument(f"the MuJoCo step ({TIMESTEP}) must be the control period ({DT})")
+    built = build_model(robot, scene, torque_limits_on, cone, friction_scale)
+    m, d, smap = built.model, built.data(), built.state_map
+    geom_surface = {g: s for s, g in built.surface_geoms.items()}
+    scene_geoms = set(built.block_geoms.values())
+    q0 = reference.stances[0].q.copy()
+    smap.to_mujoco(q0, np.zeros(robot.nv), d.qpos, d.qvel)
+    mujoco.mj_forward(m, d)
+    steps = round((reference.duration if duration is None else duration) / DT)
+    weight, limits = robot.weight, torque_limits(robot)
+    log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
+                        joint_names=[robot.model.names[j] for j in range(2, robot.model.njoints)], simulator="mujoco")
+    phase, cones, failed, anchors, origins = -1, {}, 0, {}, {}
+    force = np.zeros(6)
+    for i in steps_with_progress(steps, progress):
+        t = i * DT
+        q, v = smap.from_mujoco(d.qpos, d.qvel)
+        t0 = time.perf_counter()
+        command = controller.tick(t, q, v)
+        tick_s = time.perf_counter() - t0
+        placements = command.terms.placements  # every planned contact's, at the state the controller saw
+        if command.phase != phase:
+            phase = command.phase
+            origins = {s: placements[s][1].copy() for s in reference.contacts[phase]}
+            cones = surface_cones(contact_sets[phase], origins)
+            anchors = {}
+            _log_arrivals(robot, reference, phase, placements, t, log)
+        smap.controls(command.tau, d.ctrl)
+        mujoco.mj_step(m, d)
+        wrenches, touching, other = _contacts(mujoco, m, d, geom_surface, scene_geoms, origins, force)
+        slip = _slip(placements, reference.contacts[phase], touching, anchors)
+        log.slip.append(max(slip.values(), default=0.0))
+        log.slip_surfaces.append(slip)
+        margins = cone_margins({s: cones[s] for s in wrenches}, wrenches, weight)
+        wcm_margin = np.inf if wcms is None else wcms[phase].at(command.terms.com).margin(command.wrench) / weight
+        log.record(t, q, v, command, tick_s, margins, wcm_margin, np.abs(command.tau) / limits, SLIP_TOL)
+        if i % FRAME_EVERY == 0:
+            log.frames.append((t, q.copy(), {s: (origins[s], w[:3]) for s, w in wrenches.items() if s in origins}))
+        failed = 0 if command.solved else failed + 1
+        drift = float(np.linalg.norm(command.terms.com - command.reference.com))
+        log.grazes.append(max(other.values(), default=0.0) / weight)
+        leaning = {b: f for b, f in other.items() if f > FALL_LOAD * weight}
+        if leaning:
+            log.fell = (t, ", ".join(f"{b} leans on the scene with {f:.0f} N" for b, f in sorted(leaning.items())))
+        elif drift > FALL_DISTANCE:
+            log.fell = (t, f"the CoM is {drift * 1e3:.0f} mm from its reference")
+        reason = log.fell[1] if log.fell else _stop_reason(d, failed, max_failed_ticks, command)
+        if reason is not None:
+            log.stopped = (t, reason)
+            break
+    log.arrays()
+    return log
+
+
+def _contacts(mujoco, m, d, geom_surface: dict, scene_geoms: set, origins: dict, force: np.ndarray):
+    """This step's contacts, as (surface wrenches, surfaces touching, other links touching).
+
+    Surface -> wrench on the robot about its origin (world axes); the set of surfaces MuJoCo sees
+    touching; other link -> the magnitude of its contact force, N.
+    """
+    wrenches: dict = {}
+    touching, other = set(), {}
+    for i in range(d.ncon):
+        c = d.contact[i]
+        g1, g2 = int(c.geom1), int(c.geom2)
+        if g1 in scene_geoms:
+            robot_geom, sign = g2, 1.0  # MuJoCo's force acts on geom2 along the normal, which points from geom1 to geom2
+        elif g2 in scene_geoms:
+            robot_geom, sign = g1, -1.0
+        else:
+            continue
+        mujoco.mj_contactForce(m, d, i, force)
+        f = sign * (c.frame.reshape(3, 3).T @ force[:3])  # world frame, on the robot
+        surface = geom_surface.get(robot_geom)
+        if surface is None:
+            body = m.body(m.geom_bodyid[robot_geom]).name
+            other[body] = other.get(body, 0.0) + float(np.linalg.norm(f))
+            continue
+        touching.add(surface)
+        origin = origins.get(surface)
+        if origin is None:  # a surface the phase does not plan: its touch is logged, not checked
+            continue
+        w = wrenches.setdefault(surface, np.zeros(6))
+        w[:3] += f
+        w[3:] += np.cross(c.pos - origin, f)
+    return wrenches, touching, other
+
+
+def _slip(placements: dict, planned, touching: set, anchors: dict) -> dict:
+    """Planned surface in contact -> its tangential drift (m) since it first touched in this phase.
+
+    `placements`: surface -> (rotation, position), world frame, at this step's state.
+    """
+    out = {}
+    for s in planned:
+        if s not in touching:
+            continue
+        R, p = placements[s]
+        anchor = anchors.setdefault(s, p.copy())
+        d = p - anchor
+        n = R[:, 2]
+        out[s] = float(np.linalg.norm(d - (d @ n) * n))
+    return out
+
+
+def _log_arrivals(robot, reference, k: int, placements: dict, t: float, log: SimulationLog) -> None:
+    """At a phase start: how far each arriving surface is from where stance k puts it."""
+    if k == 0:
+        return
+    for s in reference.contacts[k]:
+        if s in reference.contacts[k - 1]:
+            continue
+        target = robot.frame_placement(reference.stances[k].q, s)[1]
+        log.arrivals.append({"time": t, "surface": s, "position_error": float(np.linalg.norm(placements[s][1] - target)),
+                             "speed": None})
+
+
+def _stop_reason(d, failed: int, max_failed_ticks: int, command) -> str | None:
+    if failed >= max_failed_ticks:
+        return f"the QP failed {failed} ticks in a row ({command.step.status})"
+    if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))) or np.abs(d.qvel).max() > DIVERGED_SPEED:
+        return f"the state diverged (largest speed {np.abs(d.qvel).max():.3g})"
+    return None

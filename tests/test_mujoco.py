@@ -1,0 +1,133 @@
+"""MuJoCo as independent physics: the same robot as Pinocchio's, a stance it holds, a slip it reports."""
+
+import numpy as np
+import pytest
+
+import mcwcm
+
+mujoco = pytest.importorskip("mujoco", reason="the MuJoCo simulator needs mujoco (pip install mujoco)")
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def wall_top_model(wall_top_problem):
+    from mcwcm.controllers.simulation.mujoco_model import build_model
+
+    problem, _ = wall_top_problem
+    return problem, build_model(problem.robot, problem.scene)
+
+
+def _random_q(robot, rng):
+    m = robot.model
+    q = robot.q_reference.copy()
+    q[:3] = rng.normal(size=3) * 0.3
+    quat = rng.normal(size=4)
+    q[3:7] = quat / np.linalg.norm(quat)
+    lo, hi = m.lowerPositionLimit[7:], m.upperPositionLimit[7:]
+    q[7:] = lo + rng.random(lo.shape) * (hi - lo)
+    return q
+
+
+def test_the_same_q_and_v_give_the_same_com_frames_velocities_and_contact_points(wall_top_model, rng):
+    """Random states within the joint limits: MuJoCo's CoM, every link's pose and velocity, and
+    every surface's contact points agree with Pinocchio's to 1e-6 (m, rad, m/s)."""
+    import pinocchio as pin
+
+    problem, built = wall_top_model
+    robot, m, d = problem.robot, built.model, built.data()
+    for _ in range(10):
+        q, v = _random_q(robot, rng), rng.normal(size=robot.nv)
+        built.state_map.to_mujoco(q, v, d.qpos, d.qvel)
+        mujoco.mj_forward(m, d)
+        back_q, back_v = built.state_map.from_mujoco(d.qpos, d.qvel)
+        np.testing.assert_allclose(back_q, q, atol=1e-12)
+        np.testing.assert_allclose(back_v, v, atol=1e-12)
+        np.testing.assert_allclose(d.subtree_com[1], robot.com(q), atol=1e-6)
+        pin.forwardKinematics(robot.model, robot.data, q, v)
+        pin.updateFramePlacements(robot.model, robot.data)
+        compared = 0
+        for b in range(1, m.nbody):
+            name = m.body(b).name
+            fid = robot.model.getFrameId(name)
+            M = robot.data.oMf[fid]
+            np.testing.assert_allclose(d.xpos[b], M.translation, atol=1e-6, err_msg=name)
+            np.testing.assert_allclose(d.xmat[b].reshape(3, 3), M.rotation, atol=1e-6, err_msg=name)
+            velocity = np.zeros(6)  # MuJoCo: (angular, linear) at the body's frame, world axes
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_XBODY, b, velocity, 0)
+            ours = pin.getFrameVelocity(robot.model, robot.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            np.testing.assert_allclose(velocity[3:], ours.linear, atol=1e-6, err_msg=name)
+            np.testing.assert_allclose(velocity[:3], ours.angular, atol=1e-6, err_msg=name)
+            compared += 1
+        assert compared == m.nbody - 1 == 33
+        for surface, g in built.surface_geoms.items():
+            corners, normal = robot.surface_corners(q, surface), robot.frame_placement(q, surface)[0][:, 2]
+            np.testing.assert_allclose(_geom_contact_points(m, d, g, robot.surface(surface), normal), corners, atol=1e-6,
+                                       err_msg=surface)
+
+
+def _geom_contact_points(m, d, g, surface, normal):
+    """The points of a surface's geom that touch: a box's outer-face corners, or a capsule's outer
+    line (its axis moved EDGE_RADIUS along the surface's normal)."""
+    from mcwcm.controllers.simulation.mujoco_model import EDGE_RADIUS
+
+    R, p, size = d.geom_xmat[g].reshape(3, 3), d.geom_xpos[g], m.geom_size[g]
+    if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE:
+        return np.array([p + size[1] * R[:, 2], p - size[1] * R[:, 2]]) + EDGE_RADIUS * normal  # MuJoCo: z from "to" to "from"
+    signs = np.sign(surface.corners[:, :2] - surface.corners[:, :2].mean(axis=0))
+    local = np.column_stack([signs * size[:2], np.full(len(signs), size[2])])
+    return local @ R.T + p
+
+
+def _hold(problem, seconds, friction_scale=1.0, cone="elliptic"):
+    """The first stance of the wall top held for `seconds` (a plan that keeps the CoM still), in MuJoCo."""
+    from mcwcm.controllers.control.controller import WholeBodyController
+    from mcwcm.controllers.control.motion_reference import MotionReference
+    from mcwcm.controllers.planning.plan import Plan
+    from mcwcm.controllers.simulation.mujoco_sim import simulate_mujoco
+
+    robot, first = problem.robot, problem.results[0]
+    c = first.stance.com
+    still = np.zeros((2, 3))
+    plan = Plan(times=np.array([0.0, seconds]), com=np.array([c, c]), com_velocity=still, com_acceleration=still,
+                jerk=np.zeros((1, 3)), angular_momentum_rate=still, durations=np.array([seconds]),
+                phase_of_knot=np.array([0, 0]), cost=0.0, margins=np.zeros(1))
+    reference = MotionReference(robot, [first.stance], plan)
+    controller = WholeBodyController(robot, reference, [first.contact_set])
+    return simulate_mujoco(robot, controller, reference, [first.contact_set], problem.scene, duration=seconds,
+                           friction_scale=friction_scale, cone=cone)
+
+
+def test_a_static_stance_holds_in_mujoco(wall_top_problem):
+    """Both feet (one on the incline) for 0.5 s, nothing welded: no fall, no failed tick, the feet
+    stay put and the CoM where it was, and MuJoCo's contact forces stay inside the true cones."""
+    problem, _ = wall_top_problem
+    log = _hold(problem, 0.5)
+    s = log.summary()
+    assert log.stopped is None and log.fell is None and s["steps"] == 500
+    assert s["qp_failures"] == 0
+    assert log.slip.max() < 0.5e-3  # metres
+    assert s["tracking_error_max_m"] < 2e-3
+    assert s["contact_margin_min"] > -0.01  # units of the weight
+    assert {"left_sole", "right_sole"} <= set(log.slip_surfaces[-1])  # both feet touch at the end
+
+
+def test_too_little_friction_is_reported_as_slip(wall_top_problem):
+    """The same stance on a scene with a fifth of its μ (0.16 against the 0.8 the controller plans
+    with): the foot on the incline must slide, and the log says so instead of hiding it."""
+    problem, _ = wall_top_problem
+    log = _hold(problem, 0.5, friction_scale=0.2)
+    assert log.slip.max() > 5e-3 or log.fell is not None
+    assert log.slip.max() > 1e-3
+    held = _hold(problem, 0.1)
+    assert held.slip.max() < 0.2 * log.slip[:100].max() + 1e-4  # the slip is the friction's doing
+
+
+def test_bad_mujoco_settings_are_clear_errors(wall_top_problem):
+    from mcwcm.controllers.simulation.mujoco_model import build_model
+
+    problem, _ = wall_top_problem
+    with pytest.raises(mcwcm.InvalidArgument, match="cone must be one of"):
+        build_model(problem.robot, problem.scene, cone="square")
+    with pytest.raises(mcwcm.InvalidArgument, match="friction_scale must be a number > 0"):
+        build_model(problem.robot, problem.scene, friction_scale=0.0)
