@@ -102,6 +102,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--controller", choices=("tracking",), default="tracking", help="tracking: follow the offline plan")
     r.add_argument("--torque-limits", action="store_true", help="the simulated motors saturate at the URDF's effort limits")
     r.add_argument("--cone", choices=("elliptic", "pyramidal"), default="elliptic", help="MuJoCo's friction cone (default elliptic)")
+    r.add_argument("--phase-duration", type=_finite, metavar="S",
+                   help="seconds per contact phase where the scenario gives none (default 1; 0.2 to 20)")
     r.add_argument("--json", metavar="PATH", help="write the run's report as JSON")
     r.add_argument("--out", metavar="DIR", help="write the control plot and the replay page here")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
@@ -190,13 +192,20 @@ def _plan(args) -> int:
     return 0
 
 
+#: `mcwcm run --phase-duration` limits, seconds: below 0.2 s a phase asks accelerations no motor
+#: makes; above 20 s a run of six phases takes minutes of simulation for nothing new.
+MIN_PHASE_DURATION, MAX_PHASE_DURATION = 0.2, 20.0
+
+
 def _run(args) -> int:
     from .controllers.pipeline.run_report import run_report, run_table
 
     if args.cone != "elliptic" and args.simulator != "mujoco":
         raise ConfigError("--cone is MuJoCo's: use --simulator mujoco")
+    if args.phase_duration is not None and not MIN_PHASE_DURATION <= args.phase_duration <= MAX_PHASE_DURATION:
+        raise ConfigError(f"--phase-duration must be {MIN_PHASE_DURATION:g} to {MAX_PHASE_DURATION:g} s, got {args.phase_duration:g}")
     report = run_report(args.name, args.simulator, args.torque_limits, args.cone, args.out,
-                        log=lambda line: sys.stderr.write(line + "\n"))
+                        log=lambda line: sys.stderr.write(line + "\n"), phase_duration=args.phase_duration)
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     print(run_table(report))

@@ -325,3 +325,8 @@ def test_run_in_mujoco_writes_the_report_and_exits_by_its_outcome(tmp_path, caps
 def test_run_options_of_the_other_simulator_are_refused(capsys):
     assert cli.main(["run", "wall-top", "--cone", "pyramidal"]) == 2
     assert capsys.readouterr().err.strip() == "error: --cone is MuJoCo's: use --simulator mujoco"
+
+
+def test_run_refuses_a_phase_duration_out_of_range(capsys):
+    assert cli.main(["run", "wall-top", "--phase-duration", "0.01"]) == 2
+    assert capsys.readouterr().err.strip() == "error: --phase-duration must be 0.2 to 20 s, got 0.01"

@@ -131,3 +131,14 @@ def test_bad_mujoco_settings_are_clear_errors(wall_top_problem):
         build_model(problem.robot, problem.scene, cone="square")
     with pytest.raises(mcwcm.InvalidArgument, match="friction_scale must be a number > 0"):
         build_model(problem.robot, problem.scene, friction_scale=0.0)
+
+
+def test_a_hands_fingers_belong_to_the_hand_not_to_a_fall(wall_top_model):
+    """The bodies under a surface's body in MuJoCo's tree (the grippers' fingers) are carried by it:
+    their touches are the end effector's, so they never count as a fall; the thighs are not."""
+    from mcwcm.controllers.simulation.mujoco_sim import _carried_bodies
+
+    _, built = wall_top_model
+    m = built.model
+    carried = _carried_bodies(m, {int(m.geom_bodyid[g]) for g in built.surface_geoms.values()})
+    assert carried == {"gripper_left_motor_double_link", "gripper_right_motor_double_link"}

@@ -57,12 +57,16 @@ class ClosedLoopRun:
         return self.formulation + (" + torque limits" if self.torque_limits else "")
 
 
-def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False):
-    """The scenario's planning problem and its CoM plan: (problem, plan)."""
-    from ..planning.com_planner import PlannerOptions
-    from .scenario_plan import planning_problem
+def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False, duration: float | None = None):
+    """The scenario's planning problem and its CoM plan: (problem, plan).
 
-    problem = planning_problem(name, with_visuals=with_visuals)
+    `duration`: each phase's seconds, where the scenario does not give its own (None: the
+    default, `scenario_plan.PHASE_DURATION`).
+    """
+    from ..planning.com_planner import PlannerOptions
+    from .scenario_plan import PHASE_DURATION, planning_problem
+
+    problem = planning_problem(name, PHASE_DURATION if duration is None else duration, with_visuals=with_visuals)
     plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
     return problem, plan
 

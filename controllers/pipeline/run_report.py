@@ -18,7 +18,7 @@ from .plot import plot_runs
 
 
 def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = False, cone: str = "elliptic",
-               out_dir=None, progress=None, log=None) -> dict:
+               out_dir=None, progress=None, log=None, phase_duration: float | None = None) -> dict:
     """Plan and run one scenario; the report `mcwcm run` prints (see the module docstring).
 
     Args:
@@ -30,6 +30,7 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
             (None: no files).
         progress: Called with the simulation's fraction done.
         log: Called with progress lines.
+        phase_duration: Seconds per phase where the scenario gives none (None: the default).
 
     Returns:
         ``completed``, ``fell``, ``stopped`` (None or a reason), ``phases`` (``name``,
@@ -39,7 +40,7 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
     """
     say = log or (lambda line: None)
     with_visuals = out_dir is not None
-    problem, plan = prepare(name, log=log, with_visuals=with_visuals)
+    problem, plan = prepare(name, log=log, with_visuals=with_visuals, duration=phase_duration)
     say(f"closed loop in {simulator}: {problem.name}, {plan.durations.sum():.1f} s")
     run = run_closed_loop(problem, plan, progress=progress, simulator=simulator, motor_limits=motor_limits,
                           cone=cone if simulator == "mujoco" else "elliptic")
@@ -54,7 +55,8 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
               "cone": cone if simulator == "mujoco" else None,
               "completed": stopped is None, "fell": s["fell"] is not None,
               "stopped": None if stopped is None else f"at {stopped['time']:.3f} s: {stopped['reason']}",
-              "phases": phases, "planned_s": float(plan.durations.sum()), "simulated_s": s["duration_s"],
+              "phases": phases, "phase_durations_s": plan.durations.tolist(), "planned_s": float(plan.durations.sum()),
+              "simulated_s": s["duration_s"],
               "wall_s": run.wall_s, "real_time_factor": s["duration_s"] / run.wall_s if run.wall_s > 0 else None,
               "tick_ms_median": s["tick_ms_median"], "qp_failures": s["qp_failures"], "violations": s["violations"]}
     if out_dir is not None:

@@ -13,6 +13,8 @@ Logged each step, besides what the welded simulator logs (`SimulationLog`):
   origin since the step it first touched in this phase;
 - **a fall**: a link other than a surface's leaning on the scene with more than `FALL_LOAD` of
   the weight, or the CoM more than `FALL_DISTANCE` from its reference. A fall ends the run.
+  Links a surface's link carries (a hand's fingers) belong to that end effector: their touches
+  are logged with the grazes, never a fall.
   A lighter touch is logged (`SimulationLog.grazes`), not a fall: the stances themselves leave some
   links touching the scene (the IK keeps the robot's mesh vertices out of the blocks, and MuJoCo's
   convex hulls of those meshes reach up to 0.6 mm further: the wall top's left knee on the wall,
@@ -74,6 +76,7 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
     built = build_model(robot, scene, torque_limits_on, cone, friction_scale)
     m, d, smap = built.model, built.data(), built.state_map
     geom_surface = {g: s for s, g in built.surface_geoms.items()}
+    carried = _carried_bodies(m, {int(m.geom_bodyid[g]) for g in built.surface_geoms.values()})
     scene_geoms = set(built.block_geoms.values())
     q0 = reference.stances[0].q.copy()
     smap.to_mujoco(q0, np.zeros(robot.nv), d.qpos, d.qvel)
@@ -111,7 +114,7 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
         failed = 0 if command.solved else failed + 1
         drift = float(np.linalg.norm(command.terms.com - command.reference.com))
         log.grazes.append(max(other.values(), default=0.0) / weight)
-        leaning = {b: f for b, f in other.items() if f > FALL_LOAD * weight}
+        leaning = {b: f for b, f in other.items() if f > FALL_LOAD * weight and b not in carried}
         if leaning:
             log.fell = (t, ", ".join(f"{b} leans on the scene with {f:.0f} N" for b, f in sorted(leaning.items())))
         elif drift > FALL_DISTANCE:
@@ -156,6 +159,18 @@ def _contacts(mujoco, m, d, geom_surface: dict, scene_geoms: set, origins: dict,
         w[:3] += f
         w[3:] += np.cross(c.pos - origin, f)
     return wrenches, touching, other
+
+
+def _carried_bodies(m, surface_bodies: set) -> set:
+    """The names of the bodies below a surface's body in MuJoCo's tree (a hand's fingers)."""
+    out = set()
+    for b in range(1, m.nbody):
+        a = int(m.body_parentid[b])
+        while a > 0 and a not in surface_bodies:
+            a = int(m.body_parentid[a])
+        if a > 0 and b not in surface_bodies:
+            out.add(m.body(b).name)
+    return out
 
 
 def _slip(placements: dict, planned, touching: set, anchors: dict) -> dict:
