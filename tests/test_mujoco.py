@@ -133,12 +133,15 @@ def test_bad_mujoco_settings_are_clear_errors(wall_top_problem):
         build_model(problem.robot, problem.scene, friction_scale=0.0)
 
 
-def test_a_hands_fingers_belong_to_the_hand_not_to_a_fall(wall_top_model):
-    """The bodies under a surface's body in MuJoCo's tree (the grippers' fingers) are carried by it:
-    their touches are the end effector's, so they never count as a fall; the thighs are not."""
-    from mcwcm.controllers.simulation.mujoco_sim import _carried_bodies
+def test_the_links_a_stance_may_touch_with_are_not_a_fall(wall_top_model):
+    """The bodies under a surface's body in MuJoCo's tree (the grippers' fingers) and the two above
+    it (wrist and forearm, ankle and shin) may touch the scene as the stances do; the thighs, the
+    upper arms and the torso may not."""
+    from mcwcm.controllers.simulation.mujoco_sim import _carried_bodies, _neighbour_bodies
 
     _, built = wall_top_model
     m = built.model
-    carried = _carried_bodies(m, {int(m.geom_bodyid[g]) for g in built.surface_geoms.values()})
-    assert carried == {"gripper_left_motor_double_link", "gripper_right_motor_double_link"}
+    surface_bodies = {int(m.geom_bodyid[g]) for g in built.surface_geoms.values()}
+    assert _carried_bodies(m, surface_bodies) == {"gripper_left_motor_double_link", "gripper_right_motor_double_link"}
+    assert _neighbour_bodies(m, surface_bodies) == {f"{limb}_{side}_{i}_link" for side in ("left", "right")
+                                                   for limb, i in (("arm", 6), ("arm", 5), ("leg", 5), ("leg", 4))}

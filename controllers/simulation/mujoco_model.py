@@ -192,6 +192,9 @@ def build_model(robot, scene, torque_limits: bool = False, cone: str = "elliptic
         g.condim = 3
     for j in spec.joints:
         j.damping, j.armature, j.frictionloss = [0.0, 0.0, 0.0], 0.0, 0.0
+        # MuJoCo's URDF reader turns each <limit effort> into a clamp on the joint's actuator force;
+        # the motors below carry the limits (or none), so the joints do not clamp a second time
+        j.actfrclimited = mujoco.mjtLimited.mjLIMITED_FALSE
     surface_names = []
     for s in robot.surfaces.values():
         fid = robot.frame_id(s.name)

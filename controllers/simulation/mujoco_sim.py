@@ -13,8 +13,10 @@ Logged each step, besides what the welded simulator logs (`SimulationLog`):
   origin since the step it first touched in this phase;
 - **a fall**: a link other than a surface's leaning on the scene with more than `FALL_LOAD` of
   the weight, or the CoM more than `FALL_DISTANCE` from its reference. A fall ends the run.
-  Links a surface's link carries (a hand's fingers) belong to that end effector: their touches
-  are logged with the grazes, never a fall.
+  Links a surface's link carries (a hand's fingers) belong to that end effector, and the
+  `NEIGHBOUR_LINKS` links before it (wrist and forearm, ankle and shin) are where the stances
+  themselves may touch the scene (`robots.stance_problem.PUSH_DEPTH`): their touches are logged
+  with the grazes, never a fall.
   A lighter touch is logged (`SimulationLog.grazes`), not a fall: the stances themselves leave some
   links touching the scene (the IK keeps the robot's mesh vertices out of the blocks, and MuJoCo's
   convex hulls of those meshes reach up to 0.6 mm further: the wall top's left knee on the wall,
@@ -28,6 +30,7 @@ import time
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument
+from mcwcm.robots.stance_problem import NEIGHBOUR_LINKS
 
 from ..control.torques import torque_limits
 from .log import DT, FRAME_EVERY, SimulationLog
@@ -76,7 +79,8 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
     built = build_model(robot, scene, torque_limits_on, cone, friction_scale)
     m, d, smap = built.model, built.data(), built.state_map
     geom_surface = {g: s for s, g in built.surface_geoms.items()}
-    carried = _carried_bodies(m, {int(m.geom_bodyid[g]) for g in built.surface_geoms.values()})
+    surface_bodies = {int(m.geom_bodyid[g]) for g in built.surface_geoms.values()}
+    end_effectors = _carried_bodies(m, surface_bodies) | _neighbour_bodies(m, surface_bodies)
     scene_geoms = set(built.block_geoms.values())
     q0 = reference.stances[0].q.copy()
     smap.to_mujoco(q0, np.zeros(robot.nv), d.qpos, d.qvel)
@@ -114,7 +118,7 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
         failed = 0 if command.solved else failed + 1
         drift = float(np.linalg.norm(command.terms.com - command.reference.com))
         log.grazes.append(max(other.values(), default=0.0) / weight)
-        leaning = {b: f for b, f in other.items() if f > FALL_LOAD * weight and b not in carried}
+        leaning = {b: f for b, f in other.items() if f > FALL_LOAD * weight and b not in end_effectors}
         if leaning:
             log.fell = (t, ", ".join(f"{b} leans on the scene with {f:.0f} N" for b, f in sorted(leaning.items())))
         elif drift > FALL_DISTANCE:
@@ -170,6 +174,19 @@ def _carried_bodies(m, surface_bodies: set) -> set:
             a = int(m.body_parentid[a])
         if a > 0 and b not in surface_bodies:
             out.add(m.body(b).name)
+    return out
+
+
+def _neighbour_bodies(m, surface_bodies: set) -> set:
+    """The names of the `NEIGHBOUR_LINKS` bodies above each surface's body in MuJoCo's tree."""
+    out = set()
+    for b in surface_bodies:
+        a = int(m.body_parentid[b])
+        for _ in range(NEIGHBOUR_LINKS):
+            if a <= 1:  # the world or the free-floating base
+                break
+            out.add(m.body(a).name)
+            a = int(m.body_parentid[a])
     return out
 
 
