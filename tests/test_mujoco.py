@@ -79,14 +79,14 @@ def _geom_contact_points(m, d, g, surface, normal):
     return local @ R.T + p
 
 
-def _hold(problem, seconds, friction_scale=1.0, cone="elliptic"):
-    """The first stance of the wall top held for `seconds` (a plan that keeps the CoM still), in MuJoCo."""
+def _hold(problem, seconds, friction_scale=1.0, cone="elliptic", stance=0):
+    """A stance of the wall top (the first by default) held for `seconds` (a plan that keeps the CoM still), in MuJoCo."""
     from mcwcm.controllers.control.controller import WholeBodyController
     from mcwcm.controllers.control.motion_reference import MotionReference
     from mcwcm.controllers.planning.plan import Plan
     from mcwcm.controllers.simulation.mujoco_sim import simulate_mujoco
 
-    robot, first = problem.robot, problem.results[0]
+    robot, first = problem.robot, problem.results[stance]
     c = first.stance.com
     still = np.zeros((2, 3))
     plan = Plan(times=np.array([0.0, seconds]), com=np.array([c, c]), com_velocity=still, com_acceleration=still,
@@ -110,6 +110,18 @@ def test_a_static_stance_holds_in_mujoco(wall_top_problem):
     assert s["tracking_error_max_m"] < 2e-3
     assert s["contact_margin_min"] > -0.01  # units of the weight
     assert {"left_sole", "right_sole"} <= set(log.slip_surfaces[-1])  # both feet touch at the end
+
+
+def test_a_stance_on_a_foot_and_both_hands_holds_in_mujoco(wall_top_problem):
+    """The wall top's second stance (the inclined foot and both hands on the wall top) for 0.5 s:
+    the hands carry their share (it failed within 80 ms while MuJoCo clamped the wrists' torques
+    at their effort limits)."""
+    problem, _ = wall_top_problem
+    log = _hold(problem, 0.5, stance=1)
+    s = log.summary()
+    assert log.stopped is None and log.fell is None and s["qp_failures"] == 0
+    assert log.slip.max() < 3e-3 and s["tracking_error_max_m"] < 2e-3
+    assert {"right_sole", "left_hand", "right_hand"} <= set(log.slip_surfaces[-1])
 
 
 def test_too_little_friction_is_reported_as_slip(wall_top_problem):
@@ -145,3 +157,36 @@ def test_the_links_a_stance_may_touch_with_are_not_a_fall(wall_top_model):
     assert _carried_bodies(m, surface_bodies) == {"gripper_left_motor_double_link", "gripper_right_motor_double_link"}
     assert _neighbour_bodies(m, surface_bodies) == {f"{limb}_{side}_{i}_link" for side in ("left", "right")
                                                    for limb, i in (("arm", 6), ("arm", 5), ("leg", 5), ("leg", 4))}
+
+
+def test_the_same_dynamics_and_every_torque_reaches_its_joint_unclamped(wall_top_model, rng):
+    """Mass matrix and gravity torques agree with Pinocchio's to rounding, and τ written through
+    the state map arrives at each joint as it is: MuJoCo's URDF reader clamps a joint's actuator
+    force at its effort limit unless told not to, which once made the "unlimited" motors limited."""
+    import pinocchio as pin
+
+    problem, built = wall_top_model
+    robot, m, d = problem.robot, built.model, built.data()
+    q = _random_q(robot, rng)
+    built.state_map.to_mujoco(q, np.zeros(robot.nv), d.qpos, d.qvel)
+    tau = 50.0 * rng.normal(size=robot.nv - 6)  # well above the wrists' 3 N m limits
+    built.state_map.controls(tau, d.ctrl)
+    mujoco.mj_forward(m, d)
+    joints = built.state_map.qvel_index
+    np.testing.assert_allclose(d.qfrc_actuator[joints], tau, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(d.qfrc_bias[joints], pin.rnea(robot.model, robot.data, q, np.zeros(robot.nv), np.zeros(robot.nv))[6:],
+                               atol=1e-9)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    ours = pin.crba(robot.model, robot.data, q)
+    ours = np.triu(ours) + np.triu(ours, 1).T
+    np.testing.assert_allclose(M[np.ix_(joints, joints)], ours[6:, 6:], atol=1e-9)
+    from mcwcm.controllers.simulation.mujoco_model import build_model
+
+    limited = build_model(robot, problem.scene, torque_limits=True)
+    dl = limited.data()
+    limited.state_map.to_mujoco(q, np.zeros(robot.nv), dl.qpos, dl.qvel)
+    limited.state_map.controls(tau, dl.ctrl)
+    mujoco.mj_forward(limited.model, dl)
+    effort = np.asarray(robot.model.effortLimit[6:])
+    np.testing.assert_allclose(dl.qfrc_actuator[joints], np.clip(tau, -effort, effort), atol=1e-12)
