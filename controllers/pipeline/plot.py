@@ -41,7 +41,7 @@ def plot_plan(plan, phase_names, path, title: str = "") -> None:
     axes[3].set_ylabel("margin per knot [x weight]")
     if not np.isfinite(plan.knot_margins).any():
         axes[3].text(0.5, 0.5, "every phase allows any wrench: no WCM row applies", transform=axes[3].transAxes, ha="center")
-    axes[3].set_xlabel("time [s]")
+    axes[-1].set_xlabel("time [s]")
     _mark_phases(axes, plan.durations, phase_names)
     stats = plan.stats
     fig.suptitle(f"{title}  ({stats.get('formulation')}: {stats.get('iterations')} IPOPT iterations, "
@@ -64,7 +64,8 @@ def _mark_phases(axes, durations, phase_names) -> None:
 
 
 def plot_runs(runs, path, title: str = "") -> None:
-    """Closed-loop runs of one scenario on one page: CoM tracking, margins, torque ratios.
+    """Closed-loop runs of one scenario on one page: CoM tracking, margins, torque ratios, and
+    the contacts' slip when a run has it (MuJoCo; a welded contact cannot slip).
 
     Args:
         runs: `closed_loop.ClosedLoopRun` objects of the same plan (each drawn in its colour).
@@ -76,7 +77,12 @@ def plot_runs(runs, path, title: str = "") -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    slipping = [run for run in runs if len(run.log.slip)]
+    fig, axes = plt.subplots(5 if slipping else 4, 1, figsize=(9, 12 if slipping else 10), sharex=True)
+    for run in slipping:
+        axes[4].plot(run.log.times, 1e3 * run.log.slip, label=run.label)
+    if slipping:
+        axes[4].set_ylabel("largest contact slip [mm]")
     for run in runs:
         log = run.log
         t = log.times
@@ -91,7 +97,7 @@ def plot_runs(runs, path, title: str = "") -> None:
     axes[3].axhline(1.0, color="k", lw=0.8)
     for ax in axes[1:3]:
         ax.axhline(0.0, color="k", lw=0.8)
-    axes[3].set_xlabel("time [s]")
+    axes[-1].set_xlabel("time [s]")
     axes[0].legend(loc="upper right", fontsize=8)
     first = runs[0]
     _mark_phases(axes, first.plan.durations, first.log.phase_names)
