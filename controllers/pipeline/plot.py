@@ -64,8 +64,9 @@ def _mark_phases(axes, durations, phase_names) -> None:
 
 
 def plot_runs(runs, path, title: str = "") -> None:
-    """Closed-loop runs of one scenario on one page: CoM tracking, margins, torque ratios, and
-    the contacts' slip when a run has it (MuJoCo; a welded contact cannot slip).
+    """Closed-loop runs of one scenario on one page: CoM tracking, margins, torque ratios, slip.
+
+    The slip panel is drawn when a run has slip (MuJoCo; a welded contact cannot slip).
 
     Args:
         runs: `closed_loop.ClosedLoopRun` objects of the same plan (each drawn in its colour).
