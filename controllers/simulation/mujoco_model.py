@@ -24,9 +24,11 @@ pyramid the controller uses (they are inscribed in it). MuJoCo's pyramidal cone 
 second setting. It has 4 sides, as the scenarios' default pyramids do, but its edges lie on the
 contact's tangent axes, which MuJoCo picks from the normal. It is the controller's pyramid turned
 by an angle we cannot choose (45° on a level floor), and a force on our pyramid's edge lies
-outside it. On the wall top's first phase the feet slid 4.3 mm in 0.3 s with it, and 0.24 mm
-with the elliptic cone. Joint damping and armature are zero, as in Pinocchio's
-dynamics: the only difference between the two models is contact.
+outside it. On the wall top's first phase the feet slid 4.4 mm in 0.3 s with it, and 0.24 mm
+with the elliptic cone. Joint damping and armature are zero, as in Pinocchio's dynamics, and the
+joints do not clamp their actuator force (MuJoCo's URDF reader makes each effort limit such a
+clamp; the motors carry the limits when asked): the only difference between the two models is
+contact.
 
 Conventions: MuJoCo's free joint is (position, quaternion w x y z) with linear velocity in the
 world frame and angular velocity in the body frame; Pinocchio's is (position, quaternion x y z
