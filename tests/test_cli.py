@@ -330,3 +330,14 @@ def test_run_options_of_the_other_simulator_are_refused(capsys):
 def test_run_refuses_a_phase_duration_out_of_range(capsys):
     assert cli.main(["run", "wall-top", "--phase-duration", "0.01"]) == 2
     assert capsys.readouterr().err.strip() == "error: --phase-duration must be 0.2 to 20 s, got 0.01"
+
+
+@pytest.mark.slow
+def test_run_of_a_scenario_file_names_its_files_after_the_scenario(tmp_path):
+    """`mcwcm run FILE.yaml --out DIR` once crashed: it named the files after the file's path."""
+    pytest.importorskip("mujoco")
+    path = Path(__file__).resolve().parents[1] / "examples" / "scenarios" / "wall_top.yaml"
+    status = cli.main(["run", str(path), "--simulator", "mujoco", "--out", str(tmp_path), "--json", str(tmp_path / "run.json")])
+    files = json.loads((tmp_path / "run.json").read_text())["files"]
+    assert status in (0, 1) and sorted(Path(f).name for f in files.values()) == sorted(p.name for p in tmp_path.glob("*-mujoco-*"))
+    assert all(Path(f).exists() and Path(f).parent == tmp_path for f in files.values())

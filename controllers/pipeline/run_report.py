@@ -60,14 +60,16 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
               "wall_s": run.wall_s, "real_time_factor": s["duration_s"] / run.wall_s if run.wall_s > 0 else None,
               "tick_ms_median": s["tick_ms_median"], "qp_failures": s["qp_failures"], "violations": s["violations"]}
     if out_dir is not None:
-        report["files"] = _write_files(problem, run, Path(out_dir), f"{problem.name}-{simulator}")
+        from mcwcm.robots.scenarios import scenario
+
+        chosen = scenario(name)  # a scenario file's own name, not its path, names its files (as the demo's)
+        report["files"] = _write_files(problem, run, Path(out_dir), f"{chosen.name}-{simulator}", chosen.camera_offset)
         say(f"files: {', '.join(report['files'].values())}")
     return report
 
 
-def _write_files(problem, run, out: Path, label: str) -> dict:
+def _write_files(problem, run, out: Path, label: str, camera_offset) -> dict:
     from mcwcm.robots.motion_replay import motion_page
-    from mcwcm.robots.scenarios import scenario
 
     from ..simulation.log import DT, FRAME_EVERY
 
@@ -79,7 +81,7 @@ def _write_files(problem, run, out: Path, label: str) -> dict:
     phase_of_frame = [int(log.phase[i * FRAME_EVERY]) for i in range(len(frames))]
     page = out / f"{label}-motion.html"
     motion_page(page, problem.scene, problem.robot, frames, phase_of_frame, log.phase_names, log.com, log.com_reference,
-                scenario(problem.name).camera_offset, 1.0 / (FRAME_EVERY * DT))
+                camera_offset, 1.0 / (FRAME_EVERY * DT))
     return {"control_plot": str(plot), "motion_page": str(page)}
 
 
