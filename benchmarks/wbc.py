@@ -121,11 +121,12 @@ def main() -> None:
     args = ap.parse_args()
     with_tsid = tsid_python() is not None
     results = [bench(name, args.runs, not args.no_limits, with_tsid) for name in ("wall-top", "chimney")]
-    print(f"machine: {machine()['cpu']}, {machine()['cores']} cores")
+    host = machine()
+    print(f"machine: {host['cpu']}, {host['cores']} cores")
     print(table(results))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({"machine": platform.platform(), "processor": platform.processor(), "host": machine(), "runs": args.runs,
+            json.dump({"machine": platform.platform(), "processor": platform.processor(), "host": host, "runs": args.runs,
                        "results": results}, fh, indent=1)
 
 

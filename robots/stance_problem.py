@@ -146,8 +146,8 @@ class StanceProblem:
         # the joints that carry a contact surface (their pose is the contact task's); the ones they
         # carry (a gripper's fingers) and the NEIGHBOUR_LINKS before them (wrist, forearm) may touch
         self.contact_carriers = sorted({int(model.frames[f].parentJoint) for f in self.frames})
-        self.contact_joints = sorted({int(j) for c in self.contact_carriers for j in model.subtrees[c]}
-                                     | _ancestors(model, self.contact_carriers))
+        self.contact_joints = sorted(set(self.contact_carriers) | carried_joints(model, self.contact_carriers)
+                                     | ancestors(model, self.contact_carriers))
         self.vertices: MeshVertices = mesh_vertices(robot)
         owner = self.vertices.owner  # each vertex's limit and whether it is checked never change
         self._limit = np.where(np.isin(owner, self.contact_joints), PUSH_DEPTH, -CLEARANCE)
@@ -204,7 +204,12 @@ class StanceProblem:
                                 step_lower, step_upper)
 
 
-def _ancestors(model, joints) -> set[int]:
+def carried_joints(model, joints) -> set[int]:
+    """The joints each of `joints` carries in the kinematic tree, itself excluded (a gripper's fingers)."""
+    return {int(j) for c in joints for j in model.subtrees[c]} - {int(c) for c in joints}
+
+
+def ancestors(model, joints) -> set[int]:
     """The `NEIGHBOUR_LINKS` joints before each of `joints` (not the free flyer or the universe)."""
     found = set()
     for j in joints:

@@ -151,11 +151,11 @@ def test_the_links_a_stance_may_touch_with_are_not_a_fall(wall_top_model):
     upper arms and the torso may not."""
     from mcwcm.controllers.simulation.mujoco_sim import _carried_bodies, _neighbour_bodies
 
-    _, built = wall_top_model
-    m = built.model
-    surface_bodies = {int(m.geom_bodyid[g]) for g in built.surface_geoms.values()}
-    assert _carried_bodies(m, surface_bodies) == {"gripper_left_motor_double_link", "gripper_right_motor_double_link"}
-    assert _neighbour_bodies(m, surface_bodies) == {f"{limb}_{side}_{i}_link" for side in ("left", "right")
+    problem, built = wall_top_model
+    bodies = {built.model.body(b).name for b in range(built.model.nbody)}
+    assert _carried_bodies(problem.robot) == {"gripper_left_motor_double_link", "gripper_right_motor_double_link"}
+    assert _carried_bodies(problem.robot) | _neighbour_bodies(problem.robot) <= bodies  # MuJoCo's bodies, by name
+    assert _neighbour_bodies(problem.robot) == {f"{limb}_{side}_{i}_link" for side in ("left", "right")
                                                    for limb, i in (("arm", 6), ("arm", 5), ("leg", 5), ("leg", 4))}
 
 

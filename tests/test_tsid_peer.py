@@ -27,6 +27,14 @@ def _controllers(problem, plan):
     return ours, TSIDController(robot, MotionReference(robot, stances, plan), sets)
 
 
+def _moving_first_stance(problem):
+    """(q, v): the wall top's first stance with its joints moving (so that q̈ is not zero)."""
+    robot = problem.robot
+    q, v = problem.results[0].stance.q.copy(), np.zeros(robot.nv)
+    v[6:] = 0.1 * np.sin(np.arange(robot.nv - 6))
+    return q, v
+
+
 @needs_tsid
 def test_tsid_and_the_wcm_controller_make_the_same_qdd_on_a_static_stance(wall_top_problem):
     """Wall top, both feet, at the stance with the joints moving (so that q̈ is not zero): no
@@ -36,8 +44,7 @@ def test_tsid_and_the_wcm_controller_make_the_same_qdd_on_a_static_stance(wall_t
     ours, peer = _controllers(problem, plan)
     try:
         robot = problem.robot
-        q, v = problem.results[0].stance.q.copy(), np.zeros(robot.nv)
-        v[6:] = 0.1 * np.sin(np.arange(robot.nv - 6))
+        q, v = _moving_first_stance(problem)
         a, b = ours.tick(0.0, q, v), peer.tick(0.0, q, v)
         assert a.solved and b.solved and b.step.status == "HQP_STATUS_OPTIMAL"
         scale = np.abs(a.qdd).max()
@@ -72,9 +79,7 @@ def test_a_tick_tsid_fails_brakes_with_our_fallback_not_tsids_numbers(wall_top_p
     problem, plan = wall_top_problem
     _, peer = _controllers(problem, plan)
     try:
-        robot = problem.robot
-        q, v = problem.results[0].stance.q.copy(), np.zeros(robot.nv)
-        v[6:] = 0.1 * np.sin(np.arange(robot.nv - 6))
+        q, v = _moving_first_stance(problem)
         good = peer.tick(0.0, q, v)
         call = peer._call
 

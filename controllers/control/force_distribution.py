@@ -176,9 +176,10 @@ class ForceDistributor:
         w0[3:] += cross3(d, w[:3])
         tol = RESIDUAL_TOL * (1.0 + np.linalg.norm(w))
         if self._active is not None:
-            f = self._active.forces(w0, tol)
-            if f is not None:
-                return ForceDistribution(f.reshape(-1, 3), "ok", _residual(self._A @ f - w0, d), self.contact_set)
+            found = self._active.forces(w0, tol)
+            if found is not None:
+                f, r0 = found
+                return ForceDistribution(f.reshape(-1, 3), "ok", _residual(r0, d), self.contact_set)
         out = self._solve(w0, d, tol)
         self._active = self._active_set(out.forces) if out.status == "ok" and self._full_rank else None
         return out
@@ -201,7 +202,7 @@ class ForceDistributor:
         except np.linalg.LinAlgError:
             return None
         descent = (self._E.T @ self._A.T)[unloaded[self._edge_owner]] if unloaded.any() else None
-        return _ActiveSet(cols, B, Y, B.T @ Y, self._faces[~active & loaded_faces], descent)
+        return _ActiveSet(cols, B, Y, self._faces[~active & loaded_faces], descent)
 
     def _solve(self, w0: np.ndarray, d: np.ndarray, tol: float) -> ForceDistribution:
         """The QP by quadprog on the edge weights α >= 0 (f = E α), or NNLS outside the cone.
@@ -240,7 +241,7 @@ class _ActiveSet:
 
     With the loaded contacts' columns A_L of the equalities and their active faces F_a,
     B = [A_L; F_a], the KKT conditions on that set are f_L = Bᵀ y, B f_L = [w; 0], y = [λ; μ_a]:
-    y = (B Bᵀ)⁻¹ [w; 0] = Y w and f_L = Bᵀ Y w, built once. The answer is the optimum exactly when
+    y = (B Bᵀ)⁻¹ [w; 0] = Y w (Y built once) and f_L = Bᵀ y. The answer is the optimum exactly when
     it solves that system (B may be near rank loss: then Y is not to be trusted), μ_a >= 0, every
     inactive face holds, and each unloaded contact i has no descent: A_iᵀ λ · e <= 0 for each edge
     e of its pyramid.
@@ -249,7 +250,6 @@ class _ActiveSet:
         cols: Shape (3n,) bool: the loaded contacts' force components.
         B: Shape (6 + a, loaded): the system.
         Y: Shape (6 + a, 6): wrench -> multipliers.
-        K: Shape (loaded, 6): wrench -> loaded forces.
         inactive: Shape (i, 3n): the loaded contacts' inactive faces.
         descent: Shape (e, 6) or None: λ -> A_iᵀ λ · e for every edge of an unloaded contact.
     """
@@ -257,14 +257,16 @@ class _ActiveSet:
     cols: np.ndarray
     B: np.ndarray
     Y: np.ndarray
-    K: np.ndarray
     inactive: np.ndarray
     descent: np.ndarray | None
 
-    def forces(self, w: np.ndarray, tol: float) -> np.ndarray | None:
-        """Shape (3n,): the optimal stacked forces for `w` (about the distributor's point), or None."""
+    def forces(self, w: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray] | None:
+        """(f, A f - w) for `w` about the distributor's point, or None when this active set does not hold.
+
+        f, Shape (3n,): the optimal stacked forces; A f - w, Shape (6,): their wrench residual.
+        """
         y = self.Y @ w
-        fl = self.K @ w
+        fl = self.B.T @ y
         error = self.B @ fl
         error[:6] -= w
         if not np.linalg.norm(error) <= tol:
@@ -278,7 +280,7 @@ class _ActiveSet:
             return None
         if self.descent is not None and (self.descent @ y[:6]).max() > scale:
             return None
-        return f
+        return f, error[:6]  # the unloaded contacts' columns carry nothing: A f - w is B's first six rows
 
 
 def _residual(r0: np.ndarray, d: np.ndarray) -> float:

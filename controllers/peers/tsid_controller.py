@@ -27,8 +27,6 @@ contacts and its torques by inverse dynamics (`solved` False, TSID's status in `
 from __future__ import annotations
 
 import contextlib
-import pickle
-import struct
 import subprocess
 import sys
 import time
@@ -48,6 +46,7 @@ from ..control.qp_step import QPStep
 from ..control.tasks import TaskSettings
 from ..control.torques import ContactPoints, inverse_dynamics
 from .tsid_environment import tsid_python
+from .tsid_server import read_message, write_message
 
 SERVER = Path(__file__).with_name("tsid_server.py")
 #: TSID's model (the same URDF, read by Pinocchio 3.4) must weigh what ours does, to rounding.
@@ -134,16 +133,13 @@ class TSIDController:
         return frames, phases, layout
 
     def _call(self, message: dict) -> dict:
-        body = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
         try:
-            self._proc.stdin.write(struct.pack("<Q", len(body)) + body)
-            self._proc.stdin.flush()
-            header = self._proc.stdout.read(8)
-            if len(header) < 8:
-                raise SolverError("the TSID server ended (see its error above)", solver="tsid", status="server_ended")
-            answer = pickle.loads(self._proc.stdout.read(struct.unpack("<Q", header)[0]))
+            write_message(self._proc.stdin, message)
+            answer = read_message(self._proc.stdout)
         except BrokenPipeError:
-            raise SolverError("the TSID server ended (see its error above)", solver="tsid", status="server_ended") from None
+            answer = None
+        if answer is None:
+            raise SolverError("the TSID server ended (see its error above)", solver="tsid", status="server_ended")
         if "error" in answer:
             raise SolverError(f"TSID: {answer['error']}", solver="tsid", status="error")
         return answer
@@ -175,14 +171,14 @@ class TSIDController:
         status = "HQP_STATUS_OPTIMAL" if solved else f"HQP_STATUS_{answer['status']}"
         ts = answer["time_s"]
         timing = {"terms": shared_s + ts["problem"], "qp": ts["solve"], "forces": ts["readout"], "torques": 0.0}
+        qdd = answer["qdd"] if solved else fallback_acceleration(terms, ref.contacts)
+        wrench = contact_wrench(terms, qdd, self.robot.mass)
         if solved:
-            qdd, tau, forces, how = answer["qdd"], answer["tau"], self._forces(k, terms, answer["forces"]), "qp"
+            tau, forces, how = answer["tau"], self._forces(k, terms, answer["forces"]), "qp"
         else:  # TSID's answer is not one: brake as our controllers do, with forces and torques to match
-            qdd = fallback_acceleration(terms, ref.contacts)
-            split = self._distributors[k].distribute_checked(contact_wrench(terms, qdd, self.robot.mass), terms.com)
+            split = self._distributors[k].distribute_checked(wrench, terms.com)
             forces, how = split.forces, split.status
             tau = inverse_dynamics(self.robot, terms, qdd, self._points[k], forces)[6:]
-        wrench = contact_wrench(terms, qdd, self.robot.mass)
         step = QPStep(qdd, wrench, forces if solved else None, QPSolution(qdd, np.zeros(0), np.zeros(0), None, solved, status, 0),
                       tau if solved else None)
         return Command(tau, qdd, forces, wrench, step, how, k, ref, terms, timing)

@@ -42,7 +42,8 @@ MAX_NORMAL_FORCE = 1e6
 NO_VELOCITY_BOUND = 1e10
 
 
-def _read(stream):
+def read_message(stream):
+    """The next message on a binary stream (a pickled object after its 8-byte length), or None at its end."""
     header = stream.read(8)
     if len(header) < 8:
         return None
@@ -50,7 +51,8 @@ def _read(stream):
     return pickle.loads(stream.read(size))
 
 
-def _write(stream, message) -> None:
+def write_message(stream, message) -> None:
+    """Send `message` on a binary stream, framed as `read_message` reads it."""
     body = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
     stream.write(struct.pack("<Q", len(body)) + body)
     stream.flush()
@@ -184,18 +186,18 @@ def main() -> None:
     stdin, stdout = sys.stdin.buffer, sys.stdout.buffer
     sys.stdout = sys.stderr  # nothing but messages on the pipe
     problem = None
-    while (msg := _read(stdin)) is not None:
+    while (msg := read_message(stdin)) is not None:
         try:
             if problem is None:
                 problem = _Problem(msg)
                 from importlib.metadata import version
 
-                _write(stdout, {"ready": True, "tsid": version("tsid"), "nv": problem.model.nv,
+                write_message(stdout, {"ready": True, "tsid": version("tsid"), "nv": problem.model.nv,
                                 "mass": float(sum(i.mass for i in problem.model.inertias))})
             else:
-                _write(stdout, problem.tick(msg))
+                write_message(stdout, problem.tick(msg))
         except Exception as exc:  # the client raises it, named; the server keeps serving
-            _write(stdout, {"error": f"{type(exc).__name__}: {exc}"})
+            write_message(stdout, {"error": f"{type(exc).__name__}: {exc}"})
 
 
 if __name__ == "__main__":

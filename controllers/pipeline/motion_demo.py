@@ -29,10 +29,9 @@ def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
         log: Called with progress lines (None: silent).
         progress: Called with the simulation's fraction done (None: silent).
     """
-    from mcwcm.robots.motion_replay import motion_page
     from mcwcm.robots.scenarios import scenario
 
-    from ..simulation.welded import DT, FRAME_EVERY
+    from ..simulation.log import DT
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -49,17 +48,31 @@ def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
     report["closed_loop"]["wall_s"] = run.wall_s
     report["torques"] = torque_answer(run)
     plot_runs([run], out / f"{label}-control.png", title=f"{label}: whole-body control (WCM) in simulation")
-    log_ = run.log
-    frames = [(q, forces) for _, q, forces in log_.frames]
-    phase_of_frame = [int(log_.phase[i * FRAME_EVERY]) for i in range(len(frames))]
-    camera = chosen.camera_offset
     page = out / f"{label}-motion.html"
-    size = motion_page(page, problem.scene, problem.robot, frames, phase_of_frame,
-                       log_.phase_names, log_.com, log_.com_reference, camera, 1.0 / (FRAME_EVERY * DT))
+    size = run_page(run, page, chosen.camera_offset)
     say(f"motion page: {page} ({size / 1e6:.1f} MB)")
     report["files"] = {"motion_page": str(page), "plan_plot": str(out / f"{label}-plan.png"),
                        "control_plot": str(out / f"{label}-control.png")}
     return report
+
+
+def run_page(run, path, camera_offset) -> int:
+    """Write the replay page of a closed-loop run (its frames, every `FRAME_EVERY` steps); its size, bytes.
+
+    Args:
+        run: A `closed_loop.ClosedLoopRun` (its problem needs the robot's visual meshes).
+        path: The page's file.
+        camera_offset: Shape (3,): the direction the page looks from (the scenario's).
+    """
+    from mcwcm.robots.motion_replay import motion_page
+
+    from ..simulation.log import DT, FRAME_EVERY
+
+    log, problem = run.log, run.problem
+    frames = [(q, forces) for _, q, forces in log.frames]
+    phase_of_frame = [int(log.phase[i * FRAME_EVERY]) for i in range(len(frames))]
+    return motion_page(path, problem.scene, problem.robot, frames, phase_of_frame, log.phase_names, log.com,
+                       log.com_reference, camera_offset, 1.0 / (FRAME_EVERY * DT))
 
 
 def motion_table(report: dict) -> str:

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .closed_loop import prepare, run_closed_loop
+from .motion_demo import run_page
 from .plot import plot_runs
 
 
@@ -63,25 +64,17 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
         from mcwcm.robots.scenarios import scenario
 
         chosen = scenario(name)  # a scenario file's own name, not its path, names its files (as the demo's)
-        report["files"] = _write_files(problem, run, Path(out_dir), f"{chosen.name}-{simulator}", chosen.camera_offset)
+        report["files"] = _write_files(run, Path(out_dir), f"{chosen.name}-{simulator}", chosen.camera_offset)
         say(f"files: {', '.join(report['files'].values())}")
     return report
 
 
-def _write_files(problem, run, out: Path, label: str, camera_offset) -> dict:
-    from mcwcm.robots.motion_replay import motion_page
-
-    from ..simulation.log import DT, FRAME_EVERY
-
+def _write_files(run, out: Path, label: str, camera_offset) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     plot = out / f"{label}-control.png"
     plot_runs([run], plot, title=f"{label}: whole-body control (WCM)")
-    log = run.log
-    frames = [(q, forces) for _, q, forces in log.frames]
-    phase_of_frame = [int(log.phase[i * FRAME_EVERY]) for i in range(len(frames))]
     page = out / f"{label}-motion.html"
-    motion_page(page, problem.scene, problem.robot, frames, phase_of_frame, log.phase_names, log.com, log.com_reference,
-                camera_offset, 1.0 / (FRAME_EVERY * DT))
+    run_page(run, page, camera_offset)
     return {"control_plot": str(plot), "motion_page": str(page)}
 
 

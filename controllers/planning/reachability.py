@@ -20,6 +20,8 @@ import numpy as np
 MARGIN = 0.02
 #: Vertical inflation, metres.
 HEIGHT_SPAN = 0.02
+#: A knot IK meets to this, metres, is reached (the nearest stance's CoM is then exact to rounding).
+EXACT = 1e-6
 
 
 def switch_placements(stance_a, phase_a, phase_b) -> list:
@@ -127,7 +129,3 @@ def reach_cuts(checks: list[KnotReach], plan, tol: float) -> dict[int, list[np.n
         n = (plan.com[r.knot] - r.reached) / r.error_m
         cuts.setdefault(r.phase, []).append(np.append(n, n @ r.reached))
     return cuts
-
-
-#: A knot IK meets to this, metres, is reached (the nearest stance's CoM is then exact to rounding).
-EXACT = 1e-6

@@ -200,7 +200,7 @@ def build_model(robot, scene, torque_limits: bool = False, cone: str = "elliptic
     surface_names = []
     for s in robot.surfaces.values():
         fid = robot.frame_id(s.name)
-        link = _link_of(model, fid)
+        link = link_of(model, model.frames[fid].parentJoint)
         placement = model.frames[fid].placement  # the surface frame in its joint's (= link's) frame
         R, p = np.array(placement.rotation), np.array(placement.translation)
         _add_surface_geom(mujoco, bodies[link], s, R, p)
@@ -247,9 +247,8 @@ def _urdf_with_paths(urdf: Path) -> str:
     raise InvalidArgument(f"{urdf}: no folder above it holds {paths[0]!r} (its package:// meshes)")
 
 
-def _link_of(model, frame_id: int) -> str:
-    """The URDF link whose frame is the parent joint's frame of a Pinocchio frame."""
-    joint = model.frames[frame_id].parentJoint
+def link_of(model, joint: int) -> str:
+    """The URDF link (MuJoCo's body) whose frame is a Pinocchio joint's frame."""
     for f in model.frames:
         if f.parentJoint == joint and f.type == f.type.BODY and np.allclose(f.placement.homogeneous, np.eye(4)):
             return f.name

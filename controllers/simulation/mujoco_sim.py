@@ -13,14 +13,12 @@ Logged each step, besides what the welded simulator logs (`SimulationLog`):
   origin since the step it first touched in this phase;
 - **a fall**: a link other than a surface's leaning on the scene with more than `FALL_LOAD` of
   the weight, or the CoM more than `FALL_DISTANCE` from its reference. A fall ends the run.
-  Links a surface's link carries (a hand's fingers) belong to that end effector, and the
-  `NEIGHBOUR_LINKS` links before it (wrist and forearm, ankle and shin) are where the stances
-  themselves may touch the scene (`robots.stance_problem.PUSH_DEPTH`): their touches are logged
-  with the grazes, never a fall.
-  A lighter touch is logged (`SimulationLog.grazes`), not a fall: the stances themselves leave some
-  links touching the scene (the IK keeps the robot's mesh vertices out of the blocks, and MuJoCo's
-  convex hulls of those meshes reach up to 0.6 mm further: the wall top's left knee on the wall,
-  the chimney's forearms on its walls, the fingers beside a hand on the wall top).
+  The links the stance solver lets touch the scene next to a contact, the ones a surface's link
+  carries (a hand's fingers) and the `robots.stance_problem.NEIGHBOUR_LINKS` before it (wrist
+  and forearm, ankle and shin), never fall; nor does a lighter touch. Both are logged
+  (`SimulationLog.grazes`). The stances do leave such links on the scene: MuJoCo's convex hulls
+  of the meshes reach up to 0.6 mm beyond the vertices the IK keeps out (the wall top's left
+  knee on the wall, the chimney's forearms on its walls, the fingers beside a hand on the wall top).
 """
 
 from __future__ import annotations
@@ -30,14 +28,15 @@ import time
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument
-from mcwcm.robots.stance_problem import NEIGHBOUR_LINKS
+from mcwcm.linalg import cross3
+from mcwcm.robots.stance_problem import ancestors, carried_joints
 
 from ..control.torques import torque_limits
 from .log import DT, FRAME_EVERY, SimulationLog
-from .mujoco_model import TIMESTEP, build_model
+from .mujoco_model import TIMESTEP, build_model, link_of
 from .progress import steps_with_progress
 from .surface_cones import cone_margins, surface_cones
-from .welded import DIVERGED_SPEED, MAX_FAILED_TICKS, SLIP_TOL
+from .welded import MAX_FAILED_TICKS, SLIP_TOL, stop_reason
 
 #: The CoM this far from its reference (metres) is a fall: the robot is no longer on the motion.
 FALL_DISTANCE = 0.10
@@ -79,8 +78,7 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
     built = build_model(robot, scene, torque_limits_on, cone, friction_scale)
     m, d, smap = built.model, built.data(), built.state_map
     geom_surface = {g: s for s, g in built.surface_geoms.items()}
-    surface_bodies = {int(m.geom_bodyid[g]) for g in built.surface_geoms.values()}
-    end_effectors = _carried_bodies(m, surface_bodies) | _neighbour_bodies(m, surface_bodies)
+    end_effectors = _carried_bodies(robot) | _neighbour_bodies(robot)
     scene_geoms = set(built.block_geoms.values())
     q0 = reference.stances[0].q.copy()
     smap.to_mujoco(q0, np.zeros(robot.nv), d.qpos, d.qvel)
@@ -123,7 +121,7 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
             log.fell = (t, ", ".join(f"{b} leans on the scene with {f:.0f} N" for b, f in sorted(leaning.items())))
         elif drift > FALL_DISTANCE:
             log.fell = (t, f"the CoM is {drift * 1e3:.0f} mm from its reference")
-        reason = log.fell[1] if log.fell else _stop_reason(d, failed, max_failed_ticks, command)
+        reason = log.fell[1] if log.fell else stop_reason(d.qpos, d.qvel, failed, max_failed_ticks, command, log)
         if reason is not None:
             log.stopped = (t, reason)
             break
@@ -161,33 +159,23 @@ def _contacts(mujoco, m, d, geom_surface: dict, scene_geoms: set, origins: dict,
             continue
         w = wrenches.setdefault(surface, np.zeros(6))
         w[:3] += f
-        w[3:] += np.cross(c.pos - origin, f)
+        w[3:] += cross3(c.pos - origin, f)
     return wrenches, touching, other
 
 
-def _carried_bodies(m, surface_bodies: set) -> set:
-    """The names of the bodies below a surface's body in MuJoCo's tree (a hand's fingers)."""
-    out = set()
-    for b in range(1, m.nbody):
-        a = int(m.body_parentid[b])
-        while a > 0 and a not in surface_bodies:
-            a = int(m.body_parentid[a])
-        if a > 0 and b not in surface_bodies:
-            out.add(m.body(b).name)
-    return out
+def _surface_joints(robot) -> list[int]:
+    """The joints that carry the robot's surfaces (Pinocchio's indices)."""
+    return sorted({int(robot.model.frames[robot.frame_id(s.frame)].parentJoint) for s in robot.surfaces.values()})
 
 
-def _neighbour_bodies(m, surface_bodies: set) -> set:
-    """The names of the `NEIGHBOUR_LINKS` bodies above each surface's body in MuJoCo's tree."""
-    out = set()
-    for b in surface_bodies:
-        a = int(m.body_parentid[b])
-        for _ in range(NEIGHBOUR_LINKS):
-            if a <= 1:  # the world or the free-floating base
-                break
-            out.add(m.body(a).name)
-            a = int(m.body_parentid[a])
-    return out
+def _carried_bodies(robot) -> set:
+    """The links a surface's link carries (a hand's fingers), as the stance solver counts them."""
+    return {link_of(robot.model, j) for j in carried_joints(robot.model, _surface_joints(robot))}
+
+
+def _neighbour_bodies(robot) -> set:
+    """The `NEIGHBOUR_LINKS` links before each surface's link, as the stance solver counts them."""
+    return {link_of(robot.model, j) for j in ancestors(robot.model, _surface_joints(robot))}
 
 
 def _slip(placements: dict, planned, touching: set, anchors: dict) -> dict:
@@ -217,11 +205,3 @@ def _log_arrivals(robot, reference, k: int, placements: dict, t: float, log: Sim
         target = robot.frame_placement(reference.stances[k].q, s)[1]
         log.arrivals.append({"time": t, "surface": s, "position_error": float(np.linalg.norm(placements[s][1] - target)),
                              "speed": None})
-
-
-def _stop_reason(d, failed: int, max_failed_ticks: int, command) -> str | None:
-    if failed >= max_failed_ticks:
-        return f"the QP failed {failed} ticks in a row ({command.step.status})"
-    if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))) or np.abs(d.qvel).max() > DIVERGED_SPEED:
-        return f"the state diverged (largest speed {np.abs(d.qvel).max():.3g})"
-    return None

@@ -49,7 +49,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
     Each step: switch the welds at a phase change (`_enter_phase`), tick the controller on the
     simulated state, step the constrained dynamics, check each surface's wrench in its cone, log,
     integrate (semi-implicit Euler), and stop with a reason when the run cannot go on
-    (`_stop_reason`).
+    (`stop_reason`).
 
     Args:
         robot: The robot.
@@ -94,7 +94,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
         v = v + a * DT
         q = pin.integrate(model, q, v * DT)
         failed = 0 if command.solved else failed + 1
-        reason = _stop_reason(q, v, failed, max_failed_ticks, command, log)
+        reason = stop_reason(q, v, failed, max_failed_ticks, command, log)
         if reason is not None:
             log.stopped = (t, reason)
             break
@@ -114,8 +114,11 @@ def _enter_phase(robot, reference, contact_set, welds: ContactWelds, q: np.ndarr
     return surface_cones(contact_set, {s: weld[1] for s, weld in welds.surfaces.items()})
 
 
-def _stop_reason(q: np.ndarray, v: np.ndarray, failed: int, max_failed_ticks: int, command, log: SimulationLog) -> str | None:
-    """Why the run cannot go on (None: it can): the QP failed too often, or the state diverged."""
+def stop_reason(q: np.ndarray, v: np.ndarray, failed: int, max_failed_ticks: int, command, log: SimulationLog) -> str | None:
+    """Why the run cannot go on (None: it can): the QP failed too often, or the state diverged.
+
+    q, v: the simulator's state, in its own coordinates (only finiteness and the largest speed count).
+    """
     if failed >= max_failed_ticks:
         return f"the QP failed {failed} ticks in a row ({command.step.status})"
     if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))) or np.abs(v).max() > DIVERGED_SPEED:
