@@ -10,7 +10,10 @@ touches them through
   gives a contact at each corner of the touching face, the same points the controller's friction
   pyramids sit at. The collision meshes of these links are kept out of contact: MuJoCo collides a
   mesh through its convex hull with one contact point per pair, so a mesh sole would rest on one
-  point and tip.
+  point and tip. So are those of the links they carry: a gripper's finger link has its side in
+  the palm face's plane (0.0 mm from the wall top at the wall top's stances), so its hull would
+  share the hand's load through a point the contact model does not have (seen: up to 480 N
+  through a finger, and the wall top's run stopped).
 - each **edge surface** (a sole's front edge, 2 corners): a capsule of radius `EDGE_RADIUS`
   whose outermost line is exactly the edge.
 - every **other link**: its collision mesh (convex hull), for one purpose only: a touch by
@@ -44,6 +47,7 @@ from pathlib import Path
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument, MissingDependency
+from mcwcm.robots.stance_problem import carried_joints
 
 #: Integration step, seconds: the control period, so that each step is one controller tick.
 TIMESTEP = 1e-3
@@ -66,6 +70,10 @@ CONES = ("pyramidal", "elliptic")
 #: still. The noslip pass re-solves the friction forces without softness: inside the cone
 #: nothing slides, outside it the contact slides as Coulomb says. This many sweeps of it.
 NOSLIP_ITERATIONS = 10
+#: MuJoCo's ratio of frictional to normal constraint impedance (elliptic cones). At 1 (MuJoCo's
+#: default) a hand holding the chimney's walls crept 17 mm in 3 s with its forces inside the cone;
+#: at 10 it crept 0.3 mm, as MuJoCo's documentation advises for elliptic cones that must not slip.
+IMPRATIO = 10.0
 #: The integrators: "implicitfast" treats the velocity-dependent forces implicitly, which keeps
 #: the light wrist links stable at 1 ms with no joint damping.
 INTEGRATOR = "implicitfast"
@@ -183,10 +191,12 @@ def build_model(robot, scene, torque_limits: bool = False, cone: str = "elliptic
     spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{INTEGRATOR.upper()}")
     spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{cone.upper()}")
     spec.option.noslip_iterations = NOSLIP_ITERATIONS
+    spec.option.impratio = IMPRATIO
     model = robot.model
     bodies = {b.name: b for b in spec.bodies}
     # the links that move with a surface: every URDF link on the same joint (fixed links included)
-    surface_joints = {model.frames[robot.frame_id(s.frame)].parentJoint for s in robot.surfaces.values()}
+    surface_joints = {int(model.frames[robot.frame_id(s.frame)].parentJoint) for s in robot.surfaces.values()}
+    surface_joints |= carried_joints(model, surface_joints)  # and the links they carry (a gripper's finger)
     for g in spec.geoms:
         on_surface_link = model.existFrame(g.parent.name) and model.frames[model.getFrameId(g.parent.name)].parentJoint in surface_joints
         g.contype, g.conaffinity = (0, 0) if on_surface_link else (1, 0)
