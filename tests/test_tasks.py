@@ -192,3 +192,25 @@ def test_strict_task_becomes_equalities_after_the_contacts():
     assert_close(A[6:], com_rows.matrix(NV), what="then the strict task")
     # the strict CoM task is not in the cost: H is the posture's identity and ε elsewhere
     assert_close(np.diag(H)[:6], np.full(6, settings.regularization), what="base columns")
+
+
+def test_contact_feedback_pulls_a_contact_back_to_its_anchor():
+    """With contact gains, J q̈ + J̇ v = -Kp e - Kd J v: e the surface's pose error from where its phase found it."""
+    import pinocchio as pin
+
+    rng = np.random.default_rng(8)
+    terms = _terms(rng)
+    R, p = terms.placements["hand"]
+    turned = pin.exp3(np.array([0.0, 0.0, 0.02]))
+    anchor = (turned.T @ R, p - np.array([0.003, 0.0, -0.001]))  # the surface has moved 3 mm, turned 0.02 rad
+    tasks = TaskSettings().tasks(MASS)[:1]
+    args = (tasks, 1e-6, _NoLimits(), terms, ("hand",))
+    _, _, _, b, *_ = cost_and_constraints(*args, _reference(anchors={"hand": anchor}), 1e-3, (100.0, 20.0))
+    expected = -100.0 * np.concatenate([p - anchor[1], pin.log3(R @ anchor[0].T)]) - 20.0 * (terms.jacobians["hand"] @ terms.v)
+    assert_close(b[:6], expected - terms.drifts["hand"], what="the PD law toward the anchor")
+    assert_close(pin.log3(R @ anchor[0].T), [0.0, 0.0, 0.02], atol=1e-12, what="the rotation error")
+    # no gains (the default): the contact is held still, whatever its anchor
+    _, _, _, b0, *_ = cost_and_constraints(*args, _reference(anchors={"hand": anchor}), 1e-3)
+    assert_close(b0[:6], -terms.drifts["hand"], what="J q̈ = -J̇ v")
+    with pytest.raises(InvalidArgument, match="contact_gains Kp must be >= 0"):
+        TaskSettings(contact_gains=(-1.0, 20.0))

@@ -17,7 +17,7 @@ from .tasks import Task
 
 
 def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits: JointLimits, terms, contacts, ref,
-                         dt: float):
+                         dt: float, contact_gains: tuple[float, float] = (0.0, 0.0)):
     """The parts both controllers share, for q̈ alone.
 
     Args:
@@ -28,6 +28,7 @@ def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits:
         contacts: The surfaces held still.
         ref: The `Reference`.
         dt: The control period, seconds.
+        contact_gains: (Kp, Kd) of the contacts' feedback (`contact_acceleration`).
 
     Returns:
         H Shape (nv, nv), g (nv,), A_eq (e, nv), b_eq (e,) (contacts first, then strict tasks),
@@ -39,7 +40,10 @@ def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits:
     diagonal += regularization
     g = np.zeros(nv)
     eq_A = [terms.jacobians[s] for s in contacts]
-    eq_b = [-terms.drifts[s] for s in contacts]
+    if any(contact_gains):
+        eq_b = [contact_acceleration(terms, s, ref.anchors.get(s), contact_gains) - terms.drifts[s] for s in contacts]
+    else:  # held still: J q̈ + J̇ v = 0
+        eq_b = [-terms.drifts[s] for s in contacts]
     dense_A, dense_b = [], []  # tasks on all of q̈, scaled by √weight: one product for all
     for task in tasks:
         w = task.weight
@@ -67,6 +71,28 @@ def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits:
     A_eq = np.vstack(eq_A) if eq_A else np.zeros((0, nv))
     b_eq = np.concatenate(eq_b) if eq_b else np.zeros(0)
     return H, g, A_eq, b_eq, lower, upper
+
+
+def contact_acceleration(terms, surface: str, anchor, gains: tuple[float, float]) -> np.ndarray:
+    """What a contact surface's acceleration is held to, Shape (6,), [linear; angular], world axes.
+
+    -Kp e - Kd J v: e is the surface's pose error from `anchor` (position p - p_a and rotation
+    log₃(R R_aᵀ), both world axes, so that ė is its velocity J v). With a rigid contact e and
+    J v stay zero and so does this. None as the anchor: no position feedback.
+    """
+    kp, kd = gains
+    out = -kd * (terms.jacobians[surface] @ terms.v)
+    if anchor is not None and kp:
+        R, p = terms.placements[surface]
+        out[:3] -= kp * (p - anchor[1])
+        out[3:] -= kp * _log3(R @ anchor[0].T)
+    return out
+
+
+def _log3(R: np.ndarray) -> np.ndarray:
+    import pinocchio as pin
+
+    return pin.log3(R)
 
 
 def contact_wrench(terms, qdd: np.ndarray, mass: float) -> np.ndarray:

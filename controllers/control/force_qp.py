@@ -67,7 +67,7 @@ class ForceQP:
         Jc = point_jacobians(terms, self._points[ref.phase])  # Shape (3n, nv)
         nv, nf = terms.v.shape[0], Jc.shape[0]
         Hq, gq, Aq, bq, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
-                                                  ref, self.dt)
+                                                  ref, self.dt, self.settings.contact_gains)
         H = np.zeros((nv + nf, nv + nf))
         H[:nv, :nv] = Hq
         H[nv:, nv:] = FORCE_REGULARIZATION * np.eye(nf)

@@ -14,7 +14,7 @@ A free surface with no contact ahead is left to the posture task.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -52,6 +52,8 @@ class Reference:
         base: The free-flyer's orientation target (its position is left to the CoM task).
         swings: Surface name -> `FrameReference`, for the limbs on their way to a contact.
         contacts: The surfaces in contact.
+        anchors: Surface in contact -> (rotation (3, 3), position (3,)), world frame: where it
+            was when the phase began (what the contact feedback holds it to).
     """
 
     phase: int
@@ -65,6 +67,7 @@ class Reference:
     base: FrameReference
     swings: dict
     contacts: tuple
+    anchors: dict = field(default_factory=dict)
 
 
 def minimum_jerk(s: float, duration: float) -> tuple[float, float, float]:
@@ -118,8 +121,10 @@ class MotionReference:
         return tuple(s for s in self.contacts[k + 1] if s not in self.contacts[k])
 
     def start_phase(self, k: int, placements: dict) -> None:
-        """Latch where each swinging surface starts: `placements[name]` = (rotation, position)."""
+        """Latch where each contact is and each swinging surface starts: `placements[name]` = (rotation, position)."""
         self._phase = k
+        # a contact not given has no anchor: its feedback is on velocity only
+        self._anchors = {s: (placements[s][0].copy(), placements[s][1].copy()) for s in self.contacts[k] if s in placements}
         self._swings = {}
         for name in self.swing_surfaces(k):
             R1, p1 = self.robot.frame_placement(self.stances[k + 1].q, name)
@@ -152,7 +157,8 @@ class MotionReference:
             velocity[:3], velocity[3:] = dp * dsig + beta[1] * lift, axis * dsig
             acceleration[:3], acceleration[3:] = dp * ddsig + beta[2] * lift, axis * ddsig
             swings[name] = FrameReference(R0 @ self._pin.exp3(sig * w), p0 + dp * sig + beta[0] * lift, velocity, acceleration)
-        return Reference(k, c, cd, cdd, ld, q0[7:] + dq * sig, dq * dsig, dq * ddsig, base, swings, self.contacts[k])
+        return Reference(k, c, cd, cdd, ld, q0[7:] + dq * sig, dq * dsig, dq * ddsig, base, swings, self.contacts[k],
+                         self._anchors)
 
 
 def _base_rotation(pin, q: np.ndarray) -> np.ndarray:

@@ -70,7 +70,7 @@ class WholeBodyQP:
         """This tick's q̈ for the measured `terms` and the `Reference`."""
         m = self.robot.mass
         H, g, A, b, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
-                                                  ref, self.dt)
+                                                  ref, self.dt, self.settings.contact_gains)
         wcm = self.wcms[ref.phase]
         W = wcm.W
         # eq. 14 without renormalising: W T(Δ) acts on wrenches about the CoM, Δ = c - W's point,

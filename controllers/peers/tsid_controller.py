@@ -89,7 +89,8 @@ class TSIDController:
         frames, phases, self._layout = self._setup(reference)
         s = self.settings
         tasks = {"com_gains": s.com_gains, "angular_momentum_gain": s.angular_momentum_gain, "posture_gains": s.posture_gains,
-                 "base_gains": s.base_gains, "swing_gains": s.swing_gains, "weights": dict(s.weights), "mass": robot.mass}
+                 "base_gains": s.base_gains, "swing_gains": s.swing_gains, "contact_gains": s.contact_gains,
+                 "weights": dict(s.weights), "mass": robot.mass}
         self._proc = subprocess.Popen([python, str(SERVER)], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=sys.stderr)
         answer = self._call({"urdf": robot.urdf, "frames": frames, "phases": phases, "tasks": tasks, "dt": dt})
         if answer["nv"] != robot.nv or abs(answer["mass"] - robot.mass) > MASS_TOL * robot.mass:

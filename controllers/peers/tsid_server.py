@@ -103,6 +103,7 @@ class _Problem:
         self.formulation.addMotionTask(self.base, w["base"], 1, 0.0)
         self.formulation.addMotionTask(self.bounds, 1.0, 0, 0.0)
         self.swing_gains, self.swing_weight = tasks["swing_gains"], w["swing"]
+        self.contact_gains = tasks["contact_gains"]
         self.contacts: dict = {}
         self.swings: dict = {}
         self.phase = -1
@@ -121,8 +122,8 @@ class _Problem:
         for c in self.phases[k]["contacts"]:
             contact = tsid.Contact6d(c["name"], self.robot, c["frame"], np.asarray(c["points"]), np.array([0.0, 0.0, 1.0]),
                                      c["mu"], 0.0, MAX_NORMAL_FORCE)
-            contact.setKp(np.zeros(6))
-            contact.setKd(np.zeros(6))
+            contact.setKp(self.contact_gains[0] * np.ones(6))  # held to where it is now, as ours
+            contact.setKd(self.contact_gains[1] * np.ones(6))
             contact.setReference(self.robot.framePosition(data, self.model.getFrameId(c["frame"])))
             f.addRigidContact(contact, FORCE_REGULARIZATION)  # its motion a hard constraint
             self.contacts[c["name"]] = contact

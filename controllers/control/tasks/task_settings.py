@@ -24,6 +24,12 @@ class TaskSettings:
 
     Attributes:
         com_gains, posture_gains, base_gains, swing_gains: (Kp, Kd).
+        contact_gains: (Kp, Kd) of each contact surface's feedback toward where it was when its
+            phase began: its acceleration is -Kp e - Kd ė instead of zero (`cost_and_constraints`).
+            (0, 0) by default: welded contacts do not move. Real (or MuJoCo's) contacts give a
+            little, and without it nothing brings back a foot that has rolled on its edge (the
+            chimney's feet edges in MuJoCo: 0.16 rad at the ankle within 0.6 s);
+            `closed_loop.REHEARSED_TASKS` uses (100, 20).
         angular_momentum_gain: K, s⁻¹.
         weights: (task name, weight) pairs, per unit of its squared residual; every name of
             `TASKS` once.
@@ -41,17 +47,19 @@ class TaskSettings:
     posture_gains: tuple[float, float] = (25.0, 10.0)
     base_gains: tuple[float, float] = (100.0, 20.0)
     swing_gains: tuple[float, float] = (400.0, 40.0)
+    contact_gains: tuple[float, float] = (0.0, 0.0)
     weights: tuple = (("com", 100.0), ("angular_momentum", 1.0), ("posture", 0.01), ("base", 1.0), ("swing", 10.0))
     regularization: float = 1e-6
     strict: tuple = ()
 
     def __post_init__(self) -> None:
-        for field in ("com_gains", "posture_gains", "base_gains", "swing_gains"):
+        for field in ("com_gains", "posture_gains", "base_gains", "swing_gains", "contact_gains"):
             gains = getattr(self, field)
             if not isinstance(gains, tuple | list) or len(gains) != 2:
                 raise InvalidArgument(f"TaskSettings.{field} must be a pair (Kp, Kd), got {gains!r}")
+            check = tolerance if field == "contact_gains" else positive_number  # a contact may have no feedback
             for name, x in zip(("Kp", "Kd"), gains, strict=True):
-                positive_number(x, f"TaskSettings.{field} {name}", InvalidArgument)
+                check(x, f"TaskSettings.{field} {name}", InvalidArgument)
         tolerance(self.angular_momentum_gain, "TaskSettings.angular_momentum_gain", InvalidArgument)
         positive_number(self.regularization, "TaskSettings.regularization", InvalidArgument)
         for pair in self.weights:
