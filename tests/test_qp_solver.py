@@ -87,3 +87,37 @@ def test_a_warm_start_that_stalls_is_solved_again_from_cold():
     second = qp.solve(H, g, np.zeros((0, n)), np.zeros(0), C, lower, upper)
     assert second.solved and qp.cold_retries == 1
     np.testing.assert_allclose(second.x, np.linalg.solve(H, -g), atol=1e-5)  # proxsuite's EPS_ABS
+
+
+def test_the_active_set_fallback_meets_the_kkt_conditions_in_proxsuites_signs():
+    """`active_set_solve` (quadprog) answers the same QP as proxsuite, multipliers included, fixed box entries too."""
+    from mcwcm.controllers.control.qp_solver import active_set_solve
+
+    rng = np.random.default_rng(3)
+    for trial in range(20):
+        n, ne, ni = 12, 4, 15
+        L = rng.normal(size=(n, n))
+        H, g = L @ L.T + np.eye(n), rng.normal(size=n)
+        A, C = rng.normal(size=(ne, n)), rng.normal(size=(ni, n))
+        x0 = rng.normal(size=n)
+        b = A @ x0
+        lower = C @ x0 - rng.uniform(0.0, 0.5, ni)
+        upper = np.where(rng.uniform(size=ni) < 0.5, C @ x0 + rng.uniform(0.0, 0.5, ni), INFINITY)
+        l_box, u_box = x0 - rng.uniform(0.0, 0.3, n), x0 + rng.uniform(0.0, 0.3, n)
+        if trial % 2:
+            l_box[:2] = u_box[:2] = x0[:2]  # fixed entries: equalities for quadprog
+        x, y, z, z_box = active_set_solve(H, g, A, b, C, lower, upper, l_box, u_box)
+        kkt = kkt_residuals(H, g, A, b, C, lower, upper, x, y, z, l_box, u_box, z_box)
+        assert max(kkt.values()) < 1e-8, kkt
+        reference = DenseQP(n, ne, ni, box=True).solve(H, g, A, b, C, lower, upper, l_box, u_box)
+        assert reference.solved
+        np.testing.assert_allclose(x, reference.x, atol=1e-5)
+
+
+def test_the_active_set_fallback_says_none_when_the_constraints_contradict_each_other():
+    from mcwcm.controllers.control.qp_solver import active_set_solve
+
+    n = 3
+    H, g = np.eye(n), np.zeros(n)
+    A, b = np.eye(n)[:1], np.array([2.0])  # x0 = 2, but the box says x0 <= 1
+    assert active_set_solve(H, g, A, b, np.zeros((0, n)), np.zeros(0), np.zeros(0), -np.ones(n), np.ones(n)) is None

@@ -90,6 +90,7 @@ class DenseQP:
         self._qp.settings.verbose = False
         self._started = False
         self.cold_retries = 0  # warm-started solves that failed and were solved again from cold
+        self.active_set_solves = 0  # solves proxsuite left at its iteration cap, finished by quadprog
         self.no_upper = np.full(n_in, INFINITY)  # for rows bounded below only
         self.no_upper.flags.writeable = False
 
@@ -114,11 +115,60 @@ class DenseQP:
                 qp.solve()
                 qp.settings.initial_guess = self._proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
         r = qp.results
+        status = r.info.status
+        if status == self._proxqp.QPSolverOutput.PROXQP_MAX_ITER_REACHED:
+            exact = active_set_solve(H, g, args[2], b, args[4], lower, upper, l_box if self.box else None,
+                                     u_box if self.box else None)
+            if exact is not None:
+                self.active_set_solves += 1
+                x, y, z_in, z_box = exact
+                return QPSolution(x, y, z_in, z_box, True, "ACTIVE_SET_SOLVED", int(r.info.iter),
+                                  (H, g, args[2], b, args[4], lower, upper, l_box, u_box))
         x, y, z = np.array(r.x), np.array(r.y), np.array(r.z)
         z_in, z_box = (z[: self.n_in], z[self.n_in:]) if self.box else (z, None)
-        status = r.info.status
         return QPSolution(x, y, z_in, z_box, status == self._proxqp.QPSolverOutput.PROXQP_SOLVED, status.name,
                           int(r.info.iter), (H, g, args[2], b, args[4], lower, upper, l_box, u_box))
+
+
+def active_set_solve(H, g, A, b, C, lower, upper, l_box=None, u_box=None):
+    """The QP of `DenseQP` by quadprog's exact dual active set: (x, y, z, z_box) in proxsuite's signs, or None.
+
+    For the ticks proxsuite leaves at MAX_ITER on a problem that has an answer (its ADMM stalls on
+    ill-conditioned ones), and for the rehearsal's QPs. Rows with an absent bound (±INFINITY) are
+    left out; a box entry with equal bounds becomes an equality (quadprog calls two opposite
+    inequalities on one variable inconsistent). None when quadprog finds the constraints
+    inconsistent or H not positive definite.
+    """
+    import quadprog
+
+    n = H.shape[0]
+    fixed = np.zeros(n, dtype=bool) if l_box is None else (u_box - l_box) < 1e-12
+    eye = np.eye(n)
+    rows, rhs, owner = [A, eye[fixed]], [b, l_box[fixed] if l_box is not None else np.zeros(0)], []
+    blocks = [(C, lower, upper, np.abs(lower) < INFINITY, np.abs(upper) < INFINITY, "in")]
+    if l_box is not None:
+        blocks.append((eye, l_box, u_box, (np.abs(l_box) < INFINITY) & ~fixed, (np.abs(u_box) < INFINITY) & ~fixed, "box"))
+    for M, lo, up, has_lo, has_up, name in blocks:
+        for sign, bound, has in ((1.0, lo, has_lo), (-1.0, up, has_up)):
+            for i in np.flatnonzero(has):  # sign M_i x >= sign bound_i; its multiplier has the opposite sign in proxsuite's
+                rows.append(sign * M[i:i + 1])
+                rhs.append(sign * bound[i:i + 1])
+                owner.append((name, i, -sign))
+    n_eq = A.shape[0] + int(fixed.sum())
+    try:
+        x, _, _, _, lam, _ = quadprog.solve_qp(0.5 * (H + H.T), -g, np.vstack(rows).T, np.concatenate(rhs), n_eq)
+    except ValueError:  # inconsistent or not positive definite
+        return None
+    if not np.all(np.isfinite(x)):
+        return None
+    y = -lam[: A.shape[0]]
+    z_in, z_box = np.zeros(C.shape[0]), (np.zeros(n) if l_box is not None else None)
+    if z_box is not None:
+        z_box[fixed] = -lam[A.shape[0]:n_eq]
+    for (name, i, sign), value in zip(owner, lam[n_eq:], strict=True):
+        target = z_in if name == "in" else z_box
+        target[i] += sign * value
+    return x, y, z_in, z_box
 
 
 def kkt_residuals(H, g, A, b, C, lower, upper, x, y, z, l_box=None, u_box=None, z_box=None) -> dict:
