@@ -1,0 +1,72 @@
+"""The controller's references taken from a `Rehearsal`: what the rehearsed robot did, tick by tick.
+
+Between two rehearsal ticks i and i + 1 the rehearsed robot moved with constant q̈ (its own
+integration), so at t = t_i + τ:
+
+    joints    q_j = q_i + v_i τ + ½ a_i τ²,  q̇_j = v_i + a_i τ,  q̈_j = a_i
+    base      R = R_i Exp(ω_i τ + ½ α_i τ²) (ω, α the base's own-frame rates), world rates R ω, R α
+    CoM, swinging surfaces: their position, velocity and acceleration at tick i (computed once,
+              `__init__`), carried forward the same way
+
+so the references are continuous in position and velocity, and each is what the rehearsed robot
+did. The CoM reference is the rehearsal's, not the plan's: where the rehearsed robot kept off the
+scene or a joint limit at the cost of the CoM, that is the CoM the controller can follow (the
+rehearsal's `com_deviation_m` says by how much it left the plan). Angular momentum and the
+contacts are `MotionReference`'s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..motion_reference import FrameReference, MotionReference, Reference
+
+
+class RehearsedReference(MotionReference):
+    """References along a `Rehearsal` (see the module docstring).
+
+    Args:
+        robot: The robot.
+        stances: Per phase, its stance.
+        plan: The CoM `Plan` the rehearsal followed.
+        rehearsal: The `Rehearsal`.
+    """
+
+    def __init__(self, robot, stances, plan, rehearsal) -> None:
+        super().__init__(robot, stances, plan)
+        pin, model, data = self._pin, robot.model, robot.data
+        self.rehearsal = rehearsal
+        swinging = sorted({s for k in range(len(self.stances)) for s in self.swing_surfaces(k)})
+        frames = {s: robot.frame_id(s) for s in swinging}
+        self._com, self._frames = [], {s: [] for s in swinging}
+        world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        for q, v, a in zip(rehearsal.q, rehearsal.v, rehearsal.a, strict=True):
+            pin.forwardKinematics(model, data, q, v, a)
+            pin.updateFramePlacements(model, data)
+            pin.centerOfMass(model, data, q, v, a)
+            self._com.append((data.com[0].copy(), data.vcom[0].copy(), data.acom[0].copy()))
+            for s, fid in frames.items():
+                M = data.oMf[fid]
+                self._frames[s].append((M.rotation.copy(), M.translation.copy(),
+                                        pin.getFrameVelocity(model, data, fid, world).vector.copy(),
+                                        pin.getFrameClassicalAcceleration(model, data, fid, world).vector.copy()))
+
+    def at(self, t: float) -> Reference:
+        """The references at t (call `start_phase` when a phase begins, as for `MotionReference`)."""
+        pin = self._pin
+        base_ref = super().at(t)
+        i, tau = self.rehearsal.state(t)
+        q, v, a = self.rehearsal.q[i], self.rehearsal.v[i], self.rehearsal.a[i]
+        B = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix() @ pin.exp3(v[3:6] * tau + 0.5 * a[3:6] * tau**2)
+        velocity, acceleration = np.zeros(6), np.zeros(6)
+        velocity[3:], acceleration[3:] = B @ (v[3:6] + a[3:6] * tau), B @ a[3:6]
+        swings = {}
+        for s in base_ref.swings:
+            R, p, vel, acc = self._frames[s][i]
+            swings[s] = FrameReference(pin.exp3(vel[3:] * tau + 0.5 * acc[3:] * tau**2) @ R, p + vel[:3] * tau + 0.5 * acc[:3] * tau**2,
+                                       vel + acc * tau, acc)
+        c, c_dot, c_ddot = self._com[i]
+        return Reference(base_ref.phase, c + c_dot * tau + 0.5 * c_ddot * tau**2, c_dot + c_ddot * tau, c_ddot,
+                         base_ref.angular_momentum_rate, q[7:] + v[6:] * tau + 0.5 * a[6:] * tau**2, v[6:] + a[6:] * tau,
+                         a[6:], FrameReference(B, np.zeros(3), velocity, acceleration), swings, base_ref.contacts,
+                         base_ref.anchors)
