@@ -102,8 +102,11 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--controller", choices=("tracking",), default="tracking", help="tracking: follow the offline plan")
     r.add_argument("--torque-limits", action="store_true", help="the simulated motors saturate at the URDF's effort limits")
     r.add_argument("--cone", choices=("elliptic", "pyramidal"), default="elliptic", help="MuJoCo's friction cone (default elliptic)")
-    r.add_argument("--phase-duration", type=_finite, metavar="S",
-                   help="seconds per contact phase where the scenario gives none (default 1; 0.2 to 20)")
+    r.add_argument("--phase-duration", type=_finite, metavar="S", default=3.0,
+                   help="seconds per contact phase where the scenario gives none (default 3; 0.2 to 20)")
+    r.add_argument("--reference", choices=("rehearsed", "direct"), default="rehearsed",
+                   help="rehearsed: the motion rehearsed out of the scene first; direct: the plan with interpolated "
+                        "posture and straight swings (default rehearsed)")
     r.add_argument("--json", metavar="PATH", help="write the run's report as JSON")
     r.add_argument("--out", metavar="DIR", help="write the control plot and the replay page here")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
@@ -202,10 +205,11 @@ def _run(args) -> int:
 
     if args.cone != "elliptic" and args.simulator != "mujoco":
         raise ConfigError("--cone is MuJoCo's: use --simulator mujoco")
-    if args.phase_duration is not None and not MIN_PHASE_DURATION <= args.phase_duration <= MAX_PHASE_DURATION:
+    if not MIN_PHASE_DURATION <= args.phase_duration <= MAX_PHASE_DURATION:
         raise ConfigError(f"--phase-duration must be {MIN_PHASE_DURATION:g} to {MAX_PHASE_DURATION:g} s, got {args.phase_duration:g}")
     report = run_report(args.name, args.simulator, args.torque_limits, args.cone, args.out,
-                        log=lambda line: sys.stderr.write(line + "\n"), phase_duration=args.phase_duration)
+                        log=lambda line: sys.stderr.write(line + "\n"), phase_duration=args.phase_duration,
+                        reference=args.reference)
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     print(run_table(report))

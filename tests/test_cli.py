@@ -307,19 +307,23 @@ def test_outputs_that_cannot_be_written_fail_before_any_work(command, where, tmp
 
 
 @pytest.mark.slow
-def test_run_in_mujoco_writes_the_report_and_exits_by_its_outcome(tmp_path, capsys):
+@pytest.mark.parametrize("name, phases", [("wall-top", 6), ("chimney", 3)])
+def test_both_scenarios_complete_in_mujoco_without_a_fall_or_slip(name, phases, tmp_path, capsys):
+    """`mcwcm run NAME --simulator mujoco --json out.json`: rehearsed, 3 s phases, MuJoCo's own contact."""
     pytest.importorskip("mujoco")
     path = tmp_path / "run.json"
-    status = cli.main(["run", "wall-top", "--simulator", "mujoco", "--json", str(path)])
+    status = cli.main(["run", name, "--simulator", "mujoco", "--json", str(path)])
     report = json.loads(path.read_text())
-    assert status == (0 if report["completed"] and not report["fell"] else 1)
-    assert report["simulator"] == "mujoco" and report["cone"] == "elliptic" and report["phases"]
-    if report["fell"]:  # a fall ends the run, and says what happened
-        assert not report["completed"] and ("leans on the scene" in report["stopped"] or "from its reference" in report["stopped"])
+    assert status == 0 and report["completed"] and not report["fell"] and report["stopped"] is None, report["stopped"]
+    assert report["simulator"] == "mujoco" and report["cone"] == "elliptic" and report["reference"] == "rehearsed"
+    assert len(report["phases"]) == phases and report["simulated_s"] == pytest.approx(3.0 * phases)
     for p in report["phases"]:
-        assert {"name", "tracking_max_mm", "contact_margin_min", "slip_max_mm", "qp_failures"} <= set(p)
-        assert p["slip_max_mm"] is not None and p["slip_max_mm"] >= 0.0
-    assert "wall-top in mujoco" in capsys.readouterr().out
+        assert {"name", "tracking_max_mm", "plan_deviation_max_mm", "contact_margin_min", "slip_max_mm", "qp_failures"} <= set(p)
+        assert 0.0 <= p["slip_max_mm"] < 5.0, p  # the issue's target: under 5 mm per phase
+        assert p["tracking_max_mm"] < 10.0, p
+    rehearsal = report["rehearsal"]
+    assert rehearsal["softened_ticks"] == 0 and max(a["position_error_mm"] for a in rehearsal["arrivals"]) < 10.0
+    assert f"{name} in mujoco" in capsys.readouterr().out
 
 
 def test_run_options_of_the_other_simulator_are_refused(capsys):
@@ -335,9 +339,9 @@ def test_run_refuses_a_phase_duration_out_of_range(capsys):
 @pytest.mark.slow
 def test_run_of_a_scenario_file_names_its_files_after_the_scenario(tmp_path):
     """`mcwcm run FILE.yaml --out DIR` once crashed: it named the files after the file's path."""
-    pytest.importorskip("mujoco")
     path = Path(__file__).resolve().parents[1] / "examples" / "scenarios" / "wall_top.yaml"
-    status = cli.main(["run", str(path), "--simulator", "mujoco", "--out", str(tmp_path), "--json", str(tmp_path / "run.json")])
+    status = cli.main(["run", str(path), "--reference", "direct", "--phase-duration", "1", "--out", str(tmp_path),
+                       "--json", str(tmp_path / "run.json")])
     files = json.loads((tmp_path / "run.json").read_text())["files"]
-    assert status in (0, 1) and sorted(Path(f).name for f in files.values()) == sorted(p.name for p in tmp_path.glob("*-mujoco-*"))
+    assert status in (0, 1) and sorted(Path(f).name for f in files.values()) == sorted(p.name for p in tmp_path.glob("*-pinocchio-*"))
     assert all(Path(f).exists() and Path(f).parent == tmp_path for f in files.values())

@@ -19,6 +19,7 @@ from mcwcm.exceptions import InvalidArgument, SolverError
 
 from ..control.controller import WholeBodyController
 from ..control.motion_reference import MotionReference
+from ..control.tasks import TaskSettings
 from ..control.torques import ContactPoints, point_jacobians
 from ..peers.tsid_controller import TSIDController
 from ..planning.plan import Plan
@@ -27,6 +28,16 @@ from .scenario_plan import PlanningProblem
 
 #: The LP of `torque_answer` runs at every this many control ticks (50 ms).
 TORQUE_SAMPLE_EVERY = 50
+#: The references a closed loop can track: the plan with interpolated posture and straight swings
+#: (`MotionReference`), or a rehearsal of it that keeps out of the scene (`RehearsedReference`).
+REFERENCES = ("direct", "rehearsed")
+#: The tasks for tracking a rehearsal: its posture is a whole-body motion that meets the contacts,
+#: the limits and the scene, so it is tracked as firmly as the base (weight 1, 10 rad/s), where the
+#: direct reference's posture, a mere interpolation between stances, only breaks ties (0.01). Each
+#: contact is held to where its phase found it (`TaskSettings.contact_gains`).
+REHEARSED_TASKS = TaskSettings(posture_gains=(100.0, 20.0), contact_gains=(100.0, 20.0),
+                               weights=(("com", 100.0), ("angular_momentum", 1.0), ("posture", 1.0), ("base", 1.0),
+                                        ("swing", 10.0)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -40,6 +51,7 @@ class ClosedLoopRun:
         controller: The `WholeBodyController` (or `TSIDController`).
         log: The `SimulationLog`.
         wall_s: Seconds the simulation took.
+        rehearsal: The `Rehearsal` the controller tracked (None: the direct reference).
     """
 
     scenario: str
@@ -50,6 +62,7 @@ class ClosedLoopRun:
     controller: WholeBodyController | TSIDController
     log: SimulationLog
     wall_s: float
+    rehearsal: object = None
 
     @property
     def label(self) -> str:
@@ -75,9 +88,26 @@ def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False, du
 SIMULATORS = ("pinocchio", "mujoco")
 
 
+def rehearsed_reference(problem, plan, log=None):
+    """The plan rehearsed (`control.rehearsal`): (`RehearsedReference`, `Rehearsal`).
+
+    IK stances at every knot give the posture (`knot_stances`, 3-20 s on Talos), and the rehearsal
+    runs the motion on a kinematic robot that keeps out of the scene (about 1 s per simulated 2 s).
+    """
+    from ..control.rehearsal import KnotPostures, RehearsedReference, knot_stances, rehearse
+
+    say = log or (lambda line: None)
+    robot, stances = problem.robot, [r.stance for r in problem.results]
+    say(f"rehearsing: IK stances at the plan's {len(plan.times)} knots, then the motion kept out of the scene")
+    knots = knot_stances(robot, problem.scene, [r.phase for r in problem.results], stances, plan)
+    rehearsal = rehearse(robot, problem.scene, stances, plan, KnotPostures(plan, knots))
+    return RehearsedReference(robot, stances, plan, rehearsal), rehearsal
+
+
 def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
                     duration: float | None = None, simulator: str = "pinocchio", motor_limits: bool = False,
-                    cone: str = "elliptic", friction_scale: float = 1.0) -> ClosedLoopRun:
+                    cone: str = "elliptic", friction_scale: float = 1.0, reference: str = "direct",
+                    log=None) -> ClosedLoopRun:
     """Simulate a controller along `plan` from the first stance.
 
     Args:
@@ -94,39 +124,51 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
             told: see `torque_limits` for one that plans within them).
         cone: MuJoCo's friction cone (`mujoco_model`).
         friction_scale: MuJoCo's μ times this.
+        reference: ``"direct"`` (`MotionReference`, the controller's default tasks) or
+            ``"rehearsed"`` (`rehearsed_reference`, tracked with `REHEARSED_TASKS`).
+        log: Called with progress lines (the rehearsal's).
 
     Raises:
-        InvalidArgument: An unknown simulator, or an option the simulator does not have.
+        InvalidArgument: An unknown simulator or reference, or an option the simulator does not have.
     """
     if simulator not in SIMULATORS:
         raise InvalidArgument(f"simulator must be one of {list(SIMULATORS)}, got {simulator!r}")
     if simulator == "pinocchio" and (cone != "elliptic" or friction_scale != 1.0):
         raise InvalidArgument("cone and friction_scale are MuJoCo's: use simulator='mujoco'")
+    if reference not in REFERENCES:
+        raise InvalidArgument(f"reference must be one of {list(REFERENCES)}, got {reference!r}")
     robot = problem.robot
     stances = [r.stance for r in problem.results]
     contact_sets = [r.contact_set for r in problem.results]
-    reference = MotionReference(robot, stances, plan)
-    if formulation == "tsid":
-        if torque_limits:
-            raise InvalidArgument("the TSID peer runs without torque limits, as the WCM controller")
-        controller = TSIDController(robot, reference, contact_sets)
+    if formulation == "tsid" and torque_limits:
+        raise InvalidArgument("the TSID peer runs without torque limits, as the WCM controller")
+    rehearsal, settings = None, None
+    if reference == "rehearsed":
+        tracked, rehearsal = rehearsed_reference(problem, plan, log)
+        settings = REHEARSED_TASKS
     else:
-        controller = WholeBodyController(robot, reference, contact_sets, formulation, torque_limits)
+        tracked = MotionReference(robot, stances, plan)
+    if formulation == "tsid":
+        controller = TSIDController(robot, tracked, contact_sets, settings=settings)
+    else:
+        controller = WholeBodyController(robot, tracked, contact_sets, formulation, torque_limits, settings=settings)
     t = time.perf_counter()
     try:
         names = [p.name for p in problem.phases]
         if simulator == "mujoco":
             from ..simulation.mujoco_sim import simulate_mujoco
 
-            log = simulate_mujoco(robot, controller, reference, contact_sets, problem.scene, problem.wcms, names, duration,
-                                  progress, torque_limits_on=motor_limits, cone=cone, friction_scale=friction_scale)
+            sim_log = simulate_mujoco(robot, controller, tracked, contact_sets, problem.scene, problem.wcms, names,
+                                      duration, progress, torque_limits_on=motor_limits, cone=cone,
+                                      friction_scale=friction_scale)
         else:
-            log = simulate(robot, controller, reference, contact_sets, problem.wcms, names, duration, progress,
-                           motor_limits=motor_limits)
+            sim_log = simulate(robot, controller, tracked, contact_sets, problem.wcms, names, duration, progress,
+                               motor_limits=motor_limits)
     finally:
         if formulation == "tsid":
             controller.close()
-    return ClosedLoopRun(problem.name, formulation, torque_limits, problem, plan, controller, log, time.perf_counter() - t)
+    return ClosedLoopRun(problem.name, formulation, torque_limits, problem, plan, controller, sim_log, time.perf_counter() - t,
+                         rehearsal)
 
 
 def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: ContactPoints | None = None) -> float:
