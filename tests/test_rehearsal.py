@@ -226,3 +226,21 @@ def _deltas(problem, clearance, rows, q) -> np.ndarray:
     points, _ = clearance.vertices.world(problem.robot.data)
     depth, _ = problem.scene.depth_within(points[rows.vertex], 0.2)
     return rows.limit - depth
+
+
+@pytest.mark.slow
+def test_building_the_rehearsed_reference_leaves_the_robots_dynamics_terms_exact(wall_top):
+    """Pinocchio's Ȧ_g v goes wrong on a Data that last ran centerOfMass(q, v, a): the reference keeps its own."""
+    from mcwcm.controllers.control.dynamics_terms import dynamics_terms
+
+    problem, plan, stances, _, _, reh = wall_top
+    robot, model = problem.robot, problem.robot.model
+    rng = np.random.default_rng(5)
+    q = robot.q_reference.copy()
+    v, a = rng.normal(size=model.nv) * 0.3, rng.normal(size=model.nv)
+    RehearsedReference(robot, stances, plan, reh)
+    terms = dynamics_terms(robot, q, v, ["left_hand"])
+    data = model.createData()
+    pin.computeCentroidalMomentumTimeVariation(model, data, q, v, a)
+    np.testing.assert_allclose(terms.centroidal_map @ a + terms.centroidal_drift,
+                               np.concatenate([data.dhg.linear, data.dhg.angular]), atol=1e-9)

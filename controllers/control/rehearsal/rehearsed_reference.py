@@ -34,7 +34,11 @@ class RehearsedReference(MotionReference):
 
     def __init__(self, robot, stances, plan, rehearsal) -> None:
         super().__init__(robot, stances, plan)
-        pin, model, data = self._pin, robot.model, robot.data
+        # its own Data: after centerOfMass(q, v, a) Pinocchio's computeCentroidalMapTimeVariation on
+        # the same Data returns a wrong Ȧ_g v until the next centerOfMass(q, v, 0) (73 N m/s seen),
+        # and the controller's dynamics_terms uses the robot's
+        pin, model = self._pin, robot.model
+        data = model.createData()
         self.rehearsal = rehearsal
         swinging = sorted({s for k in range(len(self.stances)) for s in self.swing_surfaces(k)})
         frames = {s: robot.frame_id(s) for s in swinging}
