@@ -103,9 +103,9 @@ def test_the_knot_stances_meet_the_plan_and_the_postures_blend_into_the_next_pha
     problem, plan, _, knots, postures, _ = wall_top
     robot = problem.robot
     assert len(knots) == len(plan.times)
-    assert max(k.miss_m for k in knots) < 1e-5  # every knot of the wall top is reachable
+    assert max(k.error_m for k in knots) < 1e-5  # every knot of the wall top is reachable
     for k in knots[::10]:
-        np.testing.assert_allclose(robot.com(k.q), plan.com[list(plan.times).index(k.time)], atol=1e-5)
+        np.testing.assert_allclose(robot.com(k.q), plan.com[k.knot], atol=1e-5)
     ends = np.concatenate([[0.0], plan.phase_ends])
     for p in range(len(plan.durations) - 1):
         first_next = next(k.q for k in knots if k.phase == p + 1)
@@ -116,7 +116,7 @@ def test_the_knot_stances_meet_the_plan_and_the_postures_blend_into_the_next_pha
         own = [k for k in knots if k.phase == p]
         q0, *_ = postures.at(p, ends[p] + BLEND_START * plan.durations[p] * 0.5)  # before the blend: the knots' spline
         t_mid = ends[p] + BLEND_START * plan.durations[p] * 0.5
-        nearest = min(own, key=lambda k: abs(k.time - t_mid))
+        nearest = min(own, key=lambda k: abs(plan.times[k.knot] - t_mid))
         assert np.abs(q0 - nearest.q[7:]).max() < 0.1
 
 

@@ -12,8 +12,10 @@ import numpy as np
 from mcwcm.wcm import GRAVITY
 
 from .limits import JointLimits
+from .motion_reference import FrameReference
 from .qp_solver import INFINITY
 from .tasks import Task
+from .tasks.orientation_feedback import orientation_feedback
 
 
 def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits: JointLimits, terms, contacts, ref,
@@ -77,22 +79,17 @@ def contact_acceleration(terms, surface: str, anchor, gains: tuple[float, float]
     """What a contact surface's acceleration is held to, Shape (6,), [linear; angular], world axes.
 
     -Kp e - Kd J v: e is the surface's pose error from `anchor` (position p - p_a and rotation
-    log₃(R R_aᵀ), both world axes, so that ė is its velocity J v). With a rigid contact e and
-    J v stay zero and so does this. None as the anchor: no position feedback.
+    log₃(R R_aᵀ), both world axes, so that ė is its velocity J v): the swing task's PD toward a
+    frame at rest (`orientation_feedback` for the turn). With a rigid contact e and J v stay zero
+    and so does this. None as the anchor: no position feedback.
     """
     kp, kd = gains
-    out = -kd * (terms.jacobians[surface] @ terms.v)
-    if anchor is not None and kp:
-        R, p = terms.placements[surface]
-        out[:3] -= kp * (p - anchor[1])
-        out[3:] -= kp * _log3(R @ anchor[0].T)
-    return out
-
-
-def _log3(R: np.ndarray) -> np.ndarray:
-    import pinocchio as pin
-
-    return pin.log3(R)
+    velocity = terms.jacobians[surface] @ terms.v
+    if anchor is None:
+        return -kd * velocity
+    R, p = terms.placements[surface]
+    still = FrameReference(anchor[0], anchor[1], np.zeros(6), np.zeros(6))
+    return np.concatenate([-kp * (p - anchor[1]) - kd * velocity[:3], orientation_feedback(still, R, velocity[3:], gains)])
 
 
 def contact_wrench(terms, qdd: np.ndarray, mass: float) -> np.ndarray:

@@ -135,20 +135,25 @@ class MotionReference:
             w = self._pin.log3(R0.T @ R1)
             self._swings[name] = (R0, p0, p1 - p0, SWING_HEIGHT * n / np.linalg.norm(n), w, R0 @ w)
         nxt = min(k + 1, len(self.stances) - 1)
-        B0, B1 = _base_rotation(self._pin, self.stances[k].q), _base_rotation(self._pin, self.stances[nxt].q)
+        B0, B1 = base_rotation(self.stances[k].q), base_rotation(self.stances[nxt].q)
         w = self._pin.log3(B0.T @ B1)
         self._base = (B0, w, B0 @ w)
 
+    def started_phase(self, t: float) -> int:
+        """The phase at t, which `start_phase` must have latched."""
+        k = self.phase_at(t)
+        if k != self._phase:
+            raise McwcmError(f"phase {k} runs at t = {t:g} s, but start_phase({k}, ...) was not called")
+        return k
+
     def at(self, t: float) -> Reference:
         """The references at t (call `start_phase` when a phase begins)."""
-        k = self.phase_at(t)
+        k = self.started_phase(t)
         c, cd, cdd, ld = self.plan.sample(t)
         T = float(self.plan.durations[k])
         sig, dsig, ddsig = minimum_jerk((t - self.starts[k]) / T, T)
         q0 = self.stances[k].q
         dq = self.stances[min(k + 1, len(self.stances) - 1)].q[7:] - q0[7:]
-        if k != self._phase:
-            raise McwcmError(f"phase {k} runs at t = {t:g} s, but start_phase({k}, ...) was not called")
         base = _slerp(self._pin, *self._base, sig, dsig, ddsig)
         swings = {}
         beta = _bump((t - self.starts[k]) / T, T)
@@ -161,7 +166,10 @@ class MotionReference:
                          self._anchors)
 
 
-def _base_rotation(pin, q: np.ndarray) -> np.ndarray:
+def base_rotation(q: np.ndarray) -> np.ndarray:
+    """The free-flyer's rotation, Shape (3, 3), from q (Pinocchio's quaternion x y z w at q[3:7])."""
+    import pinocchio as pin
+
     return pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
 
 

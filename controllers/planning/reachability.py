@@ -82,24 +82,28 @@ class KnotReach:
     q: np.ndarray | None
 
 
+def knot_reach(robot, scene, placements, plan, k: int, phase: int, q_start, q_posture) -> KnotReach:
+    """Knot k's nearest stance to its CoM on `placements` (`nearest_stance` from `q_start`, pulled to `q_posture`)."""
+    from mcwcm.exceptions import UnreachableStance
+    from mcwcm.robots.nearest_stance import nearest_stance
+
+    try:
+        st = nearest_stance(robot, scene, placements, plan.com[k], q_start=q_start, q_posture=q_posture)
+    except UnreachableStance:
+        return KnotReach(int(k), phase, None, None, None)
+    return KnotReach(int(k), phase, float(np.linalg.norm(st.com - plan.com[k])), st.com, st.q)
+
+
 def reach_check(robot, scene, phases, stances, plan, knots=None) -> list[KnotReach]:
-    """Per knot (all, or `knots` in the order given), the nearest stance to its CoM (`nearest_stance`).
+    """Per knot (all, or `knots` in the order given), the nearest stance to its CoM (`knot_reach`).
 
     The search is local, so it follows the plan: each knot starts from the answer of the knot
     checked before it in the same phase (a few millimetres away), the first from the phase's
     stance; a knot not met to `EXACT` from there is tried again from the stance, and the nearer
     answer counts. About 0.1 s per knot on Talos.
     """
-    from mcwcm.exceptions import UnreachableStance
-    from mcwcm.robots.nearest_stance import nearest_stance
-
     def nearest(p, k, q0):
-        try:
-            st = nearest_stance(robot, scene, stances[p].as_met(phases[p].placements), plan.com[k], q_start=q0, q_posture=stances[p].q)
-        except UnreachableStance:
-            return KnotReach(int(k), p, None, None, None)
-        c = st.com
-        return KnotReach(int(k), p, float(np.linalg.norm(c - plan.com[k])), c, st.q)
+        return knot_reach(robot, scene, stances[p].as_met(phases[p].placements), plan, k, p, q0, stances[p].q)
 
     out, last = [], {}
     for k in range(len(plan.times)) if knots is None else knots:

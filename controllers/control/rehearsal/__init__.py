@@ -5,11 +5,11 @@
 stances at the plan's knots); `RehearsedReference` hands the result to the whole-body controller.
 """
 
-from .knot_postures import Knot, KnotPostures, knot_stances
+from .knot_postures import KnotPostures, knot_stances
 from .rehearsal import Rehearsal, RehearsalSettings, rehearse
 from .rehearsed_reference import RehearsedReference
 from .scene_clearance import SceneClearance
 from .swing_path import SwingPath
 
-__all__ = ["Knot", "KnotPostures", "Rehearsal", "RehearsalSettings", "RehearsedReference", "SceneClearance", "SwingPath",
+__all__ = ["KnotPostures", "Rehearsal", "RehearsalSettings", "RehearsedReference", "SceneClearance", "SwingPath",
            "knot_stances", "rehearse"]

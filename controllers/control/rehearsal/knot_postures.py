@@ -17,71 +17,44 @@ The base orientation is treated the same way, on the rotation's logarithm.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from ..motion_reference import minimum_jerk
+from ...planning.reachability import EXACT, KnotReach, knot_reach
+from ..motion_reference import base_rotation, minimum_jerk
 
 #: Phase fraction from which a phase's posture blends into the next phase's first knot.
 BLEND_START = 0.3
-#: A knot IK meets to this (metres) is not tried again from the phase's stance.
-KNOT_TOL = 1e-6
 
 
-@dataclass(frozen=True)
-class Knot:
-    """One knot's stance: its time (s), phase, q Shape (nq,), and how far its CoM is from the plan's (m)."""
-
-    time: float
-    phase: int
-    q: np.ndarray
-    miss_m: float
-
-
-def knot_stances(robot, scene, phases, stances, plan) -> list[Knot]:
-    """Per knot of `plan`, the nearest stance to its CoM (see the module docstring).
+def knot_stances(robot, scene, phases, stances, plan) -> list[KnotReach]:
+    """Per knot of `plan`, the nearest stance to its CoM (see the module docstring), as `reach_check` reports them.
 
     Raises:
         UnreachableStance: No stance meets a knot's contacts from either start.
     """
     from mcwcm.exceptions import UnreachableStance
-    from mcwcm.robots.nearest_stance import nearest_stance
 
     out, q_last = [], stances[0].q
     for k in range(len(plan.times)):
         p = int(plan.phase_of_knot[k])
         placements = stances[p].as_met(phases[p].placements)
-        best, failure = None, None
         first = k == 0 or int(plan.phase_of_knot[k - 1]) != p
-        for q0 in (q_last, stances[p].q) if first else (q_last,):
-            try:
-                st = nearest_stance(robot, scene, placements, plan.com[k], q_start=q0, q_posture=q0)
-            except UnreachableStance as e:
-                failure = e
-                continue
-            miss = float(np.linalg.norm(st.com - plan.com[k]))
-            if best is None or miss < best[0]:
-                best = (miss, st.q)
-            if miss < KNOT_TOL:
+        best = None
+        # from the last knot (and, at a phase's first knot or where that loses the contacts, the stance)
+        for attempt, q0 in enumerate((q_last, stances[p].q)):
+            if attempt and not first and best is not None:
                 break
-        if best is None and not first:  # the continuation lost the contacts: start again from the stance
-            try:
-                st = nearest_stance(robot, scene, placements, plan.com[k], q_start=stances[p].q, q_posture=stances[p].q)
-                best = (float(np.linalg.norm(st.com - plan.com[k])), st.q)
-            except UnreachableStance as e:
-                failure = e
+            r = knot_reach(robot, scene, placements, plan, k, p, q0, q0)
+            if r.q is not None and (best is None or r.error_m < best.error_m):
+                best = r
+            if best is not None and best.error_m < EXACT:
+                break
         if best is None:
-            raise failure
-        q_last = best[1]
-        out.append(Knot(float(plan.times[k]), p, best[1], best[0]))
+            raise UnreachableStance(f"no stance meets the contacts of knot {k} (phase {p + 1}) from the knot before it "
+                                    "or from the phase's stance")
+        q_last = best.q
+        out.append(best)
     return out
-
-
-def _rotation(q: np.ndarray) -> np.ndarray:
-    import pinocchio as pin
-
-    return pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
 
 
 class KnotPostures:
@@ -92,7 +65,7 @@ class KnotPostures:
         knots: `knot_stances(...)`.
     """
 
-    def __init__(self, plan, knots: list[Knot]) -> None:
+    def __init__(self, plan, knots: list[KnotReach]) -> None:
         import pinocchio as pin
         from scipy.interpolate import CubicSpline
 
@@ -102,13 +75,13 @@ class KnotPostures:
         self._phases = []
         for p in range(len(plan.durations)):
             mine = [kn for kn in knots if kn.phase == p]
-            times = np.array([kn.time for kn in mine])
+            times = plan.times[[kn.knot for kn in mine]]
             keep = np.concatenate([[True], np.diff(times) > 1e-9])  # a knot reported under two phases counts once
             mine = [kn for kn, k in zip(mine, keep, strict=True) if k]
             times = times[keep]
-            B0 = _rotation(mine[0].q)
+            B0 = base_rotation(mine[0].q)
             joints = CubicSpline(times, np.array([kn.q[7:] for kn in mine]), axis=0, bc_type="clamped")
-            base = CubicSpline(times, np.array([pin.log3(B0.T @ _rotation(kn.q)) for kn in mine]), axis=0, bc_type="clamped")
+            base = CubicSpline(times, np.array([pin.log3(B0.T @ base_rotation(kn.q)) for kn in mine]), axis=0, bc_type="clamped")
             following = next((kn.q for kn in knots if kn.phase == p + 1), None)
             self._phases.append((joints, B0, base, following, starts[p], starts[p + 1]))
 
@@ -123,6 +96,6 @@ class KnotPostures:
         duration = (t1 - t0) * (1.0 - BLEND_START)
         b, db, ddb = minimum_jerk(((t - t0) / (t1 - t0) - BLEND_START) / (1.0 - BLEND_START), duration)
         dq = following[7:] - q
-        phi = pin.log3(R.T @ _rotation(following))
+        phi = pin.log3(R.T @ base_rotation(following))
         return (q + b * dq, (1 - b) * v + db * dq, (1 - b) * a - 2 * db * v + ddb * dq,
                 R @ pin.exp3(b * phi), (1 - b) * w + db * (R @ phi), (1 - b) * dw + ddb * (R @ phi))

@@ -11,9 +11,12 @@ and integrates the answer (`dt`, semi-implicit Euler). Each tick:
     minimise   Σ w |A q̈ - b|² + ε|q̈|²       CoM on the plan, base and posture on `KnotPostures`,
                                              each swinging surface on its `SwingPath` (PD, feed-forward)
     subject to J_s q̈ + J̇_s v = -Kp e_s - Kd J_s v     every contact, held on its stance's pose
-               q̈_min <= q̈_j <= q̈_max                 the controller's joint bounds (`JointLimits`,
-                                                        with `acceleration_limit`)
+               q̈_min <= q̈_j <= q̈_max                 the controller's joint bounds, braking earlier (`BrakingLimits`)
                C q̈ >= d                                the scene (`SceneClearance`)
+
+The first three lines are the controller's own (`cost_and_constraints` with the controller's
+task classes, `RehearsalSettings.tasks`), for a `Reference` made each tick from the plan, the
+postures and the swing paths, its anchors the stances' contact poses.
 
 quadprog (exact, dual active set) solves it. Where the scene rows cannot all hold with the rest,
 they get a slack each (weight `slack_weight`), and the tick is counted in `Rehearsal.softened`.
@@ -33,10 +36,12 @@ import numpy as np
 
 from mcwcm.exceptions import SolverError
 
+from ..acceleration_problem import cost_and_constraints
 from ..dynamics_terms import dynamics_terms
-from ..limits import JointLimits
-from ..motion_reference import MotionReference
+from ..limits import BrakingLimits
+from ..motion_reference import FrameReference, MotionReference, Reference
 from ..qp_solver import INFINITY, active_set_solve
+from ..tasks import TaskSettings
 from .knot_postures import KnotPostures
 from .scene_clearance import SceneClearance
 from .swing_path import LAND_START, SwingPath
@@ -81,6 +86,15 @@ class RehearsalSettings:
     acceleration_limit: float = 30.0
     slack_weight: float = 1e3
     regularization: float = 1e-6
+
+    def tasks(self, landing: bool = False) -> TaskSettings:
+        """The controller's `TaskSettings` with these gains and weights (no angular momentum task)."""
+        w_com, w_base, w_posture, w_swing = self.weights
+        g = self.task_gains
+        return TaskSettings(com_gains=g, posture_gains=g, base_gains=g, swing_gains=g, contact_gains=self.contact_gains,
+                            weights=(("com", w_com), ("angular_momentum", 0.0), ("posture", w_posture), ("base", w_base),
+                                     ("swing", w_swing * (self.landing_weight if landing else 1.0))),
+                            regularization=self.regularization)
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,8 +148,9 @@ def rehearse(robot, scene, stances, plan, postures: KnotPostures, settings: Rehe
     model, data = robot.model, robot.data
     guide = MotionReference(robot, stances, plan)  # the phases' contacts, swings and normals
     clearance = SceneClearance(robot, scene, cfg.clearance, cfg.band, cfg.clearance_gains)
-    limits = JointLimits(robot)
-    limits.acceleration = np.full(model.nv - 6, cfg.acceleration_limit)
+    limits = BrakingLimits(robot, cfg.acceleration_limit)
+    tasks, landing_tasks = cfg.tasks().tasks(robot.mass), cfg.tasks(landing=True).tasks(robot.mass)
+    carriers = {s: int(model.frames[robot.frame_id(s)].parentJoint) for s in robot.surfaces}
     starts = guide.starts
     n = round(guide.duration / cfg.dt)
     q, v = stances[0].q.copy(), np.zeros(model.nv)
@@ -152,16 +167,14 @@ def rehearse(robot, scene, stances, plan, postures: KnotPostures, settings: Rehe
             phase = k
             targets = {s: robot.frame_placement(stances[k].q, s) for s in guide.contacts[k]}
             paths = _swing_paths(pin, robot, guide, stances, k, q, float(plan.durations[k]))
-            carriers = {s: int(model.frames[robot.frame_id(s)].parentJoint) for s in robot.surfaces}
             clearance.set_phase(sorted({carriers[s] for s in guide.contacts[k]}), sorted({carriers[s] for s in paths}))
         s_phase = (t - starts[k]) / (starts[k + 1] - starts[k])
-        frames = list(guide.contacts[k]) + list(paths)
-        terms = dynamics_terms(robot, q, v, frames)  # leaves data at (q, v, q̈ = 0) with the Jacobians
-        A_eq, b_eq = _contact_rows(pin, terms, guide.contacts[k], targets, cfg.contact_gains)
-        H, g = _task_cost(pin, terms, plan, postures, paths, k, t, s_phase, robot.mass, model.nv, cfg)
-        C, d = clearance.rows(data, landing=s_phase > LAND_START)
-        lower, upper = np.full(model.nv, -INFINITY), np.full(model.nv, INFINITY)
-        lower[6:], upper[6:] = _joint_bounds(limits, q, v, cfg.dt, cfg.acceleration_limit)
+        landing = s_phase > LAND_START
+        ref = _reference(plan, postures, paths, guide.contacts[k], targets, k, t, s_phase)
+        terms = dynamics_terms(robot, q, v, list(ref.contacts) + list(paths))  # leaves data at (q, v, q̈ = 0), Jacobians
+        H, g, A_eq, b_eq, lower, upper = cost_and_constraints(landing_tasks if landing else tasks, cfg.regularization, limits,
+                                                              terms, ref.contacts, ref, cfg.dt, cfg.contact_gains)
+        C, d = clearance.rows(data, landing=landing)
         a = _solve(H, g, A_eq, b_eq, C, d, lower, upper)
         if a is None:
             softened += 1
@@ -173,7 +186,7 @@ def rehearse(robot, scene, stances, plan, postures: KnotPostures, settings: Rehe
         if a is None:
             raise SolverError(f"the rehearsal's QP has no answer at t = {t:.3f} s (phase {k + 1}), even with its contacts "
                               "and the scene in the cost", solver="quadprog")
-        deviation[k] = max(deviation[k], float(np.linalg.norm(terms.com - plan.sample(t)[0])))
+        deviation[k] = max(deviation[k], float(np.linalg.norm(terms.com - ref.com)))
         qs.append(q.copy())
         vs.append(v.copy())
         accs.append(a)
@@ -187,21 +200,14 @@ def rehearse(robot, scene, stances, plan, postures: KnotPostures, settings: Rehe
                      contacts_softened, arrivals, deviation)
 
 
-def _joint_bounds(limits: JointLimits, q: np.ndarray, v: np.ndarray, dt: float, a_max: float):
-    """The controller's q̈ bounds (`JointLimits`), and a joint's speed towards a limit at most √(a_max gap).
-
-    `JointLimits` brakes to a limit within a fixed horizon, which asks more than `a_max` of a
-    fast joint close to its limit; clipped to `a_max`, the joint then overshoots (11 mrad seen at
-    an elbow). Keeping its speed on the curve it can stop on at half of `a_max` leaves the other
-    half for the discrete steps. Where the bounds still cross, braking wins.
-    """
-    lower, upper = limits.acceleration_bounds(q, v, dt)
-    qj, vj = q[7:], v[6:]
-    v_up = np.sqrt(a_max * np.maximum(limits.upper - qj, 0.0))
-    v_down = np.sqrt(a_max * np.maximum(qj - limits.lower, 0.0))
-    upper = np.minimum(upper, (v_up - vj) / dt)
-    lower = np.maximum(lower, (-v_down - vj) / dt)
-    return np.minimum(lower, upper), upper
+def _reference(plan, postures: KnotPostures, paths: dict, contacts, targets: dict, k: int, t: float,
+               s_phase: float) -> Reference:
+    """The tick's `Reference`: the plan's CoM, the knot postures, the swing paths, the stances' contact poses."""
+    c, c_dot, c_ddot, l_dot = plan.sample(t)
+    q, v, a, R, w, dw = postures.at(k, t)
+    base = FrameReference(R, np.zeros(3), np.concatenate([np.zeros(3), w]), np.concatenate([np.zeros(3), dw]))
+    return Reference(k, c, c_dot, c_ddot, l_dot, q, v, a, base, {s: p.at(s_phase) for s, p in paths.items()}, contacts,
+                     targets)
 
 
 def _swing_paths(pin, robot, guide, stances, k: int, q: np.ndarray, duration: float) -> dict:
@@ -219,54 +225,6 @@ def _placement(pin, robot, q: np.ndarray, frame: str) -> tuple[np.ndarray, np.nd
     pin.framesForwardKinematics(robot.model, robot.data, q)
     M = robot.data.oMf[robot.frame_id(frame)]
     return M.rotation.copy(), M.translation.copy()
-
-
-def _contact_rows(pin, terms, contacts, targets: dict, gains: tuple[float, float]):
-    kp, kd = gains
-    A, b = [], []
-    for s in contacts:
-        (R, p), (R_t, p_t) = terms.placements[s], targets[s]
-        J = terms.jacobians[s]
-        error = np.concatenate([p - p_t, pin.log3(R @ R_t.T)])
-        A.append(J)
-        b.append(-terms.drifts[s] - kp * error - kd * (J @ terms.v))
-    return np.vstack(A), np.concatenate(b)
-
-
-def _task_cost(pin, terms, plan, postures, paths, k, t, s_phase, mass, nv, cfg):
-    """H, g of the weighted tasks: CoM, base orientation, posture, swings."""
-    kp, kd = cfg.task_gains
-    w_com, w_base, w_posture, w_swing = cfg.weights
-    rows, targets, weights = [], [], []
-    c, c_dot, c_ddot, _ = plan.sample(t)
-    rows.append(terms.centroidal_map[:3] / mass)
-    targets.append(c_ddot + kp * (c - terms.com) + kd * (c_dot - terms.com_velocity) - terms.centroidal_drift[:3] / mass)
-    weights.append(np.full(3, w_com))
-    q_ref, v_ref, a_ref, R_ref, w_ref, dw_ref = postures.at(k, t)
-    R = terms.base_rotation
-    base = np.zeros((3, nv))
-    base[:, 3:6] = R  # the base's angular acceleration, world axes, is R v̇[3:6]
-    rows.append(base)
-    targets.append(dw_ref + kp * pin.log3(R_ref @ R.T) + kd * (w_ref - R @ terms.v[3:6]))
-    weights.append(np.full(3, w_base))
-    joints = np.zeros((nv - 6, nv))
-    joints[:, 6:] = np.eye(nv - 6)
-    rows.append(joints)
-    targets.append(a_ref + kp * (q_ref - terms.q[7:]) + kd * (v_ref - terms.v[6:]))
-    weights.append(np.full(nv - 6, w_posture))
-    w = w_swing * (cfg.landing_weight if s_phase > LAND_START else 1.0)
-    for s, path in paths.items():
-        goal = path.at(s_phase)
-        R_s, p = terms.placements[s]
-        J = terms.jacobians[s]
-        velocity = J @ terms.v
-        linear = goal.acceleration[:3] + kp * (goal.position - p) + kd * (goal.velocity[:3] - velocity[:3])
-        angular = goal.acceleration[3:] + kp * pin.log3(goal.rotation @ R_s.T) + kd * (goal.velocity[3:] - velocity[3:])
-        rows.append(J)
-        targets.append(np.concatenate([linear, angular]) - terms.drifts[s])
-        weights.append(np.full(6, w))
-    A, b, wts = np.vstack(rows), np.concatenate(targets), np.concatenate(weights)
-    return A.T @ (wts[:, None] * A) + cfg.regularization * np.eye(nv), -A.T @ (wts * b)
 
 
 def _arrivals(pin, robot, q, k: int, paths: dict) -> list:

@@ -11,15 +11,15 @@ integration), so at t = t_i + τ:
 so the references are continuous in position and velocity, and each is what the rehearsed robot
 did. The CoM reference is the rehearsal's, not the plan's: where the rehearsed robot kept off the
 scene or a joint limit at the cost of the CoM, that is the CoM the controller can follow (the
-rehearsal's `com_deviation_m` says by how much it left the plan). Angular momentum and the
-contacts are `MotionReference`'s.
+rehearsal's `com_deviation_m` says by how much it left the plan). The angular momentum rate is
+the plan's; the contacts and their anchors are `MotionReference`'s (`start_phase`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..motion_reference import FrameReference, MotionReference, Reference
+from ..motion_reference import FrameReference, MotionReference, Reference, base_rotation
 
 
 class RehearsedReference(MotionReference):
@@ -58,19 +58,19 @@ class RehearsedReference(MotionReference):
     def at(self, t: float) -> Reference:
         """The references at t (call `start_phase` when a phase begins, as for `MotionReference`)."""
         pin = self._pin
-        base_ref = super().at(t)
+        k = self.started_phase(t)
+        l_dot = self.plan.sample(t)[3]
         i, tau = self.rehearsal.state(t)
         q, v, a = self.rehearsal.q[i], self.rehearsal.v[i], self.rehearsal.a[i]
-        B = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix() @ pin.exp3(v[3:6] * tau + 0.5 * a[3:6] * tau**2)
+        B = base_rotation(q) @ pin.exp3(v[3:6] * tau + 0.5 * a[3:6] * tau**2)
         velocity, acceleration = np.zeros(6), np.zeros(6)
         velocity[3:], acceleration[3:] = B @ (v[3:6] + a[3:6] * tau), B @ a[3:6]
         swings = {}
-        for s in base_ref.swings:
+        for s in self.swing_surfaces(k):
             R, p, vel, acc = self._frames[s][i]
             swings[s] = FrameReference(pin.exp3(vel[3:] * tau + 0.5 * acc[3:] * tau**2) @ R, p + vel[:3] * tau + 0.5 * acc[:3] * tau**2,
                                        vel + acc * tau, acc)
         c, c_dot, c_ddot = self._com[i]
-        return Reference(base_ref.phase, c + c_dot * tau + 0.5 * c_ddot * tau**2, c_dot + c_ddot * tau, c_ddot,
-                         base_ref.angular_momentum_rate, q[7:] + v[6:] * tau + 0.5 * a[6:] * tau**2, v[6:] + a[6:] * tau,
-                         a[6:], FrameReference(B, np.zeros(3), velocity, acceleration), swings, base_ref.contacts,
-                         base_ref.anchors)
+        return Reference(k, c + c_dot * tau + 0.5 * c_ddot * tau**2, c_dot + c_ddot * tau, c_ddot, l_dot,
+                         q[7:] + v[6:] * tau + 0.5 * a[6:] * tau**2, v[6:] + a[6:] * tau, a[6:],
+                         FrameReference(B, np.zeros(3), velocity, acceleration), swings, self.contacts[k], self._anchors)
