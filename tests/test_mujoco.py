@@ -87,11 +87,7 @@ def _hold(problem, seconds, friction_scale=1.0, cone="elliptic", stance=0):
     from mcwcm.controllers.simulation.mujoco_sim import simulate_mujoco
 
     robot, first = problem.robot, problem.results[stance]
-    c = first.stance.com
-    still = np.zeros((2, 3))
-    plan = Plan(times=np.array([0.0, seconds]), com=np.array([c, c]), com_velocity=still, com_acceleration=still,
-                jerk=np.zeros((1, 3)), angular_momentum_rate=still, durations=np.array([seconds]),
-                phase_of_knot=np.array([0, 0]), cost=0.0, margins=np.zeros(1))
+    plan = Plan.holding(first.stance.com, seconds)
     reference = MotionReference(robot, [first.stance], plan)
     controller = WholeBodyController(robot, reference, [first.contact_set])
     return simulate_mujoco(robot, controller, reference, [first.contact_set], problem.scene, duration=seconds,

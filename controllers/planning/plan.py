@@ -52,6 +52,15 @@ class Plan:
     knot_margins: np.ndarray | None = None
     solver_state: dict | None = None
 
+    @classmethod
+    def holding(cls, com, seconds: float) -> Plan:
+        """One phase of `seconds` with the CoM still at `com` (Shape (3,)): a stance held."""
+        c = np.asarray(com, dtype=float)
+        still = np.zeros((2, 3))
+        return cls(times=np.array([0.0, seconds]), com=np.array([c, c]), com_velocity=still, com_acceleration=still,
+                   jerk=np.zeros((1, 3)), angular_momentum_rate=still, durations=np.array([seconds]),
+                   phase_of_knot=np.array([0, 0]), cost=0.0, margins=np.zeros(1))
+
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(c, ċ, c̈, L̇) at time t, each Shape (3,) (L̇ linear between knots)."""
         times, L = self.times, self.angular_momentum_rate

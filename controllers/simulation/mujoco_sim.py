@@ -32,6 +32,7 @@ from mcwcm.linalg import cross3
 from mcwcm.robots.stance_problem import ancestors, carried_joints
 
 from ..control.torques import torque_limits
+from .disturbances import NO_DISTURBANCES, StateFeed, perturb_mujoco
 from .log import DT, FRAME_EVERY, SimulationLog
 from .mujoco_model import TIMESTEP, build_model, link_of
 from .progress import steps_with_progress
@@ -48,7 +49,8 @@ FALL_LOAD = 0.1
 
 def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None, phase_names=None,
                     duration: float | None = None, progress=None, max_failed_ticks: int = MAX_FAILED_TICKS,
-                    torque_limits_on: bool = False, cone: str = "elliptic", friction_scale: float = 1.0) -> SimulationLog:
+                    torque_limits_on: bool = False, cone: str = "elliptic", friction_scale: float = 1.0,
+                    disturbances=None, start=None) -> SimulationLog:
     """Run the controller in MuJoCo from the first stance at rest (see the module docstring).
 
     Args:
@@ -65,6 +67,10 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
         torque_limits_on: The motors are limited to the URDF's efforts.
         cone: MuJoCo's friction cone, ``"elliptic"`` or ``"pyramidal"`` (`mujoco_model`).
         friction_scale: The scene's μ in MuJoCo times this (the controller keeps the true μ).
+        disturbances: `disturbances.Disturbances` (pushes through `mj_applyFT`, the bodies'
+            masses and inertias changed, the controller's noisy, delayed view); None: nothing.
+        start: None (the first stance at rest, t = 0), or (t, q, v) in Pinocchio's coordinates:
+            from this state (MuJoCo's solver starts cold there: its warm start is not kept).
 
     Returns:
         The `SimulationLog`; its `slip` is per step, `fell` None or (time, what touched or how far).
@@ -75,27 +81,35 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
         raise InvalidArgument("the simulation drives the motors: make the controller with torques=True")
     if abs(TIMESTEP - DT) > 1e-15:
         raise InvalidArgument(f"the MuJoCo step ({TIMESTEP}) must be the control period ({DT})")
+    disturbances = disturbances or NO_DISTURBANCES
     built = build_model(robot, scene, torque_limits_on, cone, friction_scale)
     m, d, smap = built.model, built.data(), built.state_map
+    perturb_mujoco(m, disturbances.model)
+    feed = StateFeed(robot.model, disturbances.sensing, DT)
+    truth = None if feed.exact else robot.model.createData()  # the true placements, when the controller's are not
+    push_bodies = {p.body: _body_id(mujoco, m, p.body) for p in disturbances.pushes}
     geom_surface = {g: s for s, g in built.surface_geoms.items()}
     end_effectors = _carried_bodies(robot) | _neighbour_bodies(robot)
     scene_geoms = set(built.block_geoms.values())
-    q0 = reference.stances[0].q.copy()
-    smap.to_mujoco(q0, np.zeros(robot.nv), d.qpos, d.qvel)
+    t_start, q0, v0 = (0.0, reference.stances[0].q.copy(), np.zeros(robot.nv)) if start is None else start
+    smap.to_mujoco(np.asarray(q0, dtype=float), np.asarray(v0, dtype=float), d.qpos, d.qvel)
     mujoco.mj_forward(m, d)
-    steps = round((reference.duration if duration is None else duration) / DT)
+    first = round(t_start / DT)
+    steps = round((reference.duration if duration is None else duration) / DT) - first
     weight, limits = robot.weight, torque_limits(robot)
     log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
                         joint_names=[robot.model.names[j] for j in range(2, robot.model.njoints)], simulator="mujoco")
     phase, cones, failed, anchors, origins = -1, {}, 0, {}, {}
     force = np.zeros(6)
     for i in steps_with_progress(steps, progress):
-        t = i * DT
+        t = (first + i) * DT
         q, v = smap.from_mujoco(d.qpos, d.qvel)
         t0 = time.perf_counter()
-        command = controller.tick(t, q, v)
+        command = controller.tick(t, *feed(q, v))
         tick_s = time.perf_counter() - t0
         placements = command.terms.placements  # every planned contact's, at the state the controller saw
+        if truth is not None:
+            placements = _placements(robot, truth, q, placements)
         if command.phase != phase:
             phase = command.phase
             origins = {s: placements[s][1].copy() for s in reference.contacts[phase]}
@@ -103,6 +117,7 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
             anchors = {}
             _log_arrivals(robot, reference, phase, placements, t, log)
         smap.controls(command.tau, d.ctrl)
+        _apply_pushes(mujoco, m, d, disturbances.active_pushes(t), push_bodies)
         mujoco.mj_step(m, d)
         wrenches, touching, other = _contacts(mujoco, m, d, geom_surface, scene_geoms, origins, force)
         slip = _slip(placements, reference.contacts[phase], touching, anchors)
@@ -110,11 +125,12 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
         log.slip_surfaces.append(slip)
         margins = cone_margins({s: cones[s] for s in wrenches}, wrenches, weight)
         wcm_margin = np.inf if wcms is None else wcms[phase].at(command.terms.com).margin(command.wrench) / weight
-        log.record(t, q, v, command, tick_s, margins, wcm_margin, np.abs(command.tau) / limits, SLIP_TOL)
+        log.record(t, q, v, command, tick_s, margins, wcm_margin, np.abs(command.tau) / limits, SLIP_TOL,
+                   com=None if truth is None and disturbances.model.none else np.array(d.subtree_com[0]))
         if i % FRAME_EVERY == 0:
             log.frames.append((t, q.copy(), {s: (origins[s], w[:3]) for s, w in wrenches.items() if s in origins}))
         failed = 0 if command.solved else failed + 1
-        drift = float(np.linalg.norm(command.terms.com - command.reference.com))
+        drift = float(np.linalg.norm(log.com[-1] - command.reference.com))
         log.grazes.append(max(other.values(), default=0.0) / weight)
         leaning = {b: f for b, f in other.items() if f > FALL_LOAD * weight and b not in end_effectors}
         if leaning:
@@ -127,6 +143,37 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
             break
     log.arrays()
     return log
+
+
+def _body_id(mujoco, m, name: str) -> int:
+    """MuJoCo's id of the body (URDF link) `name`. Raises InvalidArgument, naming it, if none."""
+    body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+    if body < 0:
+        raise InvalidArgument(f"push.body: the robot has no link {name!r}")
+    return int(body)
+
+
+def _apply_pushes(mujoco, m, d, pushes, bodies: dict) -> None:
+    """This step's pushes as generalised forces (`qfrc_applied`), each at its body's frame origin."""
+    d.qfrc_applied[:] = 0.0
+    if not pushes:
+        return
+    mujoco.mj_kinematics(m, d)  # the bodies' frames at this step's state (mj_step left the last one's)
+    for push in pushes:
+        b = bodies[push.body]
+        mujoco.mj_applyFT(m, d, np.asarray(push.force, dtype=float), np.zeros(3), d.xpos[b].copy(), b, d.qfrc_applied)
+
+
+def _placements(robot, data, q: np.ndarray, seen: dict) -> dict:
+    """The true placements of the surfaces in `seen` (surface -> (R, p)) at the simulated q."""
+    import pinocchio as pin
+
+    pin.framesForwardKinematics(robot.model, data, q)
+    out = {}
+    for s in seen:
+        M = data.oMf[robot.frame_id(s)]
+        out[s] = (M.rotation.copy(), M.translation.copy())
+    return out
 
 
 def _contacts(mujoco, m, d, geom_surface: dict, scene_geoms: set, origins: dict, force: np.ndarray):

@@ -23,6 +23,7 @@ import numpy as np
 from mcwcm.exceptions import InvalidArgument
 
 from ..control.torques import torque_limits
+from .disturbances import NO_DISTURBANCES, StateFeed, perturbed_robot, push_generalised_force
 from .log import DT, FRAME_EVERY, TICK_PARTS, SimulationLog
 from .progress import print_progress, steps_with_progress
 from .surface_cones import cone_margins, surface_cones
@@ -43,7 +44,8 @@ DIVERGED_SPEED = 100.0
 
 
 def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=None, duration: float | None = None,
-             progress=None, max_failed_ticks: int = MAX_FAILED_TICKS, motor_limits: bool = False) -> SimulationLog:
+             progress=None, max_failed_ticks: int = MAX_FAILED_TICKS, motor_limits: bool = False,
+             disturbances=None, start=None) -> SimulationLog:
     """Run the controller in closed loop from the first stance at rest.
 
     Each step: switch the welds at a phase change (`_enter_phase`), tick the controller on the
@@ -63,32 +65,46 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
         max_failed_ticks: The run stops after this many consecutive ticks whose QP failed (the
             controller has no answer: with torque limits, the motors cannot make the motion).
         motor_limits: The motors saturate at the URDF's effort limits (else any torque is applied).
+        disturbances: What the simulated world does that the controller does not know
+            (`disturbances.Disturbances`: pushes, the simulated robot's model error, the
+            controller's noisy, delayed view of the state); None: nothing.
+        start: None (from the first stance at rest, t = 0), or (t, q, v): from this state at
+            this time (a sweep restarts a logged run at a phase's start; the controller enters
+            that phase there, as it would have).
     """
     import pinocchio as pin
 
     if not getattr(controller, "torques", True):
         raise InvalidArgument("the simulation drives the motors: make the controller with torques=True")
-    model = robot.model
-    welds = ContactWelds(robot, model.createData())
-    q, v = reference.stances[0].q.copy(), np.zeros(model.nv)
-    steps = round((reference.duration if duration is None else duration) / DT)
+    disturbances = disturbances or NO_DISTURBANCES
+    simulated = perturbed_robot(robot, disturbances.model)  # the controller keeps `robot`
+    model = simulated.model
+    welds = ContactWelds(simulated, model.createData())
+    feed, spare = StateFeed(model, disturbances.sensing, DT), model.createData()  # spare: pushes, the true CoM
+    t_start, q, v = (0.0, reference.stances[0].q.copy(), np.zeros(model.nv)) if start is None else start
+    q, v = np.array(q, dtype=float), np.array(v, dtype=float)
+    first = round(t_start / DT)
+    steps = round((reference.duration if duration is None else duration) / DT) - first
     weight, limits = robot.weight, torque_limits(robot)
     log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
                         joint_names=[model.names[j] for j in range(2, model.njoints)])
     phase, cones, failed = -1, {}, 0
     for i in steps_with_progress(steps, progress):
-        t = i * DT
+        t = (first + i) * DT
         if reference.phase_at(t) != phase:
             phase = reference.phase_at(t)
             cones = _enter_phase(robot, reference, contact_sets[phase], welds, q, phase, t, log)
         t0 = time.perf_counter()
-        command = controller.tick(t, q, v)
+        command = controller.tick(t, *feed(q, v))
         tick_s = time.perf_counter() - t0
         tau = np.clip(command.tau, -limits, limits) if motor_limits else command.tau
-        a, wrenches = welds.step(q, v, np.concatenate([np.zeros(6), tau]))
+        generalised = np.concatenate([np.zeros(6), tau])
+        for push in disturbances.active_pushes(t):
+            generalised += push_generalised_force(simulated, spare, q, push)
+        a, wrenches = welds.step(q, v, generalised)
         wcm_margin = np.inf if wcms is None else wcms[phase].at(command.terms.com).margin(command.wrench) / weight
         log.record(t, q, v, command, tick_s, cone_margins(cones, wrenches, weight), wcm_margin,
-                   np.abs(command.tau) / limits, SLIP_TOL)
+                   np.abs(command.tau) / limits, SLIP_TOL, com=None if feed.exact and disturbances.model.none else _com(model, spare, q))
         if i % FRAME_EVERY == 0:
             log.frames.append((t, q.copy(), {s: (welds.surfaces[s][1], w[:3]) for s, w in wrenches.items()}))
         v = v + a * DT
@@ -100,6 +116,13 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
             break
     log.arrays()
     return log
+
+
+def _com(model, data, q: np.ndarray) -> np.ndarray:
+    """The simulated robot's true CoM (what the log tracks when the controller's view or model is off)."""
+    import pinocchio as pin
+
+    return np.array(pin.centerOfMass(model, data, q))
 
 
 def _enter_phase(robot, reference, contact_set, welds: ContactWelds, q: np.ndarray, k: int, t: float,
