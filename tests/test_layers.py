@@ -2,7 +2,7 @@
 
 Each layer may import the layers below it and never one above:
 
-    mcwcm (core) < mcwcm.robots < controllers.planning < controllers.control
+    mcwcm (core) < mcwcm.robots < controllers.solvers < controllers.planning < controllers.control
         < controllers.peers < controllers.simulation < controllers.pipeline
 
 The one exception is `mcwcm/cli.py`, which reaches up into robots and controllers inside the
@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-LAYERS = ["mcwcm", "mcwcm.robots", "mcwcm.controllers.planning", "mcwcm.controllers.control",
+LAYERS = ["mcwcm", "mcwcm.robots", "mcwcm.controllers.solvers", "mcwcm.controllers.planning", "mcwcm.controllers.control",
           "mcwcm.controllers.peers", "mcwcm.controllers.simulation", "mcwcm.controllers.pipeline"]
 FOLDERS = {"mcwcm": ROOT / "mcwcm", "mcwcm.robots": ROOT / "robots", "mcwcm.controllers": ROOT / "controllers"}
 HEAVY = {"pinocchio", "casadi", "proxsuite", "mujoco", "dask", "distributed", "meshcat", "matplotlib", "quadprog"}

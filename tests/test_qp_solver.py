@@ -7,14 +7,14 @@ import textwrap
 
 import numpy as np
 
-from mcwcm.controllers.control.qp_solver import INFINITY, DenseQP, kkt_residuals
+from mcwcm.controllers.solvers.qp_solver import INFINITY, DenseQP, kkt_residuals
 
 # A control loop's QP: 38 variables, 24 equalities, 300 inequalities, a box; the data drift a
 # little every tick, as a robot's do. The sequence is DenseQP's own (init + solve once, then
 # WARM_START_WITH_PREVIOUS_RESULT with update + solve), which docs/solvers.md warns can crash.
 LOOP = textwrap.dedent("""
     import numpy as np
-    from mcwcm.controllers.control.qp_solver import INFINITY, DenseQP
+    from mcwcm.controllers.solvers.qp_solver import INFINITY, DenseQP
     rng = np.random.default_rng(0)
     n, ne, ni = 38, 24, 300
     L = rng.normal(size=(n, n)); H0 = L @ L.T + n * np.eye(n)
@@ -91,7 +91,7 @@ def test_a_warm_start_that_stalls_is_solved_again_from_cold():
 
 def test_the_active_set_fallback_meets_the_kkt_conditions_in_proxsuites_signs():
     """`active_set_solve` (quadprog) answers the same QP as proxsuite, multipliers included, fixed box entries too."""
-    from mcwcm.controllers.control.qp_solver import active_set_solve
+    from mcwcm.controllers.solvers.qp_solver import active_set_solve
 
     rng = np.random.default_rng(3)
     for trial in range(20):
@@ -115,7 +115,7 @@ def test_the_active_set_fallback_meets_the_kkt_conditions_in_proxsuites_signs():
 
 
 def test_the_active_set_fallback_says_none_when_the_constraints_contradict_each_other():
-    from mcwcm.controllers.control.qp_solver import active_set_solve
+    from mcwcm.controllers.solvers.qp_solver import active_set_solve
 
     n = 3
     H, g = np.eye(n), np.zeros(n)

@@ -18,11 +18,11 @@ from mcwcm.controllers.simulation.surface_cones import cone_margins, surface_con
 WEIGHT = 900.0
 
 
-def _command(phase, com, com_reference, solved=True, distribution="ok", tau=(10.0, -20.0)):
+def _command(phase, com, com_reference, solved=True, distribution="ok", tau=(10.0, -20.0), softened=0.0):
     return SimpleNamespace(qdd=np.zeros(8), phase=phase, terms=SimpleNamespace(com=np.asarray(com, float)),
                            reference=SimpleNamespace(com=np.asarray(com_reference, float)), solved=solved,
                            distribution=distribution, timing={"terms": 1e-4, "qp": 2e-4, "forces": 0.0, "torques": 5e-5},
-                           tau=np.asarray(tau))
+                           tau=np.asarray(tau), softened=softened)
 
 
 def _two_surfaces():
@@ -53,7 +53,7 @@ def test_summary_of_two_phases():
     refs = [([0, 0, 0.9], [0, 0, 0.9]), ([0, 0, 0.91], [0, 0, 0.9]), ([0.02, 0, 0.9], [0, 0, 0.9])]
     for i, (com, ref) in enumerate(refs):
         phase = 0 if i < 2 else 1
-        cmd = _command(phase, com, ref, solved=i != 2, tau=(10.0 * (i + 1), -25.0))
+        cmd = _command(phase, com, ref, solved=i != 2, tau=(10.0 * (i + 1), -25.0), softened=3.0 if i == 1 else 0.0)
         margins = {"left": 0.1, "right": -0.002 if i == 1 else 0.05}
         log.record(i * DT, np.zeros(9), np.zeros(8), cmd, 1e-3, margins, 0.2, np.abs(cmd.tau) / limits, 1e-3)
     log.arrays()
@@ -62,6 +62,7 @@ def test_summary_of_two_phases():
     assert s["tracking_error_max_m"] == pytest.approx(0.02)
     assert s["violations"] == 1 and log.violations == [(DT, "right", -0.002)]
     assert s["qp_failures"] == 1 and s["contact_margin_min"] == pytest.approx(-0.002)
+    assert s["softened_ticks"] == 1 and log.softened.tolist() == [0.0, 3.0, 0.0]
     stand, step = s["phases"]
     assert (stand["name"], stand["steps"], step["steps"]) == ("stand", 2, 1)
     assert stand["tracking_error_max_m"] == pytest.approx(0.01)

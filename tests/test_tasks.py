@@ -15,7 +15,7 @@ from conftest import assert_close
 
 from mcwcm.controllers.control.acceleration_problem import cost_and_constraints
 from mcwcm.controllers.control.motion_reference import FrameReference
-from mcwcm.controllers.control.qp_solver import INFINITY
+from mcwcm.controllers.solvers.qp_solver import INFINITY
 from mcwcm.controllers.control.tasks import (
     TASKS,
     AngularMomentumTask,

@@ -13,7 +13,7 @@ from mcwcm.wcm import GRAVITY
 
 from .limits import JointLimits
 from .motion_reference import FrameReference
-from .qp_solver import INFINITY
+from ..solvers.qp_solver import INFINITY
 from .tasks import Task
 from .tasks.orientation_feedback import orientation_feedback
 

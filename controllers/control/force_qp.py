@@ -8,7 +8,7 @@ Variables x = [q̈; φ], φ Shape (3 n,) the contact forces in units of the robo
                M_b q̈ + h_b = J_c,bᵀ f                       the floating base's Newton-Euler (6 rows)
                a_ij · φ_i >= 0                              each face of each friction pyramid
                -τ_max <= M_j q̈ + h_j - J_c,jᵀ f <= τ_max    with `torque_limits` only
-               q̈_min <= q̈_j <= q̈_max
+               q̈_min <= q̈_j <= q̈_max                                 elastic when they cannot be met
 
 Same tasks, weights and bounds as `WholeBodyQP`; the pyramids' faces replace the WCM. With
 `torque_limits=True` it is the controller that keeps every motor within its URDF effort limit.
@@ -21,7 +21,8 @@ import numpy as np
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .force_distribution import stacked_pyramid_faces
 from .limits import JointLimits
-from .qp_solver import INFINITY, DenseQP
+from .limits.elastic_bounds import ElasticQP
+from ..solvers.qp_solver import INFINITY
 from .qp_step import QPStep
 from .tasks import TaskSettings
 from .torques import ContactPoints, point_jacobians
@@ -54,7 +55,7 @@ class ForceQP:
         self._faces = [stacked_pyramid_faces(cs)[0] for cs in self.contact_sets]
         self._tau_max = effort_limits(robot)
         self.limits = JointLimits(robot)
-        self._qps: dict = {}
+        self._qp = ElasticQP()
 
     def solve(self, terms, ref) -> QPStep:
         """This tick's q̈, forces and torques for the measured `terms` (with M and h) and `ref`."""
@@ -85,14 +86,11 @@ class ForceQP:
         C, l_in, u_in = np.vstack(C), np.concatenate(l_in), np.concatenate(u_in)
         lower = np.concatenate([lo, np.full(nf, -INFINITY)])
         upper = np.concatenate([hi, np.full(nf, INFINITY)])
-        key = (ref.phase, A.shape[0])
-        if key not in self._qps:
-            self._qps[key] = DenseQP(nv + nf, A.shape[0], C.shape[0], box=True)
-        sol = self._qps[key].solve(H, g, A, b, C, l_in, u_in, lower, upper)
+        sol, x, slack = self._qp.solve(ref.phase, H, g, A, b, C, l_in, u_in, lower, upper)
         if not sol.solved:
             qdd = fallback_acceleration(terms, ref.contacts)
             return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), None, sol)
-        qdd, phi = sol.x[:nv], sol.x[nv:]
+        qdd, phi = x[:nv], x[nv:]
         tau = M[6:] @ qdd + h[6:] - JcT[6:] @ phi
-        return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), self.weight * phi.reshape(-1, 3), sol, tau)
+        return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), self.weight * phi.reshape(-1, 3), sol, tau, slack)
 

@@ -13,7 +13,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from .qp_solver import QPSolution
+from ..solvers.qp_solver import QPSolution
 
 
 @dataclass(frozen=True, eq=False)
@@ -27,6 +27,9 @@ class QPStep:
         solution: proxsuite's `QPSolution` (status, iterations, multipliers, KKT residuals), of
             the whole problem as the module docstring states it.
         torques: Shape (nv - 6,) or None: joint torques, when the QP computes them.
+        softened: 0, or the largest amount (rad s⁻²) by which the answer leaves a joint's bound
+            on q̈: the hard problem had no answer and the bounds were made elastic
+            (`limits.elastic_bounds`); `solution` is then the elastic problem's.
     """
 
     qdd: np.ndarray
@@ -34,6 +37,7 @@ class QPStep:
     forces: np.ndarray | None
     solution: QPSolution
     torques: np.ndarray | None = None
+    softened: float = 0.0
 
     @property
     def solved(self) -> bool:

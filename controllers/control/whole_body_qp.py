@@ -4,14 +4,15 @@
     subject to J_s q̈ + J̇_s v = 0                       every surface s in contact (6 rows each)
                A q̈ = b                                 every strict task
                W_c (A_g q̈ + Ȧ_g v - [m g; 0]) >= 0     the phase's WCM shifted to the CoM c
-               q̈_min <= q̈_j <= q̈_max                    joints (`limits.JointLimits`)
+               q̈_min <= q̈_j <= q̈_max                    joints (`limits.JointLimits`), elastic when a
+                                                       tick cannot meet them (`limits.elastic_bounds`)
 
 A_g q̈ + Ȧ_g v = ḣ is the centroidal momentum rate (the paper's section 5; docs/equations.md), so the last block says the
 contact wrench the motion needs, [m c̈ - m g; L̇] about the CoM, lies in the contacts' cone. The
 WCM is computed once per phase and shifted every tick (eq. 14); a phase whose contacts allow any
 CoM acceleration has no rows at all.
 
-Each phase gets its own `DenseQP` (its row counts differ), made at its first tick and reused.
+Each phase and row count gets its own `DenseQP` (`ElasticQP`), made at its first tick and reused.
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ from mcwcm.wcm import GRAVITY, moment_transfer
 
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .limits import JointLimits
-from .qp_solver import INFINITY, DenseQP, QPSolution
+from .limits.elastic_bounds import ElasticQP
+from ..solvers.qp_solver import INFINITY, QPSolution
 from .qp_step import QPStep
 from .tasks import TaskSettings
 
@@ -62,7 +64,7 @@ class WholeBodyQP:
         self.dt, self.active_rows = dt, active_rows
         self.full_solves = 0
         self.limits = JointLimits(robot)
-        self._qps: dict = {}
+        self._qp = ElasticQP()
         self._last_wrench: dict = {}
         self._gravity = np.concatenate([robot.mass * np.asarray(GRAVITY), np.zeros(3)])
 
@@ -87,25 +89,24 @@ class WholeBodyQP:
                 last = np.concatenate([m * ref.com_acceleration, ref.angular_momentum_rate]) - self._gravity
             rows = np.argpartition(W @ (T @ last), self.active_rows)[: self.active_rows]
         sub = W[rows]
-        sol = self._solve(ref.phase, rows.size, H, g, A, b, sub @ TA, ROW_MARGIN - sub @ Td, lo, hi)
-        if sol.solved and rows.size < k and np.min(W @ (TA @ sol.x + Td)) < -ROW_TOL:
+        sol, x, slack = self._solve(ref.phase, H, g, A, b, sub @ TA, ROW_MARGIN - sub @ Td, lo, hi)
+        if sol.solved and rows.size < k and np.min(W @ (TA @ x + Td)) < -ROW_TOL:
             self.full_solves += 1
             rows = np.arange(k)
-            sol = self._solve(ref.phase, k, H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, lo, hi)
-        if sol.solved:
-            z = np.zeros(k)
-            z[rows] = sol.z
-            full = QPSolution(sol.x, sol.y, z, sol.z_box, True, sol.status, sol.iterations,
-                              lambda: (H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, np.full(k, INFINITY), lo, hi))
-            wrench = contact_wrench(terms, sol.x, m)
-            self._last_wrench[ref.phase] = wrench
-            return QPStep(sol.x, wrench, None, full)
-        qdd = fallback_acceleration(terms, ref.contacts)
-        return QPStep(qdd, contact_wrench(terms, qdd, m), None, sol)
+            sol, x, slack = self._solve(ref.phase, H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, lo, hi)
+        if not sol.solved:
+            qdd = fallback_acceleration(terms, ref.contacts)
+            return QPStep(qdd, contact_wrench(terms, qdd, m), None, sol)
+        wrench = contact_wrench(terms, x, m)
+        self._last_wrench[ref.phase] = wrench
+        if slack:  # the elastic problem's own answer (its rows and slack), as solved
+            return QPStep(x, wrench, None, sol, softened=slack)
+        z = np.zeros(k)
+        z[rows] = sol.z
+        full = QPSolution(sol.x, sol.y, z, sol.z_box, True, sol.status, sol.iterations,
+                          lambda: (H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, np.full(k, INFINITY), lo, hi))
+        return QPStep(x, wrench, None, full)
 
-    def _solve(self, phase: int, n_in: int, H, g, A, b, C, l_in, lo, hi) -> QPSolution:
-        key = (phase, A.shape[0], n_in)
-        qp = self._qps.get(key)
-        if qp is None:
-            qp = self._qps[key] = DenseQP(H.shape[0], A.shape[0], n_in, box=True)
-        return qp.solve(H, g, A, b, C, l_in, qp.no_upper, lo, hi)
+    def _solve(self, phase: int, H, g, A, b, C, l_in, lo, hi):
+        """(solution, q̈, largest slack) with these rows: the joint bounds elastic if they must be (`ElasticQP`)."""
+        return self._qp.solve(phase, H, g, A, b, C, l_in, np.full(C.shape[0], INFINITY), lo, hi)

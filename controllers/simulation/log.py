@@ -46,6 +46,8 @@ class SimulationLog:
         grazes: Shape (T,): the largest contact force on a link other than a surface, units of
             the weight (MuJoCo; empty for the welded simulator).
         fell: None, or (time, what happened) when the robot fell (MuJoCo).
+        softened: Shape (T,): 0, or how far (rad s⁻²) the tick's answer left a joint's bound on
+            q̈ because the hard bounds could not be met (`QPStep.softened`).
     """
 
     times: list = field(default_factory=list)
@@ -75,14 +77,15 @@ class SimulationLog:
     slip_surfaces: list = field(default_factory=list)
     grazes: list = field(default_factory=list)
     fell: tuple | None = None
+    softened: list = field(default_factory=list)
 
     def record(self, t: float, q: np.ndarray, v: np.ndarray, command, tick_s: float, margins: dict, wcm_margin: float,
-               torque_ratios: np.ndarray, slip_tol: float) -> None:
+               torque_ratios: np.ndarray, slip_tol: float, com: np.ndarray | None = None) -> None:
         """Append one step.
 
         Args:
             t: Seconds.
-            q: Shape (nq,), the state the controller saw.
+            q: Shape (nq,), the simulated state.
             v: Shape (nv,).
             command: Its `Command` for this step.
             tick_s: The controller's seconds on this tick.
@@ -90,13 +93,15 @@ class SimulationLog:
             wcm_margin: The commanded wrench's margin in the phase's WCM, units of the weight.
             torque_ratios: Shape (nv - 6,): |τ_i| / τ_i,max.
             slip_tol: A margin below -slip_tol is kept as a violation.
+            com: Shape (3,): the true CoM, where the controller's view of it (`command.terms`)
+                is not (sensor noise, a delay); None: the controller's.
         """
         self.times.append(t)
         self.q.append(q)
         self.v.append(v)
         self.qdd.append(command.qdd)
         self.phase.append(command.phase)
-        self.com.append(command.terms.com)
+        self.com.append(command.terms.com if com is None else com)
         self.com_reference.append(command.reference.com)
         self.wcm_margin.append(wcm_margin)
         self.contact_margin.append(min(margins.values(), default=np.inf))
@@ -105,6 +110,7 @@ class SimulationLog:
         self.torque_ratio.append(torque_ratios.max())
         self.torque_joint.append(int(np.argmax(torque_ratios)))
         self.solved.append(command.solved)
+        self.softened.append(command.softened)
         self.distribution_ok.append(command.distribution in ("ok", "qp"))
         self.tick_s.append(tick_s)
         self.tick_parts.append([command.timing[p] for p in TICK_PARTS])
@@ -112,7 +118,8 @@ class SimulationLog:
     def arrays(self) -> None:
         """Turn the per-step lists into arrays (done once the run ends)."""
         for name in ("times", "q", "v", "qdd", "phase", "com", "com_reference", "wcm_margin", "contact_margin", "torque_ratio",
-                     "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts", "slip", "grazes"):
+                     "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts", "slip", "grazes",
+                     "softened"):
             setattr(self, name, np.asarray(getattr(self, name)))
 
     @property
@@ -148,7 +155,8 @@ class SimulationLog:
                 "tracking_error_max_m": float(self.tracking_error.max()),
                 "tracking_error_rms_m": float(np.sqrt(np.mean(self.tracking_error**2))),
                 "contact_margin_min": _finite(self.contact_margin.min()), "violations": len(self.violations),
-                "qp_failures": int((~self.solved).sum()), "tick_ms_median": float(np.median(self.tick_s) * 1e3),
+                "qp_failures": int((~self.solved).sum()), "softened_ticks": int((self.softened > 0).sum()),
+                "tick_ms_median": float(np.median(self.tick_s) * 1e3),
                 "stopped": None if self.stopped is None else {"time": self.stopped[0], "reason": self.stopped[1]},
                 "simulator": self.simulator, "fell": None if self.fell is None else {"time": self.fell[0], "reason": self.fell[1]},
                 "arrivals": self.arrivals, "phases": phases}

@@ -40,7 +40,7 @@ from ..acceleration_problem import cost_and_constraints
 from ..dynamics_terms import dynamics_terms
 from ..limits import BrakingLimits
 from ..motion_reference import FrameReference, MotionReference, Reference
-from ..qp_solver import INFINITY, active_set_solve
+from ...solvers.qp_solver import INFINITY, active_set_solve
 from ..tasks import TaskSettings
 from .knot_postures import KnotPostures
 from .scene_clearance import SceneClearance
