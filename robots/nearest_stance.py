@@ -26,7 +26,7 @@ from .placement import Placement
 from .robot import Robot
 from .scene import Scene
 from .stance import MAX_STEP, MIN_STEP, Stance, _stance, met, solve_stance, stance_problem
-from .stance_problem import Iterate
+from .stance_problem import LIMIT_MARGIN, Iterate
 
 #: Metres of contact error one metre of CoM distance is worth in the merit. Breaking a contact by
 #: δ moves the robot's CoM by at most about δ (the whole body shifted with it), so the merit's
@@ -40,7 +40,7 @@ NEAREST_ITERATIONS = 300
 
 
 def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_target, q_start=None, q_posture=None,
-                   max_iterations: int = NEAREST_ITERATIONS) -> Stance:
+                   max_iterations: int = NEAREST_ITERATIONS, limit_margin: float = LIMIT_MARGIN) -> Stance:
     """The stance on these placements with its CoM nearest `com_target` (see the module docstring).
 
     Args:
@@ -51,6 +51,7 @@ def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_
         q_start: Shape (nq,): where the search starts (default: the robot's reference).
         q_posture: Shape (nq,): the posture level 2 pulls towards (default: q_start).
         max_iterations: Iteration budget.
+        limit_margin: How far inside its limits each joint is kept, radians (as `solve_stance`'s).
 
     Returns:
         The stance (contacts met to `POSITION_TOL` and `ORIENTATION_TOL`, no penetration beyond
@@ -64,7 +65,7 @@ def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_
     target = np.asarray(com_target, dtype=float).reshape(-1)
     if target.shape != (3,) or not np.isfinite(target).all():
         raise InvalidArgument(f"com_target must be 3 finite coordinates, got {com_target!r}")
-    problem, state = stance_problem(robot, scene, placements, q_start, q_posture, target)
+    problem, state = stance_problem(robot, scene, placements, q_start, q_posture, target, limit_margin)
 
     def merit(s: Iterate) -> float:
         return s.merit + REACH_WEIGHT * float(np.linalg.norm(robot.com(s.q) - target))
@@ -83,5 +84,5 @@ def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_
             break
     if not met(state):  # the descent stalled with the contacts open: close them where the CoM got to
         return solve_stance(robot, scene, placements, q_start=state.q, com_target=robot.com(state.q), q_posture=problem.q_posture,
-                            max_iterations=max_iterations)
+                            max_iterations=max_iterations, limit_margin=limit_margin)
     return _stance(problem, state, iteration)

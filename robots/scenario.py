@@ -43,6 +43,10 @@ class Phase:
         com_target: Shape (2,) or None: where the IK should put the CoM in the x-y plane (a stance
             on the feet alone must have its CoM over them to stand).
         duration: Seconds the phase lasts in a plan, or None for the planner's default.
+        limit_margin: How far inside its limits the stance keeps each joint, radians (None:
+            `stance_problem.LIMIT_MARGIN`, strictly inside). More is room for the controller
+            (the wall top asks 0.03: docs/robustness.md); a phase whose stance cannot keep it
+            gets the least margin instead (`solve_stance`).
     """
 
     name: str
@@ -51,6 +55,14 @@ class Phase:
     posture: dict = dataclasses.field(default_factory=dict)
     com_target: tuple | None = None
     duration: float | None = None
+    limit_margin: float | None = None
+
+    @property
+    def joint_margin(self) -> float:
+        """`limit_margin`, or the stance solver's default."""
+        from .stance_problem import LIMIT_MARGIN
+
+        return LIMIT_MARGIN if self.limit_margin is None else self.limit_margin
 
 
 @dataclass(frozen=True, eq=False)
@@ -168,13 +180,14 @@ def solve_phases(robot: Robot, scene: Scene, phases: list[Phase], q_start=None, 
         placements = [kept.get((p.surface, p.on, tuple(p.at)), p) for p in phase.placements]
         q = robot.with_joints(q, phase.posture) if phase.posture else q
         try:
-            stance = solve_stance(robot, scene, placements, q_start=q, com_target=phase.com_target, max_iterations=max_iterations)
+            stance = solve_stance(robot, scene, placements, q_start=q, com_target=phase.com_target, max_iterations=max_iterations,
+                                  limit_margin=phase.joint_margin)
         except UnreachableStance as first:
             if q is robot.q_reference:
                 raise
             try:  # the previous stance can be a poor start (a local minimum): start afresh
                 stance = solve_stance(robot, scene, placements, q_start=robot.q_reference, com_target=phase.com_target,
-                                      max_iterations=max_iterations)
+                                      max_iterations=max_iterations, limit_margin=phase.joint_margin)
             except UnreachableStance:
                 raise first from None
         stances.append(stance)

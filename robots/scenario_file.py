@@ -20,6 +20,7 @@ unknown scene surface or robot surface lists the names that exist. Format::
         duration: 1.0                    # optional, seconds in a plan (default 1 s)
         com_target: [0.0, 0.0]           # optional: the CoM over the stance (x, y), or x, y, z
         posture: {leg_left_4_joint: 2.0}  # optional: joint angles set before the IK, radians
+        limit_margin: 0.03               # optional: keep every joint this far inside its limits, radians
         contacts:
           - {surface: left_sole, on: ground, at: [0.0, 0.1], heading: [1, 0, 0]}   # heading, mu optional
 
@@ -47,7 +48,9 @@ from .talos import SURFACE_NAMES
 
 TOP_KEYS = {"name", "summary", "mu", "camera", "blocks", "phases"}
 BLOCK_KEYS = {"name", "center", "size", "rotation", "rotate", "surfaces"}
-PHASE_KEYS = {"name", "duration", "com_target", "posture", "contacts"}
+PHASE_KEYS = {"name", "duration", "com_target", "posture", "contacts", "limit_margin"}
+#: The largest `limit_margin` a phase may ask, radians (about 11°): more leaves most joints no range.
+MAX_LIMIT_MARGIN = 0.2
 CONTACT_KEYS = {"surface", "on", "at", "heading", "mu"}
 FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
 
@@ -185,7 +188,10 @@ def _phases(value: object, known: list[str]) -> list[Phase]:
         duration = entry.get("duration")
         if duration is not None:
             duration = positive_number(duration, f"{f}.duration", ConfigError, 60.0, " s")
-        phases.append(Phase(_text(entry["name"], f"{f}.name"), placements, {}, posture, target, duration))
+        margin = entry.get("limit_margin")
+        if margin is not None:
+            margin = positive_number(margin, f"{f}.limit_margin", ConfigError, MAX_LIMIT_MARGIN, " rad")
+        phases.append(Phase(_text(entry["name"], f"{f}.name"), placements, {}, posture, target, duration, margin))
     return phases
 
 

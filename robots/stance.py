@@ -24,7 +24,7 @@ from mcwcm.exceptions import UnreachableStance
 from .placement import Placement, Target
 from .robot import Robot
 from .scene import Scene
-from .stance_problem import PENETRATION_TOL, Iterate, StanceProblem
+from .stance_problem import LIMIT_MARGIN, PENETRATION_TOL, Iterate, StanceProblem
 
 #: Contact position error accepted, metres: a thousandth of the 1 mm a stance may be off. (The
 #: contact normals are the scene's, exactly, whatever this residual.)
@@ -97,6 +97,7 @@ def solve_stance(
     com_target=None,
     q_posture=None,
     max_iterations: int = 300,
+    limit_margin: float = LIMIT_MARGIN,
 ) -> Stance:
     """Find q with the given surfaces on their placements, within joint limits, off the scene.
 
@@ -109,6 +110,7 @@ def solve_stance(
             space (level 2).
         q_posture: Shape (nq,): the posture pulled towards on level 2 (default: q_start).
         max_iterations: Iteration budget.
+        limit_margin: How far inside its limits each joint is kept, radians.
 
     Raises:
         UnknownName: A robot or scene surface does not exist.
@@ -116,8 +118,21 @@ def solve_stance(
         InvalidArgument: A malformed `com_target`.
         InvalidConfiguration: `q_start` or `q_posture` is not a configuration of the robot.
         UnreachableStance: No configuration meeting the tolerances was found.
+
+    A `limit_margin` above `LIMIT_MARGIN` is a wish: when no stance keeps it, the IK runs again
+    with `LIMIT_MARGIN`.
     """
-    problem, state = stance_problem(robot, scene, placements, q_start, q_posture, com_target)
+    try:
+        return _solve(robot, scene, placements, q_start, com_target, q_posture, max_iterations, limit_margin)
+    except UnreachableStance:
+        if limit_margin <= LIMIT_MARGIN:
+            raise
+        return _solve(robot, scene, placements, q_start, com_target, q_posture, max_iterations, LIMIT_MARGIN)
+
+
+def _solve(robot, scene, placements, q_start, com_target, q_posture, max_iterations: int, limit_margin: float) -> Stance:
+    """`solve_stance` with one limit margin."""
+    problem, state = stance_problem(robot, scene, placements, q_start, q_posture, com_target, limit_margin)
     best, radius = state, MAX_STEP
     for iteration in range(max_iterations + 1):
         if met(state):
@@ -136,11 +151,11 @@ def solve_stance(
 
 
 def stance_problem(robot: Robot, scene: Scene, placements: list[Placement], q_start=None, q_posture=None,
-                   com_target=None) -> tuple[StanceProblem, Iterate]:
+                   com_target=None, limit_margin: float = LIMIT_MARGIN) -> tuple[StanceProblem, Iterate]:
     """The IK problem of `solve_stance`'s arguments (the same defaults) and its first iterate."""
     q = robot.configuration(robot.q_reference if q_start is None else q_start).copy()
     q_post = q.copy() if q_posture is None else robot.configuration(q_posture)
-    problem = StanceProblem(robot, scene, placements, q_post, com_target)
+    problem = StanceProblem(robot, scene, placements, q_post, com_target, limit_margin)
     return problem, problem.measure(problem.within_limits(q))
 
 

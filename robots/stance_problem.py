@@ -49,7 +49,8 @@ FADE_RESIDUAL = 1e-3
 #: are only known to be farther (`Scene.depth_within`). Well beyond CLEARANCE + CLEARANCE_BAND,
 #: the deepest a vertex can be and still get no row.
 DEPTH_BAND = 0.05
-#: Joint limits are kept with this margin, radians, so that a stance is strictly inside them.
+#: Joint limits are kept with this margin, radians, so that a stance is strictly inside them. A
+#: phase may ask for more (`Phase.limit_margin`): room for the controller.
 LIMIT_MARGIN = 1e-4
 
 
@@ -120,6 +121,7 @@ class StanceProblem:
         robot, scene, placements: As `solve_stance`'s.
         q_posture: Shape (nq,): the posture level 2 pulls towards.
         com_target: Shape (2,), (3,) or None: level 2's CoM target.
+        limit_margin: How far inside its limits every joint is kept, radians.
 
     Raises:
         UnknownName: A robot or scene surface does not exist.
@@ -127,7 +129,8 @@ class StanceProblem:
         InvalidArgument: A malformed `com_target`.
     """
 
-    def __init__(self, robot: Robot, scene: Scene, placements: list[Placement], q_posture: np.ndarray, com_target) -> None:
+    def __init__(self, robot: Robot, scene: Scene, placements: list[Placement], q_posture: np.ndarray, com_target,
+                 limit_margin: float = LIMIT_MARGIN) -> None:
         import pinocchio as pin
 
         if not placements:
@@ -152,11 +155,11 @@ class StanceProblem:
         owner = self.vertices.owner  # each vertex's limit and whether it is checked never change
         self._limit = np.where(np.isin(owner, self.contact_joints), PUSH_DEPTH, -CLEARANCE)
         self._checked = ~np.isin(owner, self.contact_carriers)
-        self.lower = model.lowerPositionLimit[7:] + LIMIT_MARGIN
-        self.upper = model.upperPositionLimit[7:] - LIMIT_MARGIN
+        self.lower = model.lowerPositionLimit[7:] + limit_margin
+        self.upper = model.upperPositionLimit[7:] - limit_margin
 
     def within_limits(self, q: np.ndarray) -> np.ndarray:
-        """A copy of q with its joints clipped into the limits less `LIMIT_MARGIN`."""
+        """A copy of q with its joints clipped into the limits less the margin."""
         q = q.copy()
         q[7:] = np.clip(q[7:], self.lower, self.upper)
         return q

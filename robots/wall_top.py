@@ -25,6 +25,8 @@ CAMERA_OFFSET = (-1.2, -3.2, 0.9)
 
 #: Phase 1's CoM in the x-y plane: between the left sole (ground) and the right (incline).
 FEET_ONLY_COM = (0.25, -0.04)
+#: How far inside its joint limits each stance keeps every joint, radians (`Phase.limit_margin`).
+ROOM = 0.03
 
 #: Table I of the paper: contacts, WCM and shifted-WCM times in ms.
 PAPER_TABLE = [
@@ -59,7 +61,10 @@ def phases() -> list[Phase]:
         ("6: left foot ground, both hands top",
          [Placement("left_sole", "ground", (0.1, 0.2), FORWARD), _hand("left", 0.4), _hand("right", -0.25)]),
     ]
-    phases = [Phase(name, tuple(placements), paper) for (name, placements), paper in zip(table, PAPER_TABLE, strict=True)]
+    # every stance 0.03 rad inside the joint limits: at 0.1 mrad the second one had the torso and the
+    # right shoulder on theirs, and a 5 % mass error in MuJoCo then asked them past (docs/robustness.md)
+    phases = [Phase(name, tuple(placements), paper, limit_margin=ROOM)
+              for (name, placements), paper in zip(table, PAPER_TABLE, strict=True)]
     # on its feet alone the robot stands only with its CoM over them (between the two soles)
     phases[0] = dataclasses.replace(phases[0], com_target=FEET_ONLY_COM)
     return phases

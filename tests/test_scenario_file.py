@@ -31,7 +31,7 @@ def test_the_paper_scenarios_as_files_equal_the_built_ins(name, file):
 
     assert faces(a) == faces(b)
     for p, q in zip(built.phases(), written.phases(), strict=True):
-        assert (p.name, p.posture) == (q.name, q.posture)
+        assert (p.name, p.posture, p.joint_margin) == (q.name, q.posture, q.joint_margin)
         assert [(x.surface, x.on, x.heading, x.mu) for x in p.placements] == [(x.surface, x.on, x.heading, x.mu) for x in q.placements]
         assert np.allclose([x.at for x in p.placements], [x.at for x in q.placements], atol=1e-9)
         assert (p.com_target is None) == (q.com_target is None) and (p.com_target is None or np.allclose(p.com_target, q.com_target))

@@ -40,7 +40,8 @@ def switch_stances(robot, scene, phases, stances) -> list:
     for p in range(len(phases) - 1):
         try:
             out.append(solve_stance(robot, scene, switch_placements(stances[p], phases[p], phases[p + 1]),
-                                    q_start=stances[p].q, max_iterations=300))
+                                    q_start=stances[p].q, max_iterations=300,
+                                    limit_margin=min(phases[p].joint_margin, phases[p + 1].joint_margin)))
         except UnreachableStance:
             out.append(None)
     return out
@@ -82,13 +83,17 @@ class KnotReach:
     q: np.ndarray | None
 
 
-def knot_reach(robot, scene, placements, plan, k: int, phase: int, q_start, q_posture) -> KnotReach:
-    """Knot k's nearest stance to its CoM on `placements` (`nearest_stance` from `q_start`, pulled to `q_posture`)."""
+def knot_reach(robot, scene, placements, plan, k: int, phase: int, q_start, q_posture, limit_margin: float | None = None) -> KnotReach:
+    """Knot k's nearest stance to its CoM on `placements` (`nearest_stance` from `q_start`, pulled to `q_posture`).
+
+    `limit_margin`: the phase's (`Phase.joint_margin`; None: the stance solver's default).
+    """
     from mcwcm.exceptions import UnreachableStance
     from mcwcm.robots.nearest_stance import nearest_stance
 
     try:
-        st = nearest_stance(robot, scene, placements, plan.com[k], q_start=q_start, q_posture=q_posture)
+        extra = {} if limit_margin is None else {"limit_margin": limit_margin}
+        st = nearest_stance(robot, scene, placements, plan.com[k], q_start=q_start, q_posture=q_posture, **extra)
     except UnreachableStance:
         return KnotReach(int(k), phase, None, None, None)
     return KnotReach(int(k), phase, float(np.linalg.norm(st.com - plan.com[k])), st.com, st.q)
@@ -103,7 +108,8 @@ def reach_check(robot, scene, phases, stances, plan, knots=None) -> list[KnotRea
     answer counts. About 0.1 s per knot on Talos.
     """
     def nearest(p, k, q0):
-        return knot_reach(robot, scene, stances[p].as_met(phases[p].placements), plan, k, p, q0, stances[p].q)
+        return knot_reach(robot, scene, stances[p].as_met(phases[p].placements), plan, k, p, q0, stances[p].q,
+                          phases[p].joint_margin)
 
     out, last = [], {}
     for k in range(len(plan.times)) if knots is None else knots:

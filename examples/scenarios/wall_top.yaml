@@ -22,6 +22,7 @@ blocks:
   surfaces: {incline: +z}
 phases:
 - name: '1: right foot inclined, left foot ground'
+  limit_margin: 0.03
   com_target: [0.25, -0.04]
   contacts:
   - surface: right_sole
@@ -33,6 +34,7 @@ phases:
     at: [0.1, 0.1]
     heading: [1.0, 0.0, 0.0]
 - name: '2: right foot inclined, both hands top'
+  limit_margin: 0.03
   contacts:
   - surface: right_sole
     'on': incline
@@ -45,6 +47,7 @@ phases:
     'on': wall.top
     at: [-0.17, -0.25]
 - name: '3: right foot inclined, left foot vertical, right hand top'
+  limit_margin: 0.03
   contacts:
   - surface: right_sole
     'on': incline
@@ -58,6 +61,7 @@ phases:
     'on': wall.top
     at: [-0.17, -0.25]
 - name: '4: left foot vertical, both hands top'
+  limit_margin: 0.03
   contacts:
   - surface: left_sole_front
     'on': wall.front
@@ -70,6 +74,7 @@ phases:
     'on': wall.top
     at: [-0.17, -0.25]
 - name: '5: right foot inclined, both hands top'
+  limit_margin: 0.03
   contacts:
   - surface: right_sole
     'on': incline
@@ -82,6 +87,7 @@ phases:
     'on': wall.top
     at: [-0.17, -0.25]
 - name: '6: left foot ground, both hands top'
+  limit_margin: 0.03
   contacts:
   - surface: left_sole
     'on': ground

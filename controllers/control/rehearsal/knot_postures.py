@@ -44,7 +44,7 @@ def knot_stances(robot, scene, phases, stances, plan) -> list[KnotReach]:
         for attempt, q0 in enumerate((q_last, stances[p].q)):
             if attempt and not first and best is not None:
                 break
-            r = knot_reach(robot, scene, placements, plan, k, p, q0, q0)
+            r = knot_reach(robot, scene, placements, plan, k, p, q0, q0, phases[p].joint_margin)
             if r.q is not None and (best is None or r.error_m < best.error_m):
                 best = r
             if best is not None and best.error_m < EXACT:
