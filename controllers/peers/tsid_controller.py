@@ -39,9 +39,10 @@ from mcwcm.exceptions import InvalidArgument, MissingDependency, SolverError
 from ..control.acceleration_problem import contact_wrench, fallback_acceleration
 from ..control.controller import FRICTION_SAFETY, Command, phase_terms, with_friction_safety
 from ..control.force_distribution import ForceDistributor
+from ..control.integral_action import IntegralAction
 from ..control.limits import JointLimits
 from ..control.motion_reference import MotionReference
-from ..control.qp_solver import QPSolution
+from ..solvers.qp_solver import QPSolution
 from ..control.qp_step import QPStep
 from ..control.tasks import TaskSettings
 from ..control.torques import ContactPoints, inverse_dynamics
@@ -83,6 +84,7 @@ class TSIDController:
         self.settings = settings or TaskSettings()
         self.contact_sets = with_friction_safety(contact_sets, friction_safety)
         self.limits = JointLimits(robot)
+        self.integral = IntegralAction(self.settings, dt) if any(self.settings.integral_gains) else None
         # for a tick TSID fails: the braking fallback's forces and torques, as our controllers make them
         self._distributors = [ForceDistributor(cs) for cs in self.contact_sets]
         self._points = [ContactPoints(cs) for cs in self.contact_sets]
@@ -161,6 +163,8 @@ class TSIDController:
         self._phase = k
         t0 = time.perf_counter()
         ref = self.reference.at(t)
+        if self.integral is not None:  # the same integral action as ours, on the targets TSID is given
+            ref = self.integral(terms, ref)
         lo, hi = self.limits.acceleration_bounds(q, v, self.dt)
         shared_s = time.perf_counter() - t0  # the same work our tick does for these, counted for TSID too
         swings = {name: (fr.rotation, fr.position, fr.velocity, fr.acceleration) for name, fr in ref.swings.items()}

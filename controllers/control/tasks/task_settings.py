@@ -30,6 +30,10 @@ class TaskSettings:
             little, and without it nothing brings back a foot that has rolled on its edge (the
             chimney's feet edges in MuJoCo: 0.16 rad at the ankle within 0.6 s);
             `closed_loop.REHEARSED_TASKS` uses (100, 20).
+        integral_gains: (Ki of the CoM, Ki of the posture), s⁻³: integral action on the two tasks
+            (`integral_action`); (0, 0) by default. `closed_loop.REHEARSED_TASKS` uses (200, 200):
+            with the simulated mass 10 % off, it is what lets the wall top complete in MuJoCo.
+        integral_limit: Each integral is clipped to ± this (m s, rad s): anti-windup.
         angular_momentum_gain: K, s⁻¹.
         weights: (task name, weight) pairs, per unit of its squared residual; every name of
             `TASKS` once.
@@ -48,19 +52,22 @@ class TaskSettings:
     base_gains: tuple[float, float] = (100.0, 20.0)
     swing_gains: tuple[float, float] = (400.0, 40.0)
     contact_gains: tuple[float, float] = (0.0, 0.0)
+    integral_gains: tuple[float, float] = (0.0, 0.0)
+    integral_limit: float = 0.05
     weights: tuple = (("com", 100.0), ("angular_momentum", 1.0), ("posture", 0.01), ("base", 1.0), ("swing", 10.0))
     regularization: float = 1e-6
     strict: tuple = ()
 
     def __post_init__(self) -> None:
-        for field in ("com_gains", "posture_gains", "base_gains", "swing_gains", "contact_gains"):
+        for field in ("com_gains", "posture_gains", "base_gains", "swing_gains", "contact_gains", "integral_gains"):
             gains = getattr(self, field)
             if not isinstance(gains, tuple | list) or len(gains) != 2:
                 raise InvalidArgument(f"TaskSettings.{field} must be a pair (Kp, Kd), got {gains!r}")
-            check = tolerance if field == "contact_gains" else positive_number  # a contact may have no feedback
+            check = tolerance if field in ("contact_gains", "integral_gains") else positive_number  # zero: no such feedback
             for name, x in zip(("Kp", "Kd"), gains, strict=True):
                 check(x, f"TaskSettings.{field} {name}", InvalidArgument)
         tolerance(self.angular_momentum_gain, "TaskSettings.angular_momentum_gain", InvalidArgument)
+        positive_number(self.integral_limit, "TaskSettings.integral_limit", InvalidArgument)
         positive_number(self.regularization, "TaskSettings.regularization", InvalidArgument)
         for pair in self.weights:
             if not isinstance(pair, tuple | list) or len(pair) != 2:
