@@ -22,6 +22,7 @@ from mcwcm.exceptions import InvalidArgument, InvalidConfiguration
 from .dynamics_terms import DynamicsTerms, dynamics_terms
 from .force_distribution import ForceDistributor
 from .force_qp import ForceQP
+from .integral_action import IntegralAction
 from .motion_reference import MotionReference, Reference
 from .qp_step import QPStep, WholeBodyQPSolver
 from .tasks import TaskSettings
@@ -66,6 +67,11 @@ class Command:
     def solved(self) -> bool:
         """The QP was solved (False: `qdd` is the fallback, see `whole_body_qp`)."""
         return self.step.solved
+
+    @property
+    def softened(self) -> float:
+        """0, or how far (rad s⁻²) the answer left a joint's bound on q̈ (`QPStep.softened`)."""
+        return self.step.softened
 
 
 #: The controller works with every μ times this: forces it chooses keep a tenth of their friction
@@ -128,15 +134,23 @@ class WholeBodyController:
         friction_safety: In (0, 1]: the share of μ the controller uses (`FRICTION_SAFETY`).
         torques: With ``"wcm"``: False skips the force distribution and inverse dynamics, for a
             caller that wants q̈ (and the certified wrench) only; its commands have no τ.
+        mpc: None: track the reference's CoM; ``"wcm"`` or ``"forces"``: re-plan it with the
+            receding-horizon planner of that formulation (`mpc_reference.MPCFeed`). Its rows
+            are this controller's (μ × `friction_safety`, each phase's WCM about its stance's
+            CoM), so that what the MPC plans the whole-body QP can make.
+        mpc_settings: The MPC's `HorizonSettings` (None: the defaults).
 
     Attributes:
+        mpc: The `MPCFeed`, or None.
+        integral: The `IntegralAction` (`TaskSettings.integral_gains` not both zero), or None.
         contact_sets: Per phase, the contacts with μ scaled by `friction_safety`.
         wcms: Per phase, their WCM (about the phase's stance CoM), computed once here.
     """
 
     def __init__(self, robot, reference: MotionReference, contact_sets, formulation: str = "wcm",
                  torque_limits: bool = False, settings: TaskSettings | None = None, dt: float = 1e-3,
-                 friction_safety: float = FRICTION_SAFETY, torques: bool = True) -> None:
+                 friction_safety: float = FRICTION_SAFETY, torques: bool = True, mpc: str | None = None,
+                 mpc_settings=None) -> None:
         if formulation not in FORMULATIONS:
             raise InvalidArgument(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
         if torque_limits and formulation != "forces":
@@ -156,6 +170,18 @@ class WholeBodyController:
         self._distributors = [ForceDistributor(cs) for cs in self.contact_sets]
         self._points = [ContactPoints(cs) for cs in self.contact_sets]
         self._phase = -1
+        self.mpc = None if mpc is None else self._mpc(mpc, mpc_settings)
+        self.integral = IntegralAction(self.settings, dt) if any(self.settings.integral_gains) else None
+
+    def _mpc(self, formulation: str, settings):
+        from ..planning.receding_horizon import RecedingHorizonPlanner, plan_phases
+        from .mpc_reference import MPCFeed
+
+        plan = self.reference.plan
+        phase_of, switch = plan_phases(plan)
+        return MPCFeed(RecedingHorizonPlanner(self.reference.com_state, plan.times, phase_of, switch, self.robot.mass, self.wcms,
+                                              self.contact_sets, formulation, settings,
+                                              angular_momentum_rate=lambda t: plan.sample(t)[3]))
 
     def tick(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:
         """The command for the measured state (q Shape (nq,), v Shape (nv,)) at time t.
@@ -168,6 +194,10 @@ class WholeBodyController:
         k, terms = phase_terms(self.robot, self.reference, t, q, v, self._phase)
         self._phase = k
         ref = self.reference.at(t)
+        if self.mpc is not None:
+            ref = self.mpc(t, terms, ref)
+        if self.integral is not None:
+            ref = self.integral(terms, ref)
         t1 = time.perf_counter()
         step = self.qp.solve(terms, ref)
         t2 = time.perf_counter()
@@ -183,3 +213,4 @@ class WholeBodyController:
         t4 = time.perf_counter() if tau is not None else t3
         return Command(tau, step.qdd, forces, step.wrench, step, how, k, ref, terms,
                        {"terms": t1 - t0, "qp": t2 - t1, "forces": t3 - t2, "torques": t4 - t3})
+

@@ -146,6 +146,10 @@ class MotionReference:
             raise McwcmError(f"phase {k} runs at t = {t:g} s, but start_phase({k}, ...) was not called")
         return k
 
+    def com_state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The CoM reference (c, ċ, c̈) at any t, Shape (3,) each: the plan's (what an MPC tracks)."""
+        return self.plan.sample(t)[:3]
+
     def at(self, t: float) -> Reference:
         """The references at t (call `start_phase` when a phase begins)."""
         k = self.started_phase(t)

@@ -55,6 +55,12 @@ class RehearsedReference(MotionReference):
                                         pin.getFrameVelocity(model, data, fid, world).vector.copy(),
                                         pin.getFrameClassicalAcceleration(model, data, fid, world).vector.copy()))
 
+    def com_state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The rehearsed CoM (c, ċ, c̈) at any t, Shape (3,) each (what an MPC tracks; held after the end)."""
+        i, tau = self.rehearsal.state(min(t, float(self.rehearsal.times[-1])))
+        c, c_dot, c_ddot = self._com[i]
+        return c + c_dot * tau + 0.5 * c_ddot * tau**2, c_dot + c_ddot * tau, c_ddot
+
     def at(self, t: float) -> Reference:
         """The references at t (call `start_phase` when a phase begins, as for `MotionReference`)."""
         pin = self._pin
@@ -70,7 +76,7 @@ class RehearsedReference(MotionReference):
             R, p, vel, acc = self._frames[s][i]
             swings[s] = FrameReference(pin.exp3(vel[3:] * tau + 0.5 * acc[3:] * tau**2) @ R, p + vel[:3] * tau + 0.5 * acc[:3] * tau**2,
                                        vel + acc * tau, acc)
-        c, c_dot, c_ddot = self._com[i]
-        return Reference(k, c + c_dot * tau + 0.5 * c_ddot * tau**2, c_dot + c_ddot * tau, c_ddot, l_dot,
+        c, c_dot, c_ddot = self.com_state(t)
+        return Reference(k, c, c_dot, c_ddot, l_dot,
                          q[7:] + v[6:] * tau + 0.5 * a[6:] * tau**2, v[6:] + a[6:] * tau, a[6:],
                          FrameReference(B, np.zeros(3), velocity, acceleration), swings, self.contacts[k], self._anchors)
