@@ -1,4 +1,4 @@
-"""The ``mcwcm`` command: ``analyze``, ``demo``, ``scenario`` and ``bench``.
+"""The ``mcwcm`` command: ``analyze``, ``demo``, ``scenario``, ``plan``, ``run``, ``robustness`` and ``bench``.
 
 Bad input prints one line, ``error: <what, naming the field>``, on stderr and exits with status 2;
 no traceback. A solver failure exits with status 3; `mcwcm run` exits with 1 when the run falls or stops.
@@ -37,8 +37,9 @@ _OUTPUT_FILES = {"scenario": ("html",), "plan": ("plot",), "bench": ("json", "pl
 class _Parser(argparse.ArgumentParser):
     """argparse, but a usage mistake is one line on stderr and status 2.
 
-    Negative numbers in any spelling (``--com -1e-3 0 0.9``) are values, not options: argparse's
-    own pattern only knows ``-1`` and ``-.5``.
+    Negative numbers in any spelling (``--com -1e-3 0 0.9``), and lists of numbers that start with
+    one (``--push -1,0,50,0,0.1``), are values, not options: argparse's own pattern only knows
+    ``-1`` and ``-.5``.
     """
 
     def __init__(self, *args, **kwargs) -> None:
@@ -50,7 +51,7 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(EXIT_BAD_INPUT)
 
 
-_NEGATIVE_NUMBER = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^-(?:inf|nan)$", re.IGNORECASE)
+_NEGATIVE_NUMBER = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?:,[^,\s]*)*$|^-(?:inf|nan)(?:,[^,\s]*)*$", re.IGNORECASE)
 
 
 def _finite(text: str) -> float:
@@ -99,7 +100,17 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("name", metavar="NAME|FILE", help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml)")
     r.add_argument("--simulator", choices=("pinocchio", "mujoco"), default="pinocchio",
                    help="pinocchio: contacts welded (nothing slips); mujoco: MuJoCo's own contact and friction (default pinocchio)")
-    r.add_argument("--controller", choices=("tracking",), default="tracking", help="tracking: follow the offline plan")
+    r.add_argument("--controller", choices=("tracking", "mpc"), default="tracking",
+                   help="tracking: follow the offline plan; mpc: re-plan the CoM every 40 ms over the next second (default tracking)")
+    r.add_argument("--mpc-formulation", choices=("wcm", "forces"), default="wcm",
+                   help="the MPC's contact constraints: the WCM (lazy rows) or contact forces, the baseline (default wcm)")
+    r.add_argument("--mass-scale", type=_finite, metavar="S", default=1.0,
+                   help="the simulated robot's masses and inertias times S; the controller keeps the nominal model (default 1)")
+    r.add_argument("--push", action="append", default=[], metavar="T,FX,FY,FZ,DURATION",
+                   help="a push on the pelvis: start T (s), force (N, world frame), DURATION (s); repeatable")
+    r.add_argument("--noise", metavar="SIGMA_Q,SIGMA_V", help="Gaussian noise on the measured q (rad, m) and v (rad/s, m/s)")
+    r.add_argument("--delay", type=_finite, metavar="S", default=0.0,
+                   help="the controller sees the state S seconds late (a whole number of milliseconds; default 0)")
     r.add_argument("--torque-limits", action="store_true", help="the simulated motors saturate at the URDF's effort limits")
     r.add_argument("--cone", choices=("elliptic", "pyramidal"), default="elliptic", help="MuJoCo's friction cone (default elliptic)")
     r.add_argument("--phase-duration", type=_finite, metavar="S", default=3.0,
@@ -109,6 +120,16 @@ def build_parser() -> argparse.ArgumentParser:
                         "posture and straight swings (default rehearsed)")
     r.add_argument("--json", metavar="PATH", help="write the run's report as JSON")
     r.add_argument("--out", metavar="DIR", help="write the control plot and the replay page here")
+    rb = sub.add_parser("robustness", help="sweep pushes, mass errors and noise over a scenario's closed loop, on Dask")
+    rb.add_argument("name", metavar="NAME|FILE", help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml)")
+    rb.add_argument("--controller", choices=("tracking", "mpc", "both"), default="both",
+                    help="the fixed-plan tracker, the MPC, or both (default both)")
+    rb.add_argument("--simulator", choices=("pinocchio", "mujoco"), default="pinocchio", help="(default pinocchio)")
+    rb.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler (default: a local cluster)")
+    rb.add_argument("--workers", type=int, default=2, metavar="N", help="the local cluster's worker processes (default 2)")
+    rb.add_argument("--out", metavar="DIR", default="robustness",
+                    help="robustness.jsonl (resumable), robustness.json and robustness.png go here (default ./robustness)")
+    rb.add_argument("--quick", action="store_true", help="two directions, three halvings of the push, a coarser mass range")
     b = sub.add_parser("bench", help="time the WCM against the LP and double description (cdd)")
     b.add_argument("--json", metavar="PATH", help="write the results as JSON")
     b.add_argument("--plot", metavar="PNG", help="write a log-log plot of time against generators")
@@ -148,6 +169,8 @@ def main(argv: list[str] | None = None) -> int:
             return _plan(args)
         if args.command == "run":
             return _run(args)
+        if args.command == "robustness":
+            return _robustness(args)
         from .benchmark import run_cli
 
         return run_cli(args)
@@ -207,13 +230,59 @@ def _run(args) -> int:
         raise ConfigError("--cone is MuJoCo's: use --simulator mujoco")
     if not MIN_PHASE_DURATION <= args.phase_duration <= MAX_PHASE_DURATION:
         raise ConfigError(f"--phase-duration must be {MIN_PHASE_DURATION:g} to {MAX_PHASE_DURATION:g} s, got {args.phase_duration:g}")
+    disturbances = _disturbances(args)
     report = run_report(args.name, args.simulator, args.torque_limits, args.cone, args.out,
                         log=lambda line: sys.stderr.write(line + "\n"), phase_duration=args.phase_duration,
-                        reference=args.reference)
+                        reference=args.reference, disturbances=disturbances, controller=args.controller,
+                        mpc_formulation=args.mpc_formulation)
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     print(run_table(report))
     return 0 if report["completed"] and not report["fell"] else 1
+
+
+def _robustness(args) -> int:
+    from .controllers.pipeline.robustness import SweepSettings, robustness_table, sweep
+    from .robots.scenarios import scenario
+
+    scenario(args.name)  # a bad name or file is refused before a cluster starts
+    if not 1 <= args.workers <= 64:
+        raise ConfigError(f"--workers must be 1 to 64, got {args.workers}")
+    writable_folder(args.out, "--out")
+    controllers = ("tracking", "mpc") if args.controller == "both" else (args.controller,)
+    summary = sweep(args.name, args.simulator, controllers, SweepSettings.quick() if args.quick else SweepSettings(),
+                    args.out, args.scheduler, args.workers)
+    print(robustness_table(summary))
+    print(f"results: {Path(args.out) / 'robustness.json'} (each simulation in robustness.jsonl), plot robustness.png")
+    return 0
+
+
+def _numbers(text: str, count: int, flag: str, names: str) -> list[float]:
+    """`count` finite numbers separated by commas, or ConfigError naming the flag and its fields."""
+    parts = text.split(",")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        values = []
+    if len(values) != count or not all(math.isfinite(x) for x in values):
+        raise ConfigError(f"{flag} takes {names} ({count} finite numbers separated by commas), got {one_line(repr(text), 60)}")
+    return values
+
+
+def _disturbances(args):
+    """`mcwcm run`'s disturbance flags as a `Disturbances` (checked: a bad field is a ConfigError)."""
+    from .controllers.simulation.disturbances import Disturbances, ModelError, Push, Sensing
+
+    try:
+        pushes = []
+        for text in args.push:
+            t, fx, fy, fz, duration = _numbers(text, 5, "--push", "T,FX,FY,FZ,DURATION")
+            pushes.append(Push(t, (fx, fy, fz), duration))
+        sigma_q, sigma_v = _numbers(args.noise, 2, "--noise", "SIGMA_Q,SIGMA_V") if args.noise else (0.0, 0.0)
+        return Disturbances(tuple(pushes), ModelError(mass_scale=args.mass_scale), Sensing(sigma_q, sigma_v, args.delay))
+    except InvalidArgument as exc:
+        raise ConfigError(f"{exc}".replace("push.", "--push ").replace("mass_scale", "--mass-scale")
+                          .replace("noise ", "--noise ").replace("delay", "--delay")) from None
 
 
 def _demo_motions(names, replay_dir: str, log) -> list[dict]:

@@ -345,3 +345,42 @@ def test_run_of_a_scenario_file_names_its_files_after_the_scenario(tmp_path):
     files = json.loads((tmp_path / "run.json").read_text())["files"]
     assert status in (0, 1) and sorted(Path(f).name for f in files.values()) == sorted(p.name for p in tmp_path.glob("*-pinocchio-*"))
     assert all(Path(f).exists() and Path(f).parent == tmp_path for f in files.values())
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--push", "1,2,3"], "error: --push takes T,FX,FY,FZ,DURATION (5 finite numbers separated by commas), got '1,2,3'"),
+    (["--push", "1,nan,0,0,0.1"], "error: --push takes T,FX,FY,FZ,DURATION (5 finite numbers separated by commas), got '1,nan,0,0,0.1'"),
+    (["--push", "1,100,0,0,0"], "error: --push duration must be"),
+    (["--push", "-1,100,0,0,0.1"], "error: --push time must be"),
+    (["--mass-scale", "0"], "error: --mass-scale must be"),
+    (["--noise", "0.001"], "error: --noise takes SIGMA_Q,SIGMA_V (2 finite numbers separated by commas), got '0.001'"),
+    (["--noise", "-1,0"], "error: --noise sigma_q must be"),
+    (["--delay", "0.0005"], "error: --delay must be a whole number of control periods"),
+])
+def test_run_refuses_bad_disturbances_naming_the_flag(flags, message, capsys):
+    assert cli.main(["run", "chimney", *flags]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(message), err
+
+
+def test_robustness_refuses_bad_input_before_a_cluster_starts(capsys, tmp_path):
+    assert cli.main(["robustness", "moon", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.startswith("error: ")
+    assert cli.main(["robustness", "chimney", "--workers", "0", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == "error: --workers must be 1 to 64, got 0"
+    (tmp_path / "file").write_text("")
+    assert cli.main(["robustness", "chimney", "--out", str(tmp_path / "file")]) == 2
+    assert capsys.readouterr().err.startswith("error: --out ")
+
+
+@pytest.mark.slow
+def test_run_with_the_mpc_and_a_push_reports_its_solve_times(tmp_path):
+    """`mcwcm run chimney --controller mpc --push ... --json`: the MPC's timing is in the report."""
+    path = tmp_path / "run.json"
+    status = cli.main(["run", "chimney", "--controller", "mpc", "--push", "1.0,0,150,0,0.1", "--mass-scale", "1.02",
+                       "--json", str(path)])
+    report = json.loads(path.read_text())
+    assert status == 0 and report["completed"] and report["controller"] == "mpc"
+    assert report["mpc_solve_ms"]["median"] > 0 and report["mpc_solve_ms"]["p95"] >= report["mpc_solve_ms"]["median"]
+    assert report["mpc_solve_ms"]["replans"] == pytest.approx(9.0 / 0.04, abs=2) and report["mpc_solve_ms"]["failed"] == 0
+    assert report["disturbances"]["mass_scale"] == 1.02 and report["disturbances"]["pushes"][0]["force"] == [0.0, 150.0, 0.0]

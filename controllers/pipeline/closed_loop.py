@@ -34,8 +34,9 @@ REFERENCES = ("direct", "rehearsed")
 #: The tasks for tracking a rehearsal: its posture is a whole-body motion that meets the contacts,
 #: the limits and the scene, so it is tracked as firmly as the base (weight 1, 10 rad/s), where the
 #: direct reference's posture, a mere interpolation between stances, only breaks ties (0.01). Each
-#: contact is held to where its phase found it (`TaskSettings.contact_gains`).
-REHEARSED_TASKS = TaskSettings(posture_gains=(100.0, 20.0), contact_gains=(100.0, 20.0),
+#: contact is held to where its phase found it (`TaskSettings.contact_gains`), and the CoM and the
+#: posture have integral action (`integral_action`: a model error must not stop the run).
+REHEARSED_TASKS = TaskSettings(posture_gains=(100.0, 20.0), contact_gains=(100.0, 20.0), integral_gains=(200.0, 200.0),
                                weights=(("com", 100.0), ("angular_momentum", 1.0), ("posture", 1.0), ("base", 1.0),
                                         ("swing", 10.0)))
 
@@ -84,6 +85,8 @@ def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False, du
     return problem, plan
 
 
+#: What gives the whole-body QP its CoM: the tracked reference, or a receding-horizon re-plan of it.
+CONTROLLERS = ("tracking", "mpc")
 #: The closed-loop simulators: welded contacts in Pinocchio, or MuJoCo's own contact and friction.
 SIMULATORS = ("pinocchio", "mujoco")
 
@@ -107,7 +110,8 @@ def rehearsed_reference(problem, plan, log=None):
 def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
                     duration: float | None = None, simulator: str = "pinocchio", motor_limits: bool = False,
                     cone: str = "elliptic", friction_scale: float = 1.0, reference: str = "direct",
-                    log=None) -> ClosedLoopRun:
+                    log=None, disturbances=None, controller: str = "tracking", mpc_formulation: str = "wcm",
+                    mpc_settings=None, start=None, rehearsed=None) -> ClosedLoopRun:
     """Simulate a controller along `plan` from the first stance.
 
     Args:
@@ -127,6 +131,15 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
         reference: ``"direct"`` (`MotionReference`, the controller's default tasks) or
             ``"rehearsed"`` (`rehearsed_reference`, tracked with `REHEARSED_TASKS`).
         log: Called with progress lines (the rehearsal's).
+        disturbances: `simulation.disturbances.Disturbances` (pushes, model error, noise, delay)
+            for the simulated world; None: none.
+        controller: ``"tracking"`` (the reference's CoM) or ``"mpc"`` (re-planned every 40 ms by
+            the receding-horizon planner, `planning.receding_horizon`).
+        mpc_formulation: The MPC's contacts: ``"wcm"`` or ``"forces"`` (the baseline).
+        mpc_settings: Its `HorizonSettings` (None: the defaults).
+        start: None, or (t, q, v): the simulation starts from this state at t (`simulate`).
+        rehearsed: (`RehearsedReference`, `Rehearsal`) already made for this plan (a sweep
+            reuses one; None: rehearsed here when `reference` is ``"rehearsed"``).
 
     Raises:
         InvalidArgument: An unknown simulator or reference, or an option the simulator does not have.
@@ -137,6 +150,10 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
         raise InvalidArgument("cone and friction_scale are MuJoCo's: use simulator='mujoco'")
     if reference not in REFERENCES:
         raise InvalidArgument(f"reference must be one of {list(REFERENCES)}, got {reference!r}")
+    if controller not in CONTROLLERS:
+        raise InvalidArgument(f"controller must be one of {list(CONTROLLERS)}, got {controller!r}")
+    if controller == "mpc" and formulation == "tsid":
+        raise InvalidArgument("the MPC feeds this project's whole-body QP: use formulation 'wcm' or 'forces'")
     robot = problem.robot
     stances = [r.stance for r in problem.results]
     contact_sets = [r.contact_set for r in problem.results]
@@ -144,14 +161,16 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
         raise InvalidArgument("the TSID peer runs without torque limits, as the WCM controller")
     rehearsal, settings = None, None
     if reference == "rehearsed":
-        tracked, rehearsal = rehearsed_reference(problem, plan, log)
+        tracked, rehearsal = rehearsed if rehearsed is not None else rehearsed_reference(problem, plan, log)
         settings = REHEARSED_TASKS
     else:
         tracked = MotionReference(robot, stances, plan)
+    mpc = mpc_formulation if controller == "mpc" else None
     if formulation == "tsid":
         controller = TSIDController(robot, tracked, contact_sets, settings=settings)
     else:
-        controller = WholeBodyController(robot, tracked, contact_sets, formulation, torque_limits, settings=settings)
+        controller = WholeBodyController(robot, tracked, contact_sets, formulation, torque_limits, settings=settings, mpc=mpc,
+                                         mpc_settings=mpc_settings)
     t = time.perf_counter()
     try:
         names = [p.name for p in problem.phases]
@@ -160,10 +179,10 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
 
             sim_log = simulate_mujoco(robot, controller, tracked, contact_sets, problem.scene, problem.wcms, names,
                                       duration, progress, torque_limits_on=motor_limits, cone=cone,
-                                      friction_scale=friction_scale)
+                                      friction_scale=friction_scale, disturbances=disturbances, start=start)
         else:
             sim_log = simulate(robot, controller, tracked, contact_sets, problem.wcms, names, duration, progress,
-                               motor_limits=motor_limits)
+                               motor_limits=motor_limits, disturbances=disturbances, start=start)
     finally:
         if formulation == "tsid":
             controller.close()

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..simulation.disturbances import disturbances_json
 from .closed_loop import prepare, run_closed_loop
 from .motion_demo import run_page
 from .plot import plot_runs
@@ -29,7 +30,8 @@ RUN_PHASE_DURATION = 3.0
 
 def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = False, cone: str = "elliptic",
                out_dir=None, progress=None, log=None, phase_duration: float = RUN_PHASE_DURATION,
-               reference: str = "rehearsed") -> dict:
+               reference: str = "rehearsed", disturbances=None, controller: str = "tracking",
+               mpc_formulation: str = "wcm") -> dict:
     """Plan and run one scenario; the report `mcwcm run` prints (see the module docstring).
 
     Args:
@@ -43,6 +45,9 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
         log: Called with progress lines.
         phase_duration: Seconds per phase where the scenario gives none.
         reference: ``"rehearsed"`` or ``"direct"`` (`closed_loop.REFERENCES`).
+        disturbances: `simulation.disturbances.Disturbances` for the simulated world (None: none).
+        controller: ``"tracking"`` or ``"mpc"`` (`closed_loop.CONTROLLERS`).
+        mpc_formulation: The MPC's contacts, ``"wcm"`` or ``"forces"``.
 
     Returns:
         ``completed``, ``fell``, ``stopped`` (None or a reason), ``phases`` (``name``,
@@ -58,7 +63,8 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
     problem, plan = prepare(name, log=log, with_visuals=with_visuals, duration=phase_duration)
     say(f"closed loop in {simulator}: {problem.name}, {plan.durations.sum():.1f} s")
     run = run_closed_loop(problem, plan, progress=progress, simulator=simulator, motor_limits=motor_limits,
-                          cone=cone if simulator == "mujoco" else "elliptic", reference=reference, log=log)
+                          cone=cone if simulator == "mujoco" else "elliptic", reference=reference, log=log,
+                          disturbances=disturbances, controller=controller, mpc_formulation=mpc_formulation)
     s = run.log.summary()
     deviation = _plan_deviation(run.log, plan)
     phases = [{"name": p["name"], "tracking_max_mm": 1e3 * p["tracking_error_max_m"],
@@ -68,7 +74,7 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
                "qp_failures": p["qp_failures"], "torque_ratio_max": p["torque_ratio_max"], "torque_joint": p["torque_joint"]}
               for k, p in enumerate(s["phases"])]
     stopped = s["stopped"]
-    report = {"scenario": problem.name, "simulator": simulator, "controller": "tracking", "reference": reference,
+    report = {"scenario": problem.name, "simulator": simulator, "controller": controller, "reference": reference,
               "motor_limits": motor_limits,
               "cone": cone if simulator == "mujoco" else None,
               "completed": stopped is None, "fell": s["fell"] is not None,
@@ -77,7 +83,13 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
               "simulated_s": s["duration_s"],
               "wall_s": run.wall_s, "real_time_factor": s["duration_s"] / run.wall_s if run.wall_s > 0 else None,
               "tick_ms_median": s["tick_ms_median"], "qp_failures": s["qp_failures"], "violations": s["violations"],
-              "rehearsal": _rehearsal_summary(run.rehearsal)}
+              "rehearsal": _rehearsal_summary(run.rehearsal), "softened_ticks": s["softened_ticks"],
+              "disturbances": None if disturbances is None else disturbances_json(disturbances)}
+    mpc = run.controller.mpc
+    if mpc is not None:
+        report["mpc_formulation"] = mpc_formulation
+        report["mpc_solve_ms"] = {"median": 1e3 * float(np.median(mpc.solve_s)), "p95": 1e3 * float(np.percentile(mpc.solve_s, 95)),
+                                  "replans": len(mpc.solve_s), "failed": len(mpc.failures)}
     if out_dir is not None:
         from mcwcm.robots.scenarios import scenario
 
