@@ -127,7 +127,14 @@ def test_the_rehearsal_keeps_its_limits_contacts_and_clearance_and_lands_every_s
     assert reh.softened == 0 and reh.contacts_softened == 0
     assert np.all(reh.q[:, 7:] >= model.lowerPositionLimit[7:] - 2e-3)
     assert np.all(reh.q[:, 7:] <= model.upperPositionLimit[7:] + 2e-3)
-    assert np.abs(reh.a[:, 6:]).max() <= 30.0 + 1e-6  # RehearsalSettings.acceleration_limit
+    # RehearsalSettings.acceleration_limit, except where braking wins (`BrakingLimits`): a joint at
+    # its limit and still moving outwards is stopped harder (the wall top: arm_left_1 at 0.59 s, 0.24
+    # mrad past its limit at 0.16 rad/s, braked at 31.4 rad/s²)
+    a, v, q = reh.a[:, 6:], reh.v[:, 6:], reh.q[:, 7:]
+    over = np.abs(a) > 30.0 + 1e-6
+    at_limit = np.minimum(q - model.lowerPositionLimit[7:], model.upperPositionLimit[7:] - q) < 2e-3
+    assert np.all((a * v < 0) & at_limit | ~over)
+    assert np.abs(a).max() <= 30.0 + np.abs(v).max() / 0.005  # no more than it takes to stop within a tick
     assert np.abs(reh.v[:, 6:]).max() <= model.velocityLimit[6:].max()
     assert len(reh.arrivals) == 6 and max(a["position_error_m"] for a in reh.arrivals) < 0.01
     assert max(a["rotation_error_rad"] for a in reh.arrivals) < 0.02

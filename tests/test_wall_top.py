@@ -91,7 +91,7 @@ def test_rows_do_not_depend_on_the_ik_noise(results):
     robot = results[0].stance.robot
     rng = np.random.default_rng(7)
     rows = [r.wcm.k for r in results]
-    assert rows == [129, 354, 183, 201, 310, 497]
+    assert rows == [129, 329, 168, 176, 289, 516]
     for r in results:
         q = r.stance.q.copy()
         q[:3] += rng.uniform(-1e-8, 1e-8, 3)

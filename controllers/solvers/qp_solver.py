@@ -143,7 +143,7 @@ def active_set_solve(H, g, A, b, C, lower, upper, l_box=None, u_box=None):
 
     n = H.shape[0]
     fixed = np.zeros(n, dtype=bool) if l_box is None else (u_box - l_box) < 1e-12
-    tight = (upper - lower) < 1e-12  # a row with equal bounds: an equality, for the same reason
+    tight = np.abs(upper - lower) < 1e-12  # a row with equal bounds: an equality, for the same reason
     eye = np.eye(n)
     rows = [A, C[tight], eye[fixed]]
     rhs = [b, lower[tight], l_box[fixed] if l_box is not None else np.zeros(0)]
