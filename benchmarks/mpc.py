@@ -1,6 +1,6 @@
 """Benchmark the receding-horizon CoM planner (MPC): the WCM's lazy rows against contact forces.
 
-For each scenario the offline plan is made once; then, every 40 ms along the motion, the MPC
+For each scenario the offline plan is made once, with `mcwcm run`'s 3 s phases; then, every 40 ms along the motion, the MPC
 re-plans the next second from a measured CoM and velocity: the plan's own (undisturbed) and the
 plan's with a seeded error (CoM up to ±5 mm per axis, velocity up to ±0.05 m/s, what a push or a
 model error leaves), as in the closed loop. Each re-plan is timed (`time.perf_counter`, one
@@ -24,6 +24,7 @@ import numpy as np
 from mcwcm.benchmark import machine
 from mcwcm.controllers.control.controller import FRICTION_SAFETY, with_friction_safety
 from mcwcm.controllers.pipeline.closed_loop import prepare
+from mcwcm.controllers.pipeline.run_report import RUN_PHASE_DURATION
 from mcwcm.controllers.planning.receding_horizon import HorizonSettings, mpc_for
 
 SCENARIOS = ("wall-top", "chimney")
@@ -57,7 +58,7 @@ def _stat(seconds: list[float]) -> dict:
 
 
 def bench(name: str, runs: int) -> dict:
-    problem, plan = prepare(name)
+    problem, plan = prepare(name, duration=RUN_PHASE_DURATION)  # as `mcwcm run` plans it: 1 s windows of 7-8 knots
     sets = with_friction_safety([r.contact_set for r in problem.results], FRICTION_SAFETY)
     wcms = [cs.wcm(r.stance.com) for cs, r in zip(sets, problem.results, strict=True)]
     out = {"scenario": name, "duration_s": float(plan.durations.sum()), "wcm_rows_per_phase": [w.k for w in wcms],

@@ -12,12 +12,26 @@ from mcwcm.wcm import GRAVITY
 
 
 @pytest.mark.parametrize("kwargs, field", [
-    ({"knots": 1}, "knots"), ({"replan_every": 0.0}, "replan_every"), ({"weights": (1.0, 1.0, 1.0)}, "weights"),
+    ({"horizon": 0.0}, "horizon"), ({"max_knots": 1}, "max_knots"),
+    ({"replan_every": 0.0}, "replan_every"), ({"weights": (1.0, 1.0, 1.0)}, "weights"),
     ({"weights": (1.0, -1.0, 1.0, 1.0)}, "w_v"), ({"solver": "osqp"}, "solver"), ({"max_rounds": 0}, "max_rounds"),
 ])
 def test_bad_horizon_settings_name_their_field(kwargs, field):
     with pytest.raises(InvalidArgument, match=field):
         HorizonSettings(**kwargs)
+
+
+def test_the_window_covers_the_horizon_on_the_plans_knots():
+    from mcwcm.controllers.planning.receding_horizon import RecedingHorizonPlanner
+
+    grid = np.linspace(0.0, 6.0, 41)  # 0.15 s apart
+    mpc = RecedingHorizonPlanner(lambda t: (np.zeros(3),) * 3, grid, lambda t: 0, lambda t: (0,), 90.0, [])
+    w = mpc.window(1.0)
+    assert w[0] == 1.0 and np.allclose(w[1:], grid[7:15]) and w[-2] < 2.0 <= w[-1]  # 1.05 ... 2.1
+    on_knot = mpc.window(1.05)  # a knot at t is t itself
+    assert on_knot[1] == pytest.approx(1.2) and len(on_knot) == 8
+    late = mpc.window(5.5)  # past the plan's end: its last spacing
+    assert late[-1] >= 6.5 - 1e-9 and np.allclose(np.diff(late[1:]), 0.15)
 
 
 def test_the_propagation_is_constant_jerk_integration(rng):

@@ -15,7 +15,6 @@ from conftest import assert_close
 
 from mcwcm.controllers.control.acceleration_problem import cost_and_constraints
 from mcwcm.controllers.control.motion_reference import FrameReference
-from mcwcm.controllers.solvers.qp_solver import INFINITY
 from mcwcm.controllers.control.tasks import (
     TASKS,
     AngularMomentumTask,
@@ -26,6 +25,7 @@ from mcwcm.controllers.control.tasks import (
     Task,
     TaskSettings,
 )
+from mcwcm.controllers.solvers.qp_solver import INFINITY
 from mcwcm.exceptions import InvalidArgument
 
 NV = 12  # a free-flyer (6) and six joints

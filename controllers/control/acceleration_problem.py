@@ -11,9 +11,9 @@ import numpy as np
 
 from mcwcm.wcm import GRAVITY
 
+from ..solvers.qp_solver import INFINITY
 from .limits import JointLimits
 from .motion_reference import FrameReference
-from ..solvers.qp_solver import INFINITY
 from .tasks import Task
 from .tasks.orientation_feedback import orientation_feedback
 

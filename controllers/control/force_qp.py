@@ -18,11 +18,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..solvers.qp_solver import INFINITY
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .force_distribution import stacked_pyramid_faces
 from .limits import JointLimits
 from .limits.elastic_bounds import ElasticQP
-from ..solvers.qp_solver import INFINITY
 from .qp_step import QPStep
 from .tasks import TaskSettings
 from .torques import ContactPoints, point_jacobians

@@ -21,10 +21,10 @@ import numpy as np
 
 from mcwcm.wcm import GRAVITY, moment_transfer
 
+from ..solvers.qp_solver import INFINITY, QPSolution
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .limits import JointLimits
 from .limits.elastic_bounds import ElasticQP
-from ..solvers.qp_solver import INFINITY, QPSolution
 from .qp_step import QPStep
 from .tasks import TaskSettings
 

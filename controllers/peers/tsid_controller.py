@@ -42,10 +42,10 @@ from ..control.force_distribution import ForceDistributor
 from ..control.integral_action import IntegralAction
 from ..control.limits import JointLimits
 from ..control.motion_reference import MotionReference
-from ..solvers.qp_solver import QPSolution
 from ..control.qp_step import QPStep
 from ..control.tasks import TaskSettings
 from ..control.torques import ContactPoints, inverse_dynamics
+from ..solvers.qp_solver import QPSolution
 from .tsid_environment import tsid_python
 from .tsid_server import read_message, write_message
 

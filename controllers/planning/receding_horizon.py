@@ -1,8 +1,8 @@
 """Receding-horizon CoM planning (MPC): the next second re-planned from the measured CoM, as QPs.
 
 Every re-plan starts at the measured CoM c₀ and velocity ċ₀ at time t and runs over the target's
-knots in the window: t itself, then the next `HorizonSettings.knots` knots of the target's grid
-(the offline plan's; past the plan's end, knots at its last spacing). Between knots the jerk is
+knots in the window: t itself, then the target grid's knots (the offline plan's; past the plan's
+end, knots at its last spacing) up to the first at or after t + `HorizonSettings.horizon`. Between knots the jerk is
 constant (as in `com_trajectory`), so with the free start acceleration a₀ and the jerks
 z = [a₀; j₀ … j_{N-1}] every knot's c, ċ, c̈ is affine in z, and the offline plan itself is one
 such trajectory: undisturbed, the re-plan *is* the plan.
@@ -63,8 +63,9 @@ class HorizonSettings:
     """How the MPC re-plans.
 
     Attributes:
-        knots: Knots of the target's grid after the start (the offline plan's, 0.15 s apart at
-            3 s phases of 20 knots: 7 knots are 1.05 s).
+        horizon: Seconds the window covers at least (it ends on a knot of the target's grid: at
+            3 s phases of 20 knots, 7 or 8 knots 0.15 s apart).
+        max_knots: The most knots after the start (a fine grid is not followed further).
         replan_every: Seconds between re-plans (the whole-body QP follows the last answer between).
         weights: (w_c m⁻², w_v (m/s)⁻², w_a (m/s²)⁻², w_j (m/s³)⁻² s⁻¹) of the deviations from the target.
         terminal: The last knot's position and velocity weights are this many times w_c, w_v.
@@ -74,7 +75,8 @@ class HorizonSettings:
             ``"proxsuite"`` (dense ADMM, warm-started per shape): see `SOLVERS`.
     """
 
-    knots: int = 7
+    horizon: float = 1.0
+    max_knots: int = 40
     replan_every: float = 0.04
     weights: tuple = (100.0, 10.0, 0.1, 1e-2)
     terminal: float = 10.0
@@ -85,7 +87,8 @@ class HorizonSettings:
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
             raise InvalidArgument(f"HorizonSettings.solver must be one of {list(SOLVERS)}, got {self.solver!r}")
-        whole_number(self.knots, "HorizonSettings.knots", InvalidArgument, 2)
+        positive_number(self.horizon, "HorizonSettings.horizon", InvalidArgument)
+        whole_number(self.max_knots, "HorizonSettings.max_knots", InvalidArgument, 2)
         positive_number(self.replan_every, "HorizonSettings.replan_every", InvalidArgument)
         if len(self.weights) != 4:
             raise InvalidArgument(f"HorizonSettings.weights must be (w_c, w_v, w_a, w_j), got {self.weights!r}")
@@ -189,14 +192,21 @@ class RecedingHorizonPlanner:
     # -- the window ----------------------------------------------------------------------------
 
     def window(self, t: float) -> np.ndarray:
-        """Shape (N + 1,): t and the next `knots` knots of the grid (past its end, its last spacing)."""
-        grid = self.knot_times
+        """Shape (N + 1,): t and the grid's knots up to the first at or after t + horizon.
+
+        Past the grid's end the knots go on at its last spacing; at least 2 and at most
+        `max_knots` of them.
+        """
+        grid, s = self.knot_times, self.settings
         ahead = grid[grid > t + 1e-9]  # a knot within a nanosecond of t is t itself
-        n = self.settings.knots
-        if ahead.size < n:
+        end = t + s.horizon
+        if ahead.size == 0 or ahead[-1] < end:
             step = grid[-1] - grid[-2]
             last = ahead[-1] if ahead.size else max(t, grid[-1])
-            ahead = np.concatenate([ahead, last + step * np.arange(1, n - ahead.size + 1)])
+            extra = max(int(np.ceil((end - last) / step - 1e-9)), 0)
+            ahead = np.concatenate([ahead, last + step * np.arange(1, extra + 1)])
+        n = int(np.searchsorted(ahead, end - 1e-9)) + 1  # through the first knot at or after the end
+        n = min(max(n, 2), s.max_knots, ahead.size)
         return np.concatenate([[t], ahead[:n]])
 
     def solve(self, t: float, com, com_velocity) -> HorizonPlan:

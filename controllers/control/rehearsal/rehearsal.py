@@ -36,11 +36,11 @@ import numpy as np
 
 from mcwcm.exceptions import SolverError
 
+from ...solvers.qp_solver import INFINITY, active_set_solve
 from ..acceleration_problem import cost_and_constraints
 from ..dynamics_terms import dynamics_terms
 from ..limits import BrakingLimits
 from ..motion_reference import FrameReference, MotionReference, Reference
-from ...solvers.qp_solver import INFINITY, active_set_solve
 from ..tasks import TaskSettings
 from .knot_postures import KnotPostures
 from .scene_clearance import SceneClearance
