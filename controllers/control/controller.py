@@ -194,10 +194,11 @@ class WholeBodyController:
         k, terms = phase_terms(self.robot, self.reference, t, q, v, self._phase)
         self._phase = k
         ref = self.reference.at(t)
+        tracked = ref
         if self.mpc is not None:
             ref = self.mpc(t, terms, ref)
-        if self.integral is not None:
-            ref = self.integral(terms, ref)
+        if self.integral is not None:  # on the tracked reference's errors, which a re-plan does not hide
+            ref = self.integral(terms, ref, tracked)
         t1 = time.perf_counter()
         step = self.qp.solve(terms, ref)
         t2 = time.perf_counter()

@@ -46,10 +46,16 @@ class IntegralAction:
         self.com = np.zeros(3)
         self.posture: np.ndarray | None = None
 
-    def __call__(self, terms, ref):
-        """The `Reference` with this tick's integral terms added to its CoM and posture accelerations."""
-        self.com = np.clip(self.com + self.dt * (ref.com - terms.com), -self.limit, self.limit)
-        e_q = ref.posture - terms.q[7:]
+    def __call__(self, terms, ref, target=None):
+        """The `Reference` with this tick's integral terms added to its CoM and posture accelerations.
+
+        `target`: the `Reference` whose errors are integrated (None: `ref`). An MPC re-plans from
+        the measured CoM, so its own CoM is never far from the robot's and a model error's bias
+        would never build up in its error: the controller passes the tracked reference instead.
+        """
+        target = ref if target is None else target
+        self.com = np.clip(self.com + self.dt * (target.com - terms.com), -self.limit, self.limit)
+        e_q = target.posture - terms.q[7:]
         self.posture = np.clip((0.0 if self.posture is None else self.posture) + self.dt * e_q, -self.limit, self.limit)
         return dataclasses.replace(ref, com_acceleration=ref.com_acceleration + self.ki_com * self.com,
                                    posture_acceleration=ref.posture_acceleration + self.ki_posture * self.posture)
