@@ -65,7 +65,9 @@ def test_undisturbed_the_first_replan_is_the_offline_plan(wall_top_problem, form
     for t in (0.0, float(plan.phase_ends[0]), 4.37):
         c, v, _, _ = plan.sample(t)
         replan = mpc.solve(t, c, v)
-        assert replan.solved and replan.rounds == 1
+        # the WCM's rows at the plan hold at once; the forces' equalities may need a second
+        # round to reach 1e-6 of the weight (proxsuite's own 1e-6 N tolerance; seen on a clean install)
+        assert replan.solved and replan.rounds <= (1 if formulation == "wcm" else 2)
         for k, s in enumerate(replan.times):
             pc, pv, _, _ = plan.sample(s)
             assert np.linalg.norm(replan.com[k] - pc) < 1e-4
