@@ -174,14 +174,11 @@ class WholeBodyController:
         self.integral = IntegralAction(self.settings, dt) if any(self.settings.integral_gains) else None
 
     def _mpc(self, formulation: str, settings):
-        from ..planning.receding_horizon import RecedingHorizonPlanner, plan_phases
+        from ..planning.receding_horizon import mpc_for
         from .mpc_reference import MPCFeed
 
-        plan = self.reference.plan
-        phase_of, switch = plan_phases(plan)
-        return MPCFeed(RecedingHorizonPlanner(self.reference.com_state, plan.times, phase_of, switch, self.robot.mass, self.wcms,
-                                              self.contact_sets, formulation, settings,
-                                              angular_momentum_rate=lambda t: plan.sample(t)[3]))
+        return MPCFeed(mpc_for(self.reference.plan, self.robot.mass, self.wcms, self.contact_sets, formulation, settings,
+                               target=self.reference.com_state))
 
     def tick(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:
         """The command for the measured state (q Shape (nq,), v Shape (nv,)) at time t.

@@ -228,8 +228,8 @@ class RecedingHorizonPlanner:
         phases = [self._phases_at(times, k) for k in range(N + 1)]
         l_dot = np.array([self.l_dot(s) for s in times])
         if self._last is not None and self._last.times[0] <= t <= self._last.times[-1]:
-            guess = np.array([np.concatenate(self._last.sample(s)[0:1] + self._last.sample(s)[2:3]) for s in times])
-            lin_c, lin_a = guess[:, :3], guess[:, 3:]
+            guess = [self._last.sample(s) for s in times]
+            lin_c, lin_a = np.array([g[0] for g in guess]), np.array([g[2] for g in guess])
         else:
             lin_c, lin_a = targets[:, :3], targets[:, 6:]
         solve = self._solve_wcm if self.formulation == "wcm" else self._solve_forces

@@ -240,6 +240,9 @@ class StateFeed:
         if abs(steps - round(steps)) > DELAY_TOL:
             raise InvalidArgument(f"delay must be a whole number of control periods ({dt} s), got {sensing.delay} s")
         self.model, self.sensing, self.steps = model, sensing, round(steps)
+        import pinocchio as pin
+
+        self._integrate = pin.integrate  # looked up once, not every tick
         self._rng = np.random.default_rng(sensing.seed)
         self._line: deque = deque(maxlen=self.steps + 1)
 
@@ -252,13 +255,11 @@ class StateFeed:
         """The measured (q, v) for this step's true state (the oldest kept, noised)."""
         if self.sensing.exact:
             return q, v
-        import pinocchio as pin
-
         self._line.append((q.copy(), v.copy()))
         q_seen, v_seen = self._line[0]
         sq, sv = self.sensing.sigma_q, self.sensing.sigma_v
         if sq:
-            q_seen = pin.integrate(self.model, q_seen, self._rng.normal(0.0, sq, self.model.nv))
+            q_seen = self._integrate(self.model, q_seen, self._rng.normal(0.0, sq, self.model.nv))
             # the joint angles stay within their limits: the encoders do not read beyond them
             q_seen[7:] = np.clip(q_seen[7:], self.model.lowerPositionLimit[7:], self.model.upperPositionLimit[7:])
         if sv:

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...solvers.qp_solver import INFINITY
+from ...solvers.qp_solver import INFINITY, DenseQP, QPSolution, active_set_solve
 
 #: The most a tick may leave a bound by, rad s⁻². Uncapped, the slack that held the wall top's
 #: hands at their arrival in MuJoCo with the mass × 0.9 reached 300-900 rad s⁻² on a wrist at its
@@ -102,8 +102,6 @@ class ElasticQP:
         `key` names the problem's structure (its row counts are part of it). When both fail the
         hard problem's solution is returned, with its status.
         """
-        from ...solvers.qp_solver import DenseQP, QPSolution, active_set_solve
-
         n = H.shape[0]
         shape = (key, A.shape[0], C.shape[0])
         qp = self._hard.get(shape)
