@@ -37,8 +37,13 @@ __all__ = ["CONTACT_KD", "CONTACT_KP", "DIVERGED_SPEED", "DT", "FRAME_EVERY", "M
 #: the commanded ones by their drift correction (Baumgarte), tenths of a newton; a corner the
 #: controller leaves unloaded (on its pyramid's apex) sees that as a margin of about -3e-4.
 SLIP_TOL = 1e-3
-#: Consecutive failed QP ticks after which a run stops (0.1 s at 1 kHz).
-MAX_FAILED_TICKS = 100
+#: Consecutive failed QP ticks after which a run stops (0.3 s at 1 kHz). A failed tick brakes and
+#: keeps its contacts, so the run goes on while the next tick may recover. A push the controller
+#: does not know about can keep its QP infeasible for as long as it acts: with 1250 N for 0.1 s in
+#: the wall top's second phase (welded) the QP failed 127 ticks in a row, from 21 ms into the push
+#: to 48 ms after it, and then tracked again; the 0.1 s this was once stopped that run. Three
+#: times the sweep's push leaves the recovery room and still ends a controller that has given up.
+MAX_FAILED_TICKS = 300
 #: A joint or base speed above this (rad/s, m/s) means the run has come apart: it stops there.
 DIVERGED_SPEED = 100.0
 
