@@ -34,6 +34,10 @@ class TaskSettings:
             (`integral_action`); (0, 0) by default. `closed_loop.REHEARSED_TASKS` uses (200, 200):
             with the simulated mass 10 % off, it is what lets the wall top complete in MuJoCo.
         integral_limit: Each integral is clipped to ± this (m s, rad s): anti-windup.
+        integral_band: (CoM, joint), m and rad: an error beyond it is not integrated
+            (conditional integration). A model error leaves millimetres and centiradians; a
+            push leaves tens of millimetres for a second, and integrated, it wound the integral
+            up into a swing of its own (see `integral_action`).
         angular_momentum_gain: K, s⁻¹.
         weights: (task name, weight) pairs, per unit of its squared residual; every name of
             `TASKS` once.
@@ -54,6 +58,7 @@ class TaskSettings:
     contact_gains: tuple[float, float] = (0.0, 0.0)
     integral_gains: tuple[float, float] = (0.0, 0.0)
     integral_limit: float = 0.05
+    integral_band: tuple[float, float] = (0.03, 0.3)
     weights: tuple = (("com", 100.0), ("angular_momentum", 1.0), ("posture", 0.01), ("base", 1.0), ("swing", 10.0))
     regularization: float = 1e-6
     strict: tuple = ()
@@ -68,6 +73,10 @@ class TaskSettings:
                 check(x, f"TaskSettings.{field} {name}", InvalidArgument)
         tolerance(self.angular_momentum_gain, "TaskSettings.angular_momentum_gain", InvalidArgument)
         positive_number(self.integral_limit, "TaskSettings.integral_limit", InvalidArgument)
+        if not isinstance(self.integral_band, tuple | list) or len(self.integral_band) != 2:
+            raise InvalidArgument(f"TaskSettings.integral_band must be a pair (CoM m, joint rad), got {self.integral_band!r}")
+        for name, x in zip(("CoM", "joint"), self.integral_band, strict=True):
+            positive_number(x, f"TaskSettings.integral_band {name}", InvalidArgument)
         positive_number(self.regularization, "TaskSettings.regularization", InvalidArgument)
         for pair in self.weights:
             if not isinstance(pair, tuple | list) or len(pair) != 2:
