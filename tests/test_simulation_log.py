@@ -18,9 +18,12 @@ from mcwcm.controllers.simulation.surface_cones import cone_margins, surface_con
 WEIGHT = 900.0
 
 
-def _command(phase, com, com_reference, solved=True, distribution="ok", tau=(10.0, -20.0), softened=0.0):
+def _command(phase, com, com_reference, solved=True, distribution="ok", tau=(10.0, -20.0), softened=0.0, replan=None):
+    """`replan`: the CoM an MPC re-planned (what the QP tracks); `com_reference` stays the motion's."""
+    motion = SimpleNamespace(com=np.asarray(com_reference, float))
+    tracked = motion if replan is None else SimpleNamespace(com=np.asarray(replan, float))
     return SimpleNamespace(qdd=np.zeros(8), phase=phase, terms=SimpleNamespace(com=np.asarray(com, float)),
-                           reference=SimpleNamespace(com=np.asarray(com_reference, float)), solved=solved,
+                           reference=tracked, plan_reference=motion, solved=solved,
                            distribution=distribution, timing={"terms": 1e-4, "qp": 2e-4, "forces": 0.0, "torques": 5e-5},
                            tau=np.asarray(tau), softened=softened)
 
@@ -71,3 +74,14 @@ def test_summary_of_two_phases():
     assert (step["torque_ratio_max"], step["torque_joint"]) == (pytest.approx(0.3), "hip")
     assert (stand["qp_failures"], step["qp_failures"]) == (0, 1)
     assert log.tick_parts.shape == (3, 4)
+
+
+def test_with_an_mpc_the_error_is_against_the_motion_not_the_replan():
+    """A re-plan starts from the measured CoM: measured against it, a CoM pushed 12 cm away looks on track."""
+    log = SimulationLog(phase_names=["stand"], joint_names=["hip", "knee"])
+    cmd = _command(0, [0.12, 0, 0.9], [0, 0, 0.9], replan=[0.119, 0, 0.9])
+    log.record(0.0, np.zeros(9), np.zeros(8), cmd, 1e-3, {"left": 0.1}, 0.2, np.zeros(2), 1e-3)
+    log.arrays()
+    assert log.tracking_error[0] == pytest.approx(0.12)
+    assert np.allclose(log.com_command[0], [0.119, 0, 0.9]) and np.allclose(log.com_reference[0], [0, 0, 0.9])
+    assert log.summary()["tracking_error_max_m"] == pytest.approx(0.12)

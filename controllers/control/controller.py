@@ -47,9 +47,12 @@ class Command:
         distribution: ``"ok"``, ``"nearest"`` (the wrench was outside the cone), ``"qp"`` (the
             forces came from the force-variable QP) or ``"skipped"`` (no torques asked for).
         phase: The phase index.
-        reference: The `Reference` tracked.
+        reference: The `Reference` the QP tracked (with an MPC, its re-plan's CoM).
         terms: The `DynamicsTerms` at the measured state.
         timing: Seconds spent on ``terms``, ``qp``, ``forces`` and ``torques``.
+        tracked: The motion's own `Reference` at this time, before an MPC re-planned it (None:
+            `reference` is it). How far the robot is from its motion is measured against this:
+            a re-plan starts from the measured CoM, so the error against it is always small.
     """
 
     tau: np.ndarray | None
@@ -62,6 +65,12 @@ class Command:
     reference: Reference
     terms: DynamicsTerms
     timing: dict
+    tracked: Reference | None = None
+
+    @property
+    def plan_reference(self) -> Reference:
+        """The motion's own `Reference` (`tracked`, or `reference` without an MPC)."""
+        return self.reference if self.tracked is None else self.tracked
 
     @property
     def solved(self) -> bool:
@@ -210,5 +219,6 @@ class WholeBodyController:
             tau = inverse_dynamics(self.robot, terms, step.qdd, self._points[k], forces)[6:]
         t4 = time.perf_counter() if tau is not None else t3
         return Command(tau, step.qdd, forces, step.wrench, step, how, k, ref, terms,
-                       {"terms": t1 - t0, "qp": t2 - t1, "forces": t3 - t2, "torques": t4 - t3})
+                       {"terms": t1 - t0, "qp": t2 - t1, "forces": t3 - t2, "torques": t4 - t3},
+                       None if self.mpc is None else tracked)
 

@@ -13,7 +13,8 @@ one simulator:
 - **noise**: the largest of `noise_levels` (σ_q, with σ_v = 10 σ_q) the whole motion survives.
 
 A run survives (`survived`) when it neither stops nor falls, its CoM stays within
-`mujoco_sim.FALL_DISTANCE` of its reference, and, welded (where nothing can slip or fall), no
+`mujoco_sim.FALL_DISTANCE` of the motion's reference (for the MPC too, not of its re-plan:
+`SimulationLog.com_reference`), and, welded (where nothing can slip or fall), no
 surface's wrench leaves its cone by more than `WELDED_MARGIN` of the weight.
 
 Every simulation is one Dask task (`run_case`), on a local cluster by default or on the cluster

@@ -22,7 +22,11 @@ class SimulationLog:
         times: Shape (T,), seconds.
         q, v, qdd: Shape (T, nq), (T, nv), (T, nv): each step's state and the commanded q̈.
         phase: Shape (T,), the phase index.
-        com, com_reference: Shape (T, 3).
+        com, com_reference: Shape (T, 3): the CoM, and the motion's reference for it. With an MPC
+            that is the motion's own (`Command.plan_reference`), not the re-plan, which starts
+            from the measured CoM and so is always near it: both controllers are measured
+            against the same motion.
+        com_command: Shape (T, 3): the CoM the QP tracked (the re-plan's, with an MPC).
         wcm_margin: Shape (T,): margin of the commanded wrench in the phase's WCM, units of
             the weight (inf where the phase has no rows).
         contact_margin: Shape (T,): the worst surface's cone margin of the simulated wrenches,
@@ -57,6 +61,7 @@ class SimulationLog:
     phase: list = field(default_factory=list)
     com: list = field(default_factory=list)
     com_reference: list = field(default_factory=list)
+    com_command: list = field(default_factory=list)
     wcm_margin: list = field(default_factory=list)
     contact_margin: list = field(default_factory=list)
     torque_ratio: list = field(default_factory=list)
@@ -102,7 +107,8 @@ class SimulationLog:
         self.qdd.append(command.qdd)
         self.phase.append(command.phase)
         self.com.append(command.terms.com if com is None else com)
-        self.com_reference.append(command.reference.com)
+        self.com_reference.append(command.plan_reference.com)
+        self.com_command.append(command.reference.com)
         self.wcm_margin.append(wcm_margin)
         self.contact_margin.append(min(margins.values(), default=np.inf))
         self.violations += [(t, surface, m) for surface, m in margins.items() if m < -slip_tol]
@@ -117,9 +123,9 @@ class SimulationLog:
 
     def arrays(self) -> None:
         """Turn the per-step lists into arrays (done once the run ends)."""
-        for name in ("times", "q", "v", "qdd", "phase", "com", "com_reference", "wcm_margin", "contact_margin", "torque_ratio",
-                     "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts", "slip", "grazes",
-                     "softened"):
+        for name in ("times", "q", "v", "qdd", "phase", "com", "com_reference", "com_command", "wcm_margin", "contact_margin",
+                     "torque_ratio", "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts",
+                     "slip", "grazes", "softened"):
             setattr(self, name, np.asarray(getattr(self, name)))
 
     @property
@@ -129,7 +135,7 @@ class SimulationLog:
 
     @property
     def tracking_error(self) -> np.ndarray:
-        """Shape (T,): |c - c*|, metres."""
+        """Shape (T,): |c - c*|, metres, c* the motion's reference (`com_reference`)."""
         return np.linalg.norm(self.com - self.com_reference, axis=1)
 
     def summary(self) -> dict:

@@ -12,7 +12,8 @@ Logged each step, besides what the welded simulator logs (`SimulationLog`):
 - **slip**: per planned contact surface, the tangential drift (along the surface plane) of its
   origin since the step it first touched in this phase;
 - **a fall**: a link other than a surface's leaning on the scene with more than `FALL_LOAD` of
-  the weight, or the CoM more than `FALL_DISTANCE` from its reference. A fall ends the run.
+  the weight, or the CoM more than `FALL_DISTANCE` from the motion's reference (the tracked
+  motion's, also under an MPC: `Command.plan_reference`). A fall ends the run.
   The links the stance solver lets touch the scene next to a contact, the ones a surface's link
   carries (a hand's fingers) and the `robots.stance_problem.NEIGHBOUR_LINKS` before it (wrist
   and forearm, ankle and shin), never fall; nor does a lighter touch. Both are logged
@@ -130,7 +131,7 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
         if i % FRAME_EVERY == 0:
             log.frames.append((t, q.copy(), {s: (origins[s], w[:3]) for s, w in wrenches.items() if s in origins}))
         failed = 0 if command.solved else failed + 1
-        drift = float(np.linalg.norm(log.com[-1] - command.reference.com))
+        drift = float(np.linalg.norm(log.com[-1] - command.plan_reference.com))
         log.grazes.append(max(other.values(), default=0.0) / weight)
         leaning = {b: f for b, f in other.items() if f > FALL_LOAD * weight and b not in end_effectors}
         if leaning:
