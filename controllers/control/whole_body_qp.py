@@ -24,7 +24,7 @@ from mcwcm.wcm import GRAVITY, moment_transfer
 from ..solvers.qp_solver import INFINITY, QPSolution
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .limits import JointLimits
-from .limits.elastic_bounds import ElasticQP
+from .limits.elastic_bounds import ELASTIC, ElasticQP
 from .qp_step import QPStep
 from .tasks import TaskSettings
 
@@ -65,6 +65,7 @@ class WholeBodyQP:
         self.full_solves = 0
         self.limits = JointLimits(robot)
         self._qp = ElasticQP()
+        self._reach = np.concatenate([np.full(6, INFINITY), self.limits.acceleration])  # the base: unbounded
         self._last_wrench: dict = {}
         self._gravity = np.concatenate([robot.mass * np.asarray(GRAVITY), np.zeros(3)])
 
@@ -99,7 +100,7 @@ class WholeBodyQP:
             return QPStep(qdd, contact_wrench(terms, qdd, m), None, sol)
         wrench = contact_wrench(terms, x, m)
         self._last_wrench[ref.phase] = wrench
-        if slack:  # the elastic problem's own answer (its rows and slack), as solved
+        if sol.status == ELASTIC:  # the elastic problem's own answer (its rows and slack), as solved
             return QPStep(x, wrench, None, sol, softened=slack)
         z = np.zeros(k)
         z[rows] = sol.z
@@ -109,4 +110,4 @@ class WholeBodyQP:
 
     def _solve(self, phase: int, H, g, A, b, C, l_in, lo, hi):
         """(solution, q̈, largest slack) with these rows: the joint bounds elastic if they must be (`ElasticQP`)."""
-        return self._qp.solve(phase, H, g, A, b, C, l_in, np.full(C.shape[0], INFINITY), lo, hi)
+        return self._qp.solve(phase, H, g, A, b, C, l_in, np.full(C.shape[0], INFINITY), lo, hi, self._reach)

@@ -30,20 +30,26 @@ class JointLimits:
         """Lower and upper bounds on the joints' q̈, Shape (nv - 6,) each, rad s⁻².
 
         The tightest of: reaching the position limit at rest within POSITION_LIMIT_HORIZON, the
-        velocity limit within max(dt, VELOCITY_LIMIT_HORIZON), and ±ACCELERATION_LIMIT.
-
-        A joint that is too fast for its limits (a push drove it, or a contact dragged it) would be
-        asked to brake by more than ACCELERATION_LIMIT: the braking bound is then met at
-        ±ACCELERATION_LIMIT, the hardest braking the joint is allowed. Asking more was what kept the
-        QP infeasible after pushes: on the chimney with 750 N for 0.1 s in its first phase (welded), the
-        box pinned the joints the push had sped up at decelerations of hundreds of rad s⁻² that no
-        q̈ keeping the contacts met, for the 400 ticks it was given. Where the bounds still cross
-        (lower > upper), the lower bound is lowered to the upper: braking wins, and the box stays
-        consistent.
+        velocity limit within max(dt, VELOCITY_LIMIT_HORIZON), and ±ACCELERATION_LIMIT. Where a
+        joint is already beyond what its bounds allow (lower > upper), the lower bound is lowered
+        to the upper: braking wins, and the QP stays feasible.
         """
         T, Tv = POSITION_LIMIT_HORIZON, max(dt, VELOCITY_LIMIT_HORIZON)
         qj, vj = q[7:], v[6:]
         upper = np.minimum(np.minimum(2 * (self.upper - qj - vj * T) / T**2, (self.velocity - vj) / Tv), self.acceleration)
         lower = np.maximum(np.maximum(2 * (self.lower - qj - vj * T) / T**2, (-self.velocity - vj) / Tv), -self.acceleration)
-        upper, lower = np.maximum(upper, -self.acceleration), np.minimum(lower, self.acceleration)
         return np.minimum(lower, upper), upper
+
+
+def within_reach(lower: np.ndarray, upper: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The box on q̈ with every bound beyond ±`reach` met at it, Shapes (n,) each (reach INFINITY: none).
+
+    A joint too fast for its limits (a push drove it, a contact dragged it) is asked by
+    `acceleration_bounds` to brake harder than ACCELERATION_LIMIT, and braking wins: its box is
+    one value, hundreds of rad s⁻² at the wrists after a push. With welded hands and feet that
+    often leaves no q̈ that keeps the contacts. Within reach, it brakes as hard as its bound
+    allows instead, and the box stays consistent (lower <= upper). The hard box keeps the
+    demand: a finger that MuJoCo's contacts drag needs the harder braking (the wall top's last
+    phase diverged without it), so this box is only the elastic problem's (`ElasticQP`).
+    """
+    return np.clip(lower, -reach, reach), np.clip(upper, -reach, reach)
