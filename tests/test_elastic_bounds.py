@@ -1,6 +1,5 @@
 """The elastic joint box (`ElasticQP`): the hard QP first; when its box and its equalities clash, the
-box gives by the least it must, at most `ELASTIC_LIMIT`, after a braking demand beyond reach is met
-at the reach (`within_reach`). Equalities (the contacts) never give.
+box gives by the least it must, at most `ELASTIC_LIMIT`. Equalities (the contacts) never give.
 
 Two variables, x₁ + x₂ = b, cost |x|²: every expected answer is arithmetic."""
 
@@ -14,9 +13,9 @@ EQ = np.array([[1.0, 1.0]])
 NO_ROWS = (np.zeros((0, 2)), np.zeros(0), np.zeros(0))
 
 
-def _solve(b, box, reach=None):
+def _solve(b, box):
     lo, hi = np.array(box[0], float), np.array(box[1], float)
-    return ElasticQP().solve("k", H, G, EQ, np.array([b]), *NO_ROWS, lo, hi, reach)
+    return ElasticQP().solve("k", H, G, EQ, np.array([b]), *NO_ROWS, lo, hi)
 
 
 def test_a_box_that_can_be_met_is_met_exactly():
@@ -36,13 +35,3 @@ def test_past_the_cap_the_tick_fails():
     need = 4.0 + ELASTIC_LIMIT + 1.0  # each bound would have to give more than the cap
     sol, _, softened = _solve(2 * need, ([-4, -4], [4, 4]))
     assert not sol.solved and softened == 0.0
-
-
-def test_a_braking_demand_beyond_reach_is_met_at_the_reach():
-    pinned = ([-300, -300], [-300, -300])  # both joints asked -300; the contacts want -116 in all
-    sol, _, _ = _solve(-116.0, pinned)
-    assert not sol.solved  # 242 each from the demand: past the cap
-    sol, x, softened = _solve(-116.0, pinned, reach=np.array([60.0, 60.0]))
-    assert sol.solved and sol.status == ELASTIC
-    assert np.allclose(x, [-58.0, -58.0], atol=1e-6)  # 2 from the reach, inside the cap
-    assert softened == pytest.approx(242.0, abs=1e-6)  # measured against the hard box

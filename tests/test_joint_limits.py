@@ -1,6 +1,5 @@
-"""The joint box on q̈ (`JointLimits`): braking to the position and velocity limits, braking winning
-where the bounds cross, and the same box within reach (`within_reach`, the elastic problem's),
-which never asks a joint for more than its acceleration bound.
+"""The joint box on q̈ (`JointLimits`): braking to the position and velocity limits, within the
+acceleration bound, and braking winning where the bounds cross (the box never crosses).
 
 The robot is synthetic (three joints with known limits), so every expected bound is the formula
 of the docstring computed by hand."""
@@ -10,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from mcwcm.controllers.control.limits import JointLimits, within_reach
+from mcwcm.controllers.control.limits import JointLimits
 from mcwcm.controllers.control.limits.joint_limits import (
     ACCELERATION_LIMIT,
     POSITION_LIMIT_HORIZON,
@@ -59,38 +58,23 @@ TOO_FAST = [
     (np.array([0.0, 0.45, 0.0]), np.array([0.0, 4.0, 0.0]), 1),  # 4 rad/s, 50 mrad from its limit: -3000 asked
     (np.array([0.0, 0.0, 0.2]), np.array([0.0, 0.0, 0.5]), 2),  # past its upper limit and moving on
 ]
-REACH = np.full(3, A)
 
 
 @pytest.mark.parametrize(("qj", "vj", "joint"), TOO_FAST)
 def test_a_joint_too_fast_for_its_limits_is_asked_its_braking_demand(limits, qj, vj, joint):
-    """The hard box: braking wins, at the demand itself (a dragged finger needs it)."""
+    """Braking wins, at the demand itself: a finger that MuJoCo's scene drags needs it (see the module
+    docstring of `elastic_bounds` for what was tried instead)."""
     lower, upper = limits.acceleration_bounds(*_state(qj, vj), DT)
     assert upper[joint] < -A and lower[joint] == upper[joint]
 
 
-@pytest.mark.parametrize(("qj", "vj", "joint"), TOO_FAST)
-def test_within_reach_a_joint_too_fast_brakes_at_the_acceleration_bound(limits, qj, vj, joint):
-    """Not harder: a box pinned at hundreds of rad/s² left no q̈ that keeps the contacts."""
-    lower, upper = within_reach(*limits.acceleration_bounds(*_state(qj, vj), DT), REACH)
-    assert upper[joint] == -A and lower[joint] == -A
-
-
-def test_within_reach_leaves_unbounded_entries_and_reachable_boxes_alone():
-    lower, upper = np.array([-1e20, -20.0, -60.0]), np.array([1e20, 40.0, -30.0])
-    lo, hi = within_reach(lower, upper, np.array([1e20, A, A]))
-    assert np.array_equal(lo, lower) and np.array_equal(hi, upper)
-
-
-def test_the_box_never_crosses_and_within_reach_never_leaves_the_acceleration_bound(limits):
+def test_the_box_never_crosses_and_asks_more_than_the_bound_only_to_brake(limits):
     rng = np.random.default_rng(3)
     for _ in range(2000):  # anywhere in and past the range, at up to 10x the speed limits
         qj = rng.uniform(2 * LOWER - 0.5, 2 * UPPER + 0.5)
         vj = rng.uniform(-10 * SPEED, 10 * SPEED)
         lower, upper = limits.acceleration_bounds(*_state(qj, vj), DT)
         assert np.all(lower <= upper) and np.all(upper <= A) and np.all(lower >= np.minimum(-A, upper))
-        lo, hi = within_reach(lower, upper, REACH)
-        assert np.all(lo <= hi) and np.all(lo >= -A) and np.all(hi <= A)
         # whoever is past its upper limit and moving on brakes (never speeds up toward it)
         beyond = (qj > UPPER) & (vj > 0)
-        assert np.all(upper[beyond] < 0) and np.all(hi[beyond] < 0)
+        assert np.all(upper[beyond] < 0)

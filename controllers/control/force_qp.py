@@ -86,8 +86,7 @@ class ForceQP:
         C, l_in, u_in = np.vstack(C), np.concatenate(l_in), np.concatenate(u_in)
         lower = np.concatenate([lo, np.full(nf, -INFINITY)])
         upper = np.concatenate([hi, np.full(nf, INFINITY)])
-        reach = np.concatenate([np.full(6, INFINITY), self.limits.acceleration, np.full(nf, INFINITY)])
-        sol, x, slack = self._qp.solve(ref.phase, H, g, A, b, C, l_in, u_in, lower, upper, reach)
+        sol, x, slack = self._qp.solve(ref.phase, H, g, A, b, C, l_in, u_in, lower, upper)
         if not sol.solved:
             qdd = fallback_acceleration(terms, ref.contacts)
             return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), None, sol)

@@ -65,7 +65,6 @@ class WholeBodyQP:
         self.full_solves = 0
         self.limits = JointLimits(robot)
         self._qp = ElasticQP()
-        self._reach = np.concatenate([np.full(6, INFINITY), self.limits.acceleration])  # the base: unbounded
         self._last_wrench: dict = {}
         self._gravity = np.concatenate([robot.mass * np.asarray(GRAVITY), np.zeros(3)])
 
@@ -110,4 +109,4 @@ class WholeBodyQP:
 
     def _solve(self, phase: int, H, g, A, b, C, l_in, lo, hi):
         """(solution, q̈, largest slack) with these rows: the joint bounds elastic if they must be (`ElasticQP`)."""
-        return self._qp.solve(phase, H, g, A, b, C, l_in, np.full(C.shape[0], INFINITY), lo, hi, self._reach)
+        return self._qp.solve(phase, H, g, A, b, C, l_in, np.full(C.shape[0], INFINITY), lo, hi)

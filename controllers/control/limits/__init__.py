@@ -2,7 +2,7 @@
 
 from .braking_limits import BrakingLimits
 from .elastic_bounds import ELASTIC_WEIGHT, ElasticQP, elastic_problem
-from .joint_limits import ACCELERATION_LIMIT, POSITION_LIMIT_HORIZON, VELOCITY_LIMIT_HORIZON, JointLimits, within_reach
+from .joint_limits import ACCELERATION_LIMIT, POSITION_LIMIT_HORIZON, VELOCITY_LIMIT_HORIZON, JointLimits
 
 __all__ = ["ACCELERATION_LIMIT", "ELASTIC_WEIGHT", "POSITION_LIMIT_HORIZON", "VELOCITY_LIMIT_HORIZON", "BrakingLimits",
-           "ElasticQP", "JointLimits", "elastic_problem", "within_reach"]
+           "ElasticQP", "JointLimits", "elastic_problem"]

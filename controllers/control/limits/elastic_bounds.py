@@ -17,14 +17,18 @@ What is left is a momentary conflict (a contact arriving fast, a push): there th
 little, since 60 rad/s² is no motor's limit and the braking horizons are choices, while the
 contacts and the WCM keep the robot on its supports. So a tick whose QP fails is solved again
 with each bounded variable x_j split as x_j = y_j + s_j: y_j keeps the bounds, s_j costs
-`ELASTIC_WEIGHT` s_j² and is at most `ELASTIC_LIMIT`. The bounds it keeps are first brought
-within reach (`within_reach`): a joint the box asked to brake harder than its acceleration bound
-brakes at that bound. That is what a push needs: 750 N for 0.1 s in the chimney's first phase
-(welded) pinned the sped-up joints at decelerations no q̈ keeping the contacts met, and the run
-failed 400 ticks in a row; within reach it completes. The answer meets every contact row and
+`ELASTIC_WEIGHT` s_j² and is at most `ELASTIC_LIMIT`. The answer meets every contact row and
 every WCM row exactly and leaves the bounds by the least it must. A tick that needs no slack
 never sees this problem (the hard problem is solved first), so it changes nothing where the
 bounds can be met; one that needs more fails and brakes (`fallback_acceleration`).
+
+Tried and left out: a push pins the joints it sped up at braking demands of hundreds of rad s⁻²
+(`JointLimits`: braking wins), which the contacts cannot meet, and the QP fails while the push
+acts. Meeting such a demand at ±`ACCELERATION_LIMIT` (in the hard box, or only in this elastic
+problem's) let the chimney survive 750 N in its first phase, welded. But in the hard box a
+gripper that MuJoCo's scene dragged in the wall top's last phase was no longer held, and the run
+diverged; in the elastic problem alone, the chimney's undisturbed MuJoCo run slipped 7.0 mm in
+its second phase, where the braking fallback leaves 3.1 mm.
 """
 
 from __future__ import annotations
@@ -32,7 +36,6 @@ from __future__ import annotations
 import numpy as np
 
 from ...solvers.qp_solver import INFINITY, DenseQP, QPSolution, active_set_solve
-from .joint_limits import within_reach
 
 #: The most a tick may leave a bound by, rad s⁻². Uncapped, the slack that held the wall top's
 #: hands at their arrival in MuJoCo with the mass × 0.9 reached 300-900 rad s⁻² on a wrist at its
@@ -103,14 +106,12 @@ class ElasticQP:
         self._hard: dict = {}
         self.softened = 0
 
-    def solve(self, key, H, g, A, b, C, lower, upper, l_box, u_box, reach=None):
+    def solve(self, key, H, g, A, b, C, lower, upper, l_box, u_box):
         """(solution, x Shape (n,), softened): the hard answer (0), else the elastic one.
 
-        `key` names the problem's structure (its row counts are part of it). `reach`, Shape (n,):
-        the elastic problem's box is (l_box, u_box) `within_reach` of it (None: as given).
-        `softened` is how far the elastic answer leaves (l_box, u_box), the box's own units. When
-        both fail the hard problem's solution is returned, with its status (`ELASTIC` tells the
-        elastic answer by its status).
+        `key` names the problem's structure (its row counts are part of it). `softened` is how far
+        the elastic answer leaves (l_box, u_box), in the box's units. When both fail the hard
+        problem's solution is returned, with its status; the elastic answer's status is `ELASTIC`.
         """
         n = H.shape[0]
         shape = (key, A.shape[0], C.shape[0])
@@ -120,8 +121,7 @@ class ElasticQP:
         sol = qp.solve(H, g, A, b, C, lower, upper, l_box, u_box)
         if sol.solved:
             return sol, sol.x, 0.0
-        l_soft, u_soft = (l_box, u_box) if reach is None else within_reach(l_box, u_box, reach)
-        H2, g2, A2, C2, lower2, upper2, l_box2, u_box2, _ = elastic_problem(H, g, A, C, lower, upper, l_soft, u_soft)
+        H2, g2, A2, C2, lower2, upper2, l_box2, u_box2, _ = elastic_problem(H, g, A, C, lower, upper, l_box, u_box)
         exact = active_set_solve(H2, g2, A2, b, C2, lower2, upper2, l_box2, u_box2)
         if exact is None:
             return sol, sol.x, 0.0

@@ -39,17 +39,3 @@ class JointLimits:
         upper = np.minimum(np.minimum(2 * (self.upper - qj - vj * T) / T**2, (self.velocity - vj) / Tv), self.acceleration)
         lower = np.maximum(np.maximum(2 * (self.lower - qj - vj * T) / T**2, (-self.velocity - vj) / Tv), -self.acceleration)
         return np.minimum(lower, upper), upper
-
-
-def within_reach(lower: np.ndarray, upper: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The box on q̈ with every bound beyond ±`reach` met at it, Shapes (n,) each (reach INFINITY: none).
-
-    A joint too fast for its limits (a push drove it, a contact dragged it) is asked by
-    `acceleration_bounds` to brake harder than ACCELERATION_LIMIT, and braking wins: its box is
-    one value, hundreds of rad s⁻² at the wrists after a push. With welded hands and feet that
-    often leaves no q̈ that keeps the contacts. Within reach, it brakes as hard as its bound
-    allows instead, and the box stays consistent (lower <= upper). The hard box keeps the
-    demand: a finger that MuJoCo's contacts drag needs the harder braking (the wall top's last
-    phase diverged without it), so this box is only the elastic problem's (`ElasticQP`).
-    """
-    return np.clip(lower, -reach, reach), np.clip(upper, -reach, reach)
