@@ -147,9 +147,17 @@ def test_options_free_angular_momentum_robustness_and_durations(wall_top):
     free_l = problem.planner(PlannerOptions(knots_per_phase=4, free_angular_momentum=True)).solve(log=lambda line: None)
     assert free_l.cost <= base.cost + 1e-9  # L̇ = 0 is one of its choices
     assert verify_plan(free_l, problem.phases, problem.mass).passed  # L̇ enters the LP check
-    robust = problem.planner(PlannerOptions(knots_per_phase=4, robustness_weight=1.0)).solve(log=lambda line: None)
-    # each phase's own rows at its own knots; measured: 0.512 -> 0.531 (the boxes and the rest at both ends bound it)
-    assert _own_margins(problem, robust).sum() > _own_margins(problem, base).sum() + 0.01
+    w = 1.0
+    robust = problem.planner(PlannerOptions(knots_per_phase=4, robustness_weight=w)).solve(log=lambda line: None)
+    # Its cost is the jerk's less w Σ_p s_p, and s_p is phase p's own margin at the answer. Both
+    # optimality conditions hold to IPOPT's tolerance (1e-6 of a cost of 0.05 is far above it):
+    # the base plan minimises the jerk, and with its own margins it is a point of the robust problem.
+    margin_base, margin_robust = _own_margins(problem, base).sum(), _own_margins(problem, robust).sum()
+    assert robust.cost + w * margin_robust >= base.cost - 1e-6
+    assert robust.cost <= base.cost - w * margin_base + 1e-6
+    # ... so the margins cannot fall; they rise (measured 0.516 -> 0.523 on an Intel Xeon, 0.512 ->
+    # 0.531 before the stances' joint-limit margin; the boxes and the rest at both ends bound them).
+    assert margin_robust > margin_base + 1e-3
     assert verify_plan(robust, problem.phases, problem.mass).passed
     timed = problem.planner(PlannerOptions(knots_per_phase=4, duration_bounds=(0.5, 2.0))).solve(log=lambda line: None)
     assert np.all(timed.durations >= 0.5 - 1e-9) and np.all(timed.durations <= 2.0 + 1e-9)
