@@ -149,9 +149,11 @@ def test_options_free_angular_momentum_robustness_and_durations(wall_top):
     assert verify_plan(free_l, problem.phases, problem.mass).passed  # L̇ enters the LP check
     w = 1.0
     robust = problem.planner(PlannerOptions(knots_per_phase=4, robustness_weight=w)).solve(log=lambda line: None)
-    # Its cost is the jerk's less w Σ_p s_p, and s_p is phase p's own margin at the answer. Both
-    # optimality conditions hold to IPOPT's tolerance (1e-6 of a cost of 0.05 is far above it):
-    # the base plan minimises the jerk, and with its own margins it is a point of the robust problem.
+    # Its cost is the jerk's less w Σ_p s_p, and s_p is phase p's own margin at the answer. The
+    # base plan minimises the jerk; with its own margins it is a point of the robust problem, so
+    # the robust answer must be at least as good by that problem's cost (the problem is not
+    # convex: this checks that IPOPT did not stop at a worse point). 1e-6 of a cost of 0.05 is
+    # far above IPOPT's tolerance; measured, both hold by 3e-3 here.
     margin_base, margin_robust = _own_margins(problem, base).sum(), _own_margins(problem, robust).sum()
     assert robust.cost + w * margin_robust >= base.cost - 1e-6
     assert robust.cost <= base.cost - w * margin_base + 1e-6
