@@ -153,12 +153,12 @@ def test_options_free_angular_momentum_robustness_and_durations(wall_top):
     # base plan minimises the jerk; with its own margins it is a point of the robust problem, so
     # the robust answer must be at least as good by that problem's cost (the problem is not
     # convex: this checks that IPOPT did not stop at a worse point). 1e-6 of a cost of 0.05 is
-    # far above IPOPT's tolerance; measured, both hold by 3e-3 here.
+    # far above IPOPT's tolerance; measured, both hold by 3e-3 on an AMD EPYC.
     margin_base, margin_robust = _own_margins(problem, base).sum(), _own_margins(problem, robust).sum()
     assert robust.cost + w * margin_robust >= base.cost - 1e-6
     assert robust.cost <= base.cost - w * margin_base + 1e-6
-    # ... so the margins cannot fall; they rise (measured 0.516 -> 0.523 on an Intel Xeon, 0.512 ->
-    # 0.531 before the stances' joint-limit margin; the boxes and the rest at both ends bound them).
+    # ... so the margins cannot fall; they rise (measured 0.516 -> 0.523 on an AMD EPYC; 0.512 ->
+    # 0.531 on an Intel Xeon before the stances' joint-limit margin; the boxes and the rest at both ends bound them).
     assert margin_robust > margin_base + 1e-3
     assert verify_plan(robust, problem.phases, problem.mass).passed
     timed = problem.planner(PlannerOptions(knots_per_phase=4, duration_bounds=(0.5, 2.0))).solve(log=lambda line: None)

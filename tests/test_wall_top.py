@@ -92,7 +92,7 @@ def test_rows_do_not_depend_on_the_ik_noise(results):
     Phases 5 and 6 come out of the stance IK differently on different CPUs: 289 and 516 rows on an
     Intel Xeon, 291 and 521 on an AMD EPYC, each count its cone's facets
     (`test_every_row_is_a_facet_and_cdd_finds_only_ours`). Their counts survive moving the stance
-    by 1e-4 here, so the two CPUs' stances differ by more than rounding: the IK's path (a
+    by 1e-4 (measured on the AMD EPYC), so the two CPUs' stances differ by more than rounding: the IK's path (a
     trust-region loop, within 1 mm / 1 mrad) ends elsewhere."""
     robot = results[0].stance.robot
     rng = np.random.default_rng(7)
