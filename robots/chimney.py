@@ -18,7 +18,7 @@ from mcwcm.friction_threshold import friction_threshold
 from .placement import Placement
 from .robot import Robot
 from .scenario import Phase, PhaseResult, residual_text
-from .scenarios import Scenario
+from .scenario_value import Scenario
 from .scene import Scene, chimney_scene
 from .stance import Stance, solve_stance
 

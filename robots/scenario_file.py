@@ -42,7 +42,7 @@ from mcwcm.validation import coordinates, positive_number, real_array, real_numb
 
 from .placement import Placement
 from .scenario import Phase, ms_text, residual_text
-from .scenarios import Scenario
+from .scenario_value import Scenario
 from .scene import Block, Scene, SceneSurface
 from .talos import SURFACE_NAMES
 

@@ -13,7 +13,7 @@ import dataclasses
 
 from .placement import Placement
 from .scenario import Phase, ms_text, residual_text
-from .scenarios import Scenario
+from .scenario_value import Scenario
 from .scene import Scene, wall_top_scene
 
 FORWARD = (1.0, 0.0, 0.0)

@@ -1,0 +1,40 @@
+"""The scenario as a value: what differs between scenarios, as data (`scenarios` is their registry).
+
+A module of its own below the scenarios themselves (`chimney`, `wall_top`, `scenario_file`) and
+the registry that imports them, so that the imports go one way.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from .scenario import Phase, PhaseResult
+from .scene import Scene
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One scenario on a robot.
+
+    Attributes:
+        name: How the CLI and the reports name it, e.g. ``"wall-top"``.
+        summary: One line for ``--help``.
+        scene: Builds the scene (blocks and their contact surfaces).
+        phases: Builds the contact phases, in order (placements, CoM targets, postures).
+        camera_offset: Shape (3,), world frame: the direction replay pages look from (the distance
+            frames the robot, see `playback.frame_view`).
+        table: Formats the scenario's report (`report.run_scenario`) as text.
+        phase_extras: ``(robot, result, spacing_search) -> dict`` of analysis added to each phase's
+            record, or None.
+        report_fields: Fields added to the report as they are (e.g. the chimney's wall spacing).
+    """
+
+    name: str
+    summary: str
+    scene: Callable[[], Scene]
+    phases: Callable[[], list[Phase]]
+    camera_offset: tuple[float, float, float]
+    table: Callable[[dict], str]
+    phase_extras: Callable[[object, PhaseResult, bool], dict] | None = None
+    report_fields: dict = field(default_factory=dict)
