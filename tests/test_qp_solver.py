@@ -7,7 +7,8 @@ import textwrap
 
 import numpy as np
 
-from mcwcm.controllers.solvers.qp_solver import INFINITY, DenseQP, kkt_residuals
+from mcwcm.controllers.solvers import INFINITY, DenseQP, Problem, Solution, active_set_solve, kkt_residuals
+from mcwcm.controllers.solvers.active_set import INCONSISTENT, NOT_CONVEX
 
 # A control loop's QP: 38 variables, 24 equalities, 300 inequalities, a box; the data drift a
 # little every tick, as a robot's do. The sequence is DenseQP's own (init + solve once, then
@@ -52,9 +53,10 @@ def test_kkt_residuals_of_a_hand_solved_qp():
     H, g = np.eye(2), np.array([-1.0, 0.0])
     A, b = np.array([[1.0, 1.0]]), np.array([1.0])
     C, lo, up = np.array([[1.0, 0.0]]), np.array([-INFINITY]), np.array([0.25])
-    r = kkt_residuals(H, g, A, b, C, lo, up, np.array([0.25, 0.75]), np.array([-0.75]), np.array([1.5]))
+    problem = Problem(H, g, A, b, C, lo, up)
+    r = kkt_residuals(problem, Solution(np.array([0.25, 0.75]), np.array([-0.75]), np.array([1.5]), None, True, "by hand", 0))
     assert max(r.values()) < 1e-12
-    wrong = kkt_residuals(H, g, A, b, C, lo, up, np.array([0.3, 0.7]), np.array([-0.5]), np.array([1.4]))
+    wrong = kkt_residuals(problem, Solution(np.array([0.3, 0.7]), np.array([-0.5]), np.array([1.4]), None, True, "by hand", 0))
     assert wrong["inequality"] > 0.04 and wrong["stationarity"] > 0.0
     sol = DenseQP(2, 1, 1).solve(H, g, A, b, C, lo, up)
     assert sol.solved and sol.status == "PROXQP_SOLVED"
@@ -91,8 +93,6 @@ def test_a_warm_start_that_stalls_is_solved_again_from_cold():
 
 def test_the_active_set_fallback_meets_the_kkt_conditions_in_proxsuites_signs():
     """`active_set_solve` (quadprog) answers the same QP as proxsuite, multipliers included, fixed box entries too."""
-    from mcwcm.controllers.solvers.qp_solver import active_set_solve
-
     rng = np.random.default_rng(3)
     for trial in range(20):
         n, ne, ni = 12, 4, 15
@@ -106,18 +106,25 @@ def test_the_active_set_fallback_meets_the_kkt_conditions_in_proxsuites_signs():
         l_box, u_box = x0 - rng.uniform(0.0, 0.3, n), x0 + rng.uniform(0.0, 0.3, n)
         if trial % 2:
             l_box[:2] = u_box[:2] = x0[:2]  # fixed entries: equalities for quadprog
-        x, y, z, z_box = active_set_solve(H, g, A, b, C, lower, upper, l_box, u_box)
-        kkt = kkt_residuals(H, g, A, b, C, lower, upper, x, y, z, l_box, u_box, z_box)
-        assert max(kkt.values()) < 1e-8, kkt
+        problem = Problem(H, g, A, b, C, lower, upper, l_box, u_box)
+        answer = active_set_solve(problem)
+        assert answer.solved and answer.status == "ACTIVE_SET_SOLVED" and answer.iterations > 0
+        assert max(kkt_residuals(problem, answer).values()) < 1e-8, answer.kkt
+        x = answer.x
         reference = DenseQP(n, ne, ni, box=True).solve(H, g, A, b, C, lower, upper, l_box, u_box)
         assert reference.solved
         np.testing.assert_allclose(x, reference.x, atol=1e-5)
 
 
-def test_the_active_set_fallback_says_none_when_the_constraints_contradict_each_other():
-    from mcwcm.controllers.solvers.qp_solver import active_set_solve
-
+def test_the_active_set_fallback_says_so_when_the_constraints_contradict_each_other():
     n = 3
     H, g = np.eye(n), np.zeros(n)
     A, b = np.eye(n)[:1], np.array([2.0])  # x0 = 2, but the box says x0 <= 1
-    assert active_set_solve(H, g, A, b, np.zeros((0, n)), np.zeros(0), np.zeros(0), -np.ones(n), np.ones(n)) is None
+    answer = active_set_solve(Problem(H, g, A, b, l_box=-np.ones(n), u_box=np.ones(n)))
+    assert not answer.solved and answer.status == INCONSISTENT and "inconsistent" in answer.message
+
+
+def test_the_active_set_fallback_says_so_when_the_cost_is_not_strictly_convex():
+    n = 2
+    answer = active_set_solve(Problem(np.diag([1.0, -1.0]), np.zeros(n), C=np.eye(n), lower=np.zeros(n)))
+    assert not answer.solved and answer.status == NOT_CONVEX and "positive definite" in answer.message

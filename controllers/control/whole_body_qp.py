@@ -21,7 +21,7 @@ import numpy as np
 
 from mcwcm.wcm import GRAVITY, moment_transfer
 
-from ..solvers.qp_solver import INFINITY, QPSolution
+from ..solvers import INFINITY, Problem, Solution
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .limits import JointLimits
 from .limits.elastic_bounds import ELASTIC, ElasticQP
@@ -103,8 +103,8 @@ class WholeBodyQP:
             return QPStep(x, wrench, None, sol, softened=slack)
         z = np.zeros(k)
         z[rows] = sol.z
-        full = QPSolution(sol.x, sol.y, z, sol.z_box, True, sol.status, sol.iterations,
-                          lambda: (H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, np.full(k, INFINITY), lo, hi))
+        full = Solution(sol.x, sol.y, z, sol.z_box, True, sol.status, sol.iterations,
+                        lambda: Problem(H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, np.full(k, INFINITY), lo, hi))
         return QPStep(x, wrench, None, full)
 
     def _solve(self, phase: int, H, g, A, b, C, l_in, lo, hi):

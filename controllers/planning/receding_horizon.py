@@ -39,7 +39,7 @@ from mcwcm.linalg import skew
 from mcwcm.validation import positive_number, whole_number
 from mcwcm.wcm import GRAVITY
 
-from ..solvers.qp_solver import INFINITY, DenseQP, active_set_solve
+from ..solvers import INFINITY, DenseQP, Problem, active_set_solve
 from .com_trajectory import evaluate
 from .contact_constraints import wcm_rows_numeric
 
@@ -387,10 +387,8 @@ class RecedingHorizonPlanner:
         n_in = 0 if C is None else C.shape[0]
         box = lo_box is not None
         if self.settings.solver == "quadprog":
-            exact = active_set_solve(H, g, np.zeros((0, n)) if A is None else A, np.zeros(0) if b is None else b,
-                                     np.zeros((0, n)) if C is None else C, np.zeros(0) if low is None else low,
-                                     np.full(n_in, INFINITY), lo_box, hi_box)
-            return _Answer(None if exact is None else exact[0])
+            exact = active_set_solve(Problem(H, g, A, b, C, low, l_box=lo_box, u_box=hi_box))
+            return _Answer(exact.x if exact.solved else None)
         key = (n, n_eq, n_in, box)
         qp = self._qps.get(key)
         if qp is None:

@@ -33,9 +33,11 @@ its second phase, where the braking fallback leaves 3.1 mm.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
-from ...solvers.qp_solver import INFINITY, DenseQP, QPSolution, active_set_solve
+from ...solvers import INFINITY, DenseQP, Problem, active_set_solve
 
 #: The most a tick may leave a bound by, rad s⁻². Uncapped, the slack that held the wall top's
 #: hands at their arrival in MuJoCo with the mass × 0.9 reached 300-900 rad s⁻² on a wrist at its
@@ -122,10 +124,10 @@ class ElasticQP:
         if sol.solved:
             return sol, sol.x, 0.0
         H2, g2, A2, C2, lower2, upper2, l_box2, u_box2, _ = elastic_problem(H, g, A, C, lower, upper, l_box, u_box)
-        exact = active_set_solve(H2, g2, A2, b, C2, lower2, upper2, l_box2, u_box2)
-        if exact is None:
+        exact = active_set_solve(Problem(H2, g2, A2, b, C2, lower2, upper2, l_box2, u_box2))
+        if not exact.solved:
             return sol, sol.x, 0.0
         self.softened += 1
-        x, y, z, z_box = exact
-        elastic = QPSolution(x, y, z, z_box, True, ELASTIC, 0, (H2, g2, A2, b, C2, lower2, upper2, l_box2, u_box2))
+        x = exact.x
+        elastic = dataclasses.replace(exact, status=ELASTIC, iterations=0)
         return elastic, x[:n], float(np.max(np.maximum(l_box - x[:n], x[:n] - u_box), initial=0.0))

@@ -36,7 +36,7 @@ import numpy as np
 
 from mcwcm.exceptions import SolverError
 
-from ...solvers.qp_solver import INFINITY, active_set_solve
+from ...solvers import INFINITY, Problem, active_set_solve
 from ..acceleration_problem import cost_and_constraints
 from ..dynamics_terms import dynamics_terms
 from ..limits import BrakingLimits
@@ -238,8 +238,8 @@ def _arrivals(pin, robot, q, k: int, paths: dict) -> list:
 
 def _solve(H, g, A_eq, b_eq, C, d, lower, upper) -> np.ndarray | None:
     """The argmin of ½xᵀHx + gᵀx s.t. A_eq x = b_eq, C x >= d, lower <= x <= upper, or None (`active_set_solve`)."""
-    answer = active_set_solve(H, g, A_eq, b_eq, C, d, np.full(len(d), INFINITY), lower, upper)
-    return None if answer is None else answer[0]
+    answer = active_set_solve(Problem(H, g, A_eq, b_eq, C, d, l_box=lower, u_box=upper))
+    return answer.x if answer.solved else None
 
 
 def _solve_with_slack(H, g, A_eq, b_eq, C, d, lower, upper, weight: float) -> np.ndarray | None:
