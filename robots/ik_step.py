@@ -17,35 +17,30 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.controllers.solvers import INFINITY, Problem, active_set_solve
+from mcwcm.controllers.solvers.active_set import INCONSISTENT, NOT_CONVEX
 from mcwcm.exceptions import SolverError
 
 #: Damping of level 2 (regularises its null-space coordinates).
 LEVEL2_DAMPING = 1e-3
 #: Singular values of the level-1 matrix below this (relative to the largest) count as zero.
 NULL_SPACE_RCOND = 1e-8
-_INF = 1e20
 
 
 def _solve_qp(H, g, C, lower_c, lower_box, upper_box) -> np.ndarray | None:
     """Argmin ½xᵀHx + gᵀx s.t. C x >= lower_c and lower_box <= x <= upper_box, or None if infeasible.
 
-    H must be positive definite (both levels are damped). Goldfarb-Idnani dual active set (quadprog).
+    H must be positive definite (both levels are damped). Goldfarb-Idnani dual active set (quadprog,
+    `active_set_solve`: the rows C x >= lower_c, then the box's lower and upper bounds, the infinite
+    ones left out). An answer quadprog gives as NaN is returned as it is.
     """
-    import quadprog
-
-    n = H.shape[0]
-    eye = np.eye(n)
-    rows = np.vstack([C, eye, -eye])
-    bounds = np.concatenate([lower_c, lower_box, -upper_box])
-    finite = np.abs(bounds) < _INF
-    try:
-        return quadprog.solve_qp(H, -g, rows[finite].T, bounds[finite], 0)[0]
-    except ValueError as exc:
-        if "inconsistent" in str(exc):  # "constraints are inconsistent, no solution"
-            return None
-        # "matrix G is not positive definite": a damping too small for the rows' scale
-        raise SolverError(f"an IK step's QP is not strictly convex ({exc}): raise the damping", solver="quadprog",
-                          status=str(exc)) from None
+    answer = active_set_solve(Problem(H, g, C=C, lower=lower_c, l_box=lower_box, u_box=upper_box))
+    if answer.status == INCONSISTENT:  # "constraints are inconsistent, no solution"
+        return None
+    if answer.status == NOT_CONVEX:  # "matrix G is not positive definite": a damping too small for the rows' scale
+        raise SolverError(f"an IK step's QP is not strictly convex ({answer.message}): raise the damping", solver="quadprog",
+                          status=answer.message)
+    return answer.x
 
 
 def _null_space(A: np.ndarray) -> np.ndarray:
@@ -105,5 +100,5 @@ def prioritised_step(
     # the box on x = x1 + N z becomes rows of N
     C2 = np.vstack([C @ N, N, -N])
     d2 = np.concatenate([d - C @ x1, lower - x1, x1 - upper])
-    z = _solve_qp(H2, g2, C2, d2, np.full(N.shape[1], -_INF), np.full(N.shape[1], _INF))
+    z = _solve_qp(H2, g2, C2, d2, np.full(N.shape[1], -INFINITY), np.full(N.shape[1], INFINITY))
     return x1 if z is None else x1 + N @ z

@@ -22,7 +22,7 @@ with status ``"nearest"`` and its residual: the caller decides.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -32,6 +32,8 @@ from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import InvalidWrench
 from mcwcm.linalg import cross3, skew
 from mcwcm.validation import real_array
+
+from ..solvers import INFINITY, Problem, active_set_solve
 
 #: ε of the edge-weight form's objective (quadprog's cold solve), relative to the force term.
 EDGE_DAMPING = 1e-9
@@ -119,9 +121,6 @@ class ForceDistributor:
     """
 
     def __init__(self, contact_set: ContactSet) -> None:
-        import quadprog
-
-        self._solve_qp = quadprog.solve_qp
         self.contact_set = contact_set
         contacts = list(contact_set)
         n = len(contacts)
@@ -144,13 +143,12 @@ class ForceDistributor:
             Uq, sg, _ = np.linalg.svd(self._G, full_matrices=False)
             self._range = Uq[:, sg > RANGE_RTOL * sg[0]]  # Shape (6, r)
             A_eq = self._range.T @ self._G
-        self._n_eq = A_eq.shape[0]
-        self._qp_constraints = np.hstack([A_eq.T, np.eye(N)])  # quadprog's Cᵀ: equalities, then α >= 0
-        self._qp_zero = np.zeros(N)
         self._edge_scale = np.linalg.norm(self._G, axis=0)
         self._G_scaled = self._G / self._edge_scale
         H = self._E.T @ self._E  # Σ_i |f_i|² = αᵀ Eᵀ E α
-        self._H_alpha = H + EDGE_DAMPING * np.trace(H) / H.shape[0] * np.eye(H.shape[0])
+        H_alpha = H + EDGE_DAMPING * np.trace(H) / H.shape[0] * np.eye(H.shape[0])
+        # the equalities (b set per wrench), then α >= 0: quadprog's rows in that order (`active_set_solve`)
+        self._qp = Problem(H_alpha, np.zeros(N), A_eq, np.zeros(A_eq.shape[0]), l_box=np.zeros(N), u_box=np.full(N, INFINITY))
         self._active: _ActiveSet | None = None  # the last answer's active set
 
     def equalities(self, point: np.ndarray) -> np.ndarray:
@@ -219,13 +217,10 @@ class ForceDistributor:
             b_eq = self._range.T @ w0
             in_range = np.linalg.norm(w0 - self._range @ b_eq) <= tol
         if in_range:
-            try:
-                alpha = self._solve_qp(self._H_alpha, self._qp_zero, self._qp_constraints,
-                                       np.concatenate([b_eq, self._qp_zero]), self._n_eq)[0]
-            except ValueError:  # "constraints are inconsistent": w is outside the cone
-                alpha = None
-            if alpha is not None and np.all(np.isfinite(alpha)):  # quadprog may give NaN when degenerate
-                alpha = np.maximum(alpha, 0.0)
+            # not solved: quadprog found the constraints inconsistent (w is outside the cone), or gave NaN (degenerate)
+            answer = active_set_solve(replace(self._qp, b=b_eq))
+            if answer.solved:
+                alpha = np.maximum(answer.x, 0.0)
                 residual = _residual(G @ alpha - w0, d)
                 if residual <= tol:
                     return ForceDistribution((self._E @ alpha).reshape(-1, 3), "ok", residual, self.contact_set)
