@@ -1,6 +1,7 @@
 """The robot layer: Talos from Pinocchio, its contact surfaces, scenes, stances (IK), scenarios.
 
-Installed as `mcwcm.robots`. Pinocchio is imported when a robot is loaded, not before.
+Installed as `mcwcm.robots`. May import `mcwcm` and `mcwcm.controllers.solvers` (the IK step's QP).
+Pinocchio is imported when a robot is loaded, not before.
 """
 
 from .placement import Placement, Target

@@ -3,7 +3,7 @@
 `WholeBodyQP` solves for q̈ alone with the WCM on the centroidal momentum rate (proxsuite);
 `ForceQP` is the force-variable baseline; `ForceDistributor` and `torques` turn the chosen motion
 into contact forces and joint torques; `WholeBodyController` runs one control tick. May import
-`mcwcm`, `mcwcm.robots` and `mcwcm.controllers.planning`.
+`mcwcm`, the solvers, `mcwcm.robots` and `mcwcm.controllers.planning`.
 """
 
 from .controller import Command, WholeBodyController

@@ -3,7 +3,7 @@
 `CoMPlanner` plans with the WCM rows shifted to each knot's CoM (eq. 14) or, as the baseline, with
 contact forces; `Plan` is what it returns and what control follows; `reachability` gives the CoM
 regions IK has shown reachable; `verify_plan` checks every knot and points between knots against
-the LP, independently of W. May import `mcwcm` and `mcwcm.robots`; CasADi is imported when a plan
+the LP, independently of W. May import `mcwcm`, the solvers and `mcwcm.robots`; CasADi is imported when a plan
 is solved.
 """
 
