@@ -128,3 +128,24 @@ def test_the_active_set_fallback_says_so_when_the_cost_is_not_strictly_convex():
     n = 2
     answer = active_set_solve(Problem(np.diag([1.0, -1.0]), np.zeros(n), C=np.eye(n), lower=np.zeros(n)))
     assert not answer.solved and answer.status == NOT_CONVEX and "positive definite" in answer.message
+
+
+def test_a_form_built_once_answers_each_b_as_a_problem_built_anew():
+    """The force split's path (`QuadprogForm.solve(b)`) gives the bits `active_set_solve` gives."""
+    import dataclasses
+
+    from mcwcm.controllers.solvers import QuadprogForm
+
+    rng = np.random.default_rng(5)
+    n, ne = 10, 3
+    E = rng.normal(size=(6, n))
+    A = rng.normal(size=(ne, n))
+    problem = Problem(E.T @ E + 1e-3 * np.eye(n), np.zeros(n), A, np.zeros(ne), l_box=np.zeros(n), u_box=np.full(n, INFINITY))
+    form = QuadprogForm.of(problem)
+    for _ in range(5):
+        b = A @ rng.uniform(0.0, 1.0, n)
+        once, anew = form.solve(b), active_set_solve(dataclasses.replace(problem, b=b))
+        assert once.solved and anew.solved
+        for field in ("x", "y", "z_box"):
+            assert getattr(once, field).tobytes() == getattr(anew, field).tobytes()
+        assert max(once.kkt.values()) < 1e-8

@@ -22,7 +22,7 @@ with status ``"nearest"`` and its residual: the caller decides.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -33,7 +33,7 @@ from mcwcm.exceptions import InvalidWrench
 from mcwcm.linalg import cross3, skew
 from mcwcm.validation import real_array
 
-from ..solvers import INFINITY, Problem, active_set_solve
+from ..solvers import INFINITY, Problem, QuadprogForm
 
 #: ε of the edge-weight form's objective (quadprog's cold solve), relative to the force term.
 EDGE_DAMPING = 1e-9
@@ -147,8 +147,9 @@ class ForceDistributor:
         self._G_scaled = self._G / self._edge_scale
         H = self._E.T @ self._E  # Σ_i |f_i|² = αᵀ Eᵀ E α
         H_alpha = H + EDGE_DAMPING * np.trace(H) / H.shape[0] * np.eye(H.shape[0])
-        # the equalities (b set per wrench), then α >= 0: quadprog's rows in that order (`active_set_solve`)
-        self._qp = Problem(H_alpha, np.zeros(N), A_eq, np.zeros(A_eq.shape[0]), l_box=np.zeros(N), u_box=np.full(N, INFINITY))
+        # the equalities (b set per wrench), then α >= 0: quadprog's rows in that order, built once
+        self._qp = QuadprogForm.of(Problem(H_alpha, np.zeros(N), A_eq, np.zeros(A_eq.shape[0]), l_box=np.zeros(N),
+                                           u_box=np.full(N, INFINITY)))
         self._active: _ActiveSet | None = None  # the last answer's active set
 
     def equalities(self, point: np.ndarray) -> np.ndarray:
@@ -218,7 +219,7 @@ class ForceDistributor:
             in_range = np.linalg.norm(w0 - self._range @ b_eq) <= tol
         if in_range:
             # not solved: quadprog found the constraints inconsistent (w is outside the cone), or gave NaN (degenerate)
-            answer = active_set_solve(replace(self._qp, b=b_eq))
+            answer = self._qp.solve(b_eq)
             if answer.solved:
                 alpha = np.maximum(answer.x, 0.0)
                 residual = _residual(G @ alpha - w0, d)

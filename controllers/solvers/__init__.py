@@ -5,9 +5,9 @@ The bottom layer above the core, so that robots, planning and control can all us
 module that calls quadprog, `qp_solver.DenseQP` the one that calls proxsuite.
 """
 
-from .active_set import active_set_solve
+from .active_set import QuadprogForm, active_set_solve
 from .problem import INFINITY, Problem, QPSolution, Solution, kkt_residuals
 from .qp_solver import EPS_ABS, MAX_ITER, DenseQP
 
-__all__ = ["EPS_ABS", "INFINITY", "MAX_ITER", "DenseQP", "Problem", "QPSolution", "Solution", "active_set_solve",
-           "kkt_residuals"]
+__all__ = ["EPS_ABS", "INFINITY", "MAX_ITER", "DenseQP", "Problem", "QPSolution", "QuadprogForm", "Solution",
+           "active_set_solve", "kkt_residuals"]
