@@ -22,9 +22,9 @@ import time
 import numpy as np
 
 from mcwcm.benchmark import machine
+from mcwcm.robots.scenarios import scenario
 from mcwcm.controllers.control.controller import FRICTION_SAFETY, with_friction_safety
-from mcwcm.controllers.pipeline.closed_loop import prepare
-from mcwcm.controllers.pipeline.run_report import RUN_PHASE_DURATION
+from mcwcm.controllers.pipeline import Experiment, ReferenceMode
 from mcwcm.controllers.planning.receding_horizon import HorizonSettings, mpc_for
 
 SCENARIOS = ("wall-top", "chimney")
@@ -58,7 +58,9 @@ def _stat(seconds: list[float]) -> dict:
 
 
 def bench(name: str, runs: int) -> dict:
-    problem, plan = prepare(name, duration=RUN_PHASE_DURATION)  # as `mcwcm run` plans it: 1 s windows of 7-8 knots
+    # as `mcwcm run` plans it (3 s phases): 1 s windows of 7-8 knots
+    prepared = Experiment(scenario(name), reference=ReferenceMode.DIRECT).prepare()
+    problem, plan = prepared.problem, prepared.plan
     sets = with_friction_safety([r.contact_set for r in problem.results], FRICTION_SAFETY)
     wcms = [cs.wcm(r.stance.com) for cs, r in zip(sets, problem.results, strict=True)]
     out = {"scenario": name, "duration_s": float(plan.durations.sum()), "wcm_rows_per_phase": [w.k for w in wcms],

@@ -21,6 +21,7 @@ import time
 
 import numpy as np
 
+from mcwcm.robots.scenarios import scenario
 from mcwcm import benchmark
 from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
 from mcwcm.controllers.pipeline.scenario_plan import planning_problem
@@ -41,10 +42,10 @@ def machine() -> dict:
 
 def cases(fast: float) -> list[tuple[str, object, dict]]:
     """(label, planning problem, extra `PlannerOptions` fields) of each case."""
-    wall = planning_problem("wall-top")
+    wall = planning_problem(scenario("wall-top"))
     quick = dataclasses.replace(wall, phases=tuple(dataclasses.replace(p, duration=fast) for p in wall.phases))
     return [("wall-top", wall, {}), ("wall-top robust", wall, {"robustness_weight": 1.0}),
-            (f"wall-top {fast:g} s/phase", quick, {}), ("chimney", planning_problem("chimney"), {})]
+            (f"wall-top {fast:g} s/phase", quick, {}), ("chimney", planning_problem(scenario("chimney")), {})]
 
 
 def _stats(values: list[float]) -> dict:

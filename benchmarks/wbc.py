@@ -24,12 +24,19 @@ import platform
 
 import numpy as np
 
+import dataclasses
+
 from mcwcm.benchmark import machine
 from mcwcm.controllers.peers import tsid_python
-from mcwcm.controllers.pipeline.closed_loop import prepare, run_closed_loop, torque_answer
+from mcwcm.controllers.pipeline import Experiment, ReferenceMode, TSIDPeer, Tracking
+from mcwcm.controllers.pipeline.closed_loop import torque_answer
+from mcwcm.controllers.pipeline.scenario_plan import PHASE_DURATION
+from mcwcm.controllers.planning.contact_model import FORCE_VARIABLES, contact_model
 from mcwcm.controllers.simulation.welded import TICK_PARTS
+from mcwcm.robots.scenarios import scenario
 
-CONTROLLERS = ("wcm", "forces", "tsid")
+#: The controllers compared, by the label their results are filed under.
+CONTROLLERS = {"wcm": Tracking(), "forces": Tracking(FORCE_VARIABLES), "tsid": TSIDPeer()}
 
 
 def _summary(runs) -> dict:
@@ -40,7 +47,7 @@ def _summary(runs) -> dict:
     """
     parts = np.concatenate([r.log.tick_parts for r in runs])
     round_trip = np.concatenate([r.log.tick_s for r in runs])
-    ticks = parts.sum(axis=1) if runs[0].formulation == "tsid" else round_trip
+    ticks = parts.sum(axis=1) if isinstance(runs[0].choice, TSIDPeer) else round_trip
     s = runs[0].log.summary()
     cheap = parts[:, 0] + parts[:, 1]  # terms and references + QP: the tick of a caller who wants no torques
     return {"tick_ms_median": float(np.median(ticks) * 1e3), "tick_ms_p90": float(np.percentile(ticks, 90) * 1e3),
@@ -55,13 +62,19 @@ def _summary(runs) -> dict:
 
 
 def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
-    problem, plan = prepare(name)
-    out = {"scenario": name, "phases": len(problem.phases), "duration_s": float(plan.durations.sum())}
+    # the demo's motion: the plan tracked directly, 1 s phases, welded
+    base = Experiment(scenario(name), reference=ReferenceMode.DIRECT, phase_duration=PHASE_DURATION)
+    prepared = base.prepare()
+    plan = prepared.plan
+    out = {"scenario": name, "phases": len(prepared.problem.phases), "duration_s": float(plan.durations.sum())}
     motions = {}
-    for formulation in CONTROLLERS if with_tsid else CONTROLLERS[:2]:
-        done = [run_closed_loop(problem, plan, formulation) for _ in range(runs)]
-        out[formulation] = _summary(done)
-        motions[formulation] = done[0]
+    for label, controller in CONTROLLERS.items():
+        if label == "tsid" and not with_tsid:
+            continue
+        experiment = dataclasses.replace(base, controller=controller)
+        done = [experiment.run(prepared).run for _ in range(runs)]
+        out[label] = _summary(done)
+        motions[label] = done[0]
     if with_tsid:
         out["tsid"]["version"] = motions["tsid"].controller.version
     w, f = out["wcm"], out["forces"]
@@ -76,7 +89,7 @@ def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
         out["com_path_difference_tsid_mm"] = float(1e3 * np.abs(motions["wcm"].log.com - motions["tsid"].log.com).max())
     out["torques_wcm"] = torque_answer(motions["wcm"])
     if limits:
-        limited = run_closed_loop(problem, plan, "forces", torque_limits=True)
+        limited = dataclasses.replace(base, controller=Tracking(contact_model("forces", torque_limits=True))).run(prepared).run
         s = limited.log.summary()
         out["forces_torque_limits"] = {
             "stopped": s["stopped"], "steps": s["steps"], "qp_failures": s["qp_failures"],

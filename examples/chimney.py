@@ -12,11 +12,12 @@ import sys
 
 from _run import arguments, finish
 
+from mcwcm.robots.scenarios import scenario
 from mcwcm.robots.report import run_scenario
 
 if __name__ == "__main__":
     args = arguments(__doc__.splitlines()[0])
-    report = run_scenario("chimney", with_visuals=bool(args.html) or not args.headless)
+    report = run_scenario(scenario("chimney"), with_visuals=bool(args.html) or not args.headless)
     for phase in report.phases:
         limit = phase["spacing_limit"]
         print(f"{phase['name']}: stance found up to {limit['reached_m']:.2f} m of spacing, not at {limit['lost_m']:.2f} m")

@@ -12,9 +12,10 @@ import sys
 
 from _run import arguments, finish
 
+from mcwcm.robots.scenarios import scenario
 from mcwcm.robots.report import run_scenario
 
 if __name__ == "__main__":
     args = arguments(__doc__.splitlines()[0])
-    report = run_scenario("wall-top", with_visuals=bool(args.html) or not args.headless)
+    report = run_scenario(scenario("wall-top"), with_visuals=bool(args.html) or not args.headless)
     sys.exit(finish(report, args))

@@ -31,7 +31,7 @@ MAX_KNOTS = 100
 
 #: The output files each command writes, by the attribute argparse gives their flag, checked
 #: before the work starts (`mcwcm.output_paths`).
-_OUTPUT_FILES = {"scenario": ("html",), "plan": ("plot",), "bench": ("json", "plot"), "run": ("json",)}
+_OUTPUT_FILES = {"scenario": ("html",), "plan": ("plot",), "bench": ("json", "plot"), "run": ("json", "save_experiment")}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -97,7 +97,12 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--no-reach", action="store_true",
                     help="skip checking every knot by IK for its reach error (about 0.45 s per knot on Talos)")
     r = sub.add_parser("run", help="one closed-loop run of a scenario: plan, then the WCM controller in a simulator")
-    r.add_argument("name", metavar="NAME|FILE", help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml)")
+    r.add_argument("name", metavar="NAME|FILE", nargs="?",
+                   help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml); or give --experiment")
+    r.add_argument("--experiment", metavar="FILE",
+                   help="run the experiment a YAML or JSON file describes (scenario, controller, simulator, disturbances, ...) "
+                        "instead of the flags below")
+    r.add_argument("--save-experiment", metavar="FILE", help="also write the experiment run as a YAML or JSON file")
     r.add_argument("--simulator", choices=("pinocchio", "mujoco"), default="pinocchio",
                    help="pinocchio: contacts welded (nothing slips); mujoco: MuJoCo's own contact and friction (default pinocchio)")
     r.add_argument("--controller", choices=("tracking", "mpc"), default="tracking",
@@ -147,7 +152,7 @@ def _check_outputs(args) -> None:
     """Every output path of the command, checked before any work (one line naming the flag)."""
     for attr in _OUTPUT_FILES.get(args.command, ()):
         if getattr(args, attr, None):
-            writable_file(getattr(args, attr), f"--{attr}")
+            writable_file(getattr(args, attr), f"--{attr.replace('_', '-')}")
     if args.command == "demo":
         writable_folder(args.replay, "--out")
     if args.command == "run" and args.out:
@@ -198,8 +203,9 @@ def _analyze(args) -> int:
 
 def _scenario(args) -> int:
     from .robots.report import replay, run_scenario, table
+    from .robots.scenarios import scenario
 
-    report = run_scenario(args.name, spacing_search=not args.no_spacing_search, with_visuals=bool(args.html))
+    report = run_scenario(scenario(args.name), spacing_search=not args.no_spacing_search, with_visuals=bool(args.html))
     if args.html:
         size = replay(report, args.html)
         sys.stderr.write(f"replay page: {args.html} ({size / 1e6:.1f} MB)\n")
@@ -209,49 +215,93 @@ def _scenario(args) -> int:
 
 def _plan(args) -> int:
     from .controllers.pipeline.scenario_plan import plan_summary, run_plan
+    from .robots.scenarios import scenario
 
     if not 2 <= args.knots <= MAX_KNOTS:
         raise ConfigError(f"--knots must be 2 to {MAX_KNOTS}, got {args.knots}")
-    report = run_plan(args.name, args.knots, plot=args.plot, reach=not args.no_reach,
+    report = run_plan(scenario(args.name), args.knots, plot=args.plot, reach=not args.no_reach,
                       log=lambda line: sys.stderr.write(line + "\n"))
     print(json.dumps(report) if args.json else plan_summary(report))
     return 0
 
 
-#: `mcwcm run --phase-duration` limits, seconds: below 0.2 s a phase asks accelerations no motor
-#: makes; above 20 s a run of six phases takes minutes of simulation for nothing new.
-MIN_PHASE_DURATION, MAX_PHASE_DURATION = 0.2, 20.0
-
-
 def _run(args) -> int:
-    from .controllers.pipeline.run_report import run_report, run_table
+    from .controllers.pipeline.run_report import run_table, write_files
 
-    if args.cone != "elliptic" and args.simulator != "mujoco":
-        raise ConfigError("--cone is MuJoCo's: use --simulator mujoco")
-    if not MIN_PHASE_DURATION <= args.phase_duration <= MAX_PHASE_DURATION:
-        raise ConfigError(f"--phase-duration must be {MIN_PHASE_DURATION:g} to {MAX_PHASE_DURATION:g} s, got {args.phase_duration:g}")
-    disturbances = _disturbances(args)
-    report = run_report(args.name, args.simulator, args.torque_limits, args.cone, args.out,
-                        log=lambda line: sys.stderr.write(line + "\n"), phase_duration=args.phase_duration,
-                        reference=args.reference, disturbances=disturbances, controller=args.controller,
-                        mpc_formulation=args.mpc_formulation)
+    experiment = _experiment(args)
+    if args.save_experiment:
+        from .controllers.pipeline.experiment_file import save_experiment
+
+        save_experiment(experiment, args.save_experiment)
+    log = lambda line: sys.stderr.write(line + "\n")  # noqa: E731
+    prepared = experiment.prepare(log=log, with_visuals=args.out is not None)
+    log(f"closed loop in {experiment.simulator.name}: {experiment.scenario.name}, {prepared.plan.durations.sum():.1f} s")
+    result = experiment.run(prepared, log=log)
+    report = result.to_json()
+    if args.out is not None:
+        report["files"] = write_files(result, args.out)
+        log(f"files: {', '.join(report['files'].values())}")
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     print(run_table(report))
-    return 0 if report["completed"] and not report["fell"] else 1
+    return 0 if result.completed and not result.fell else 1
+
+
+#: `mcwcm run`'s flags that only apply when the experiment comes from them, not from a file.
+_RUN_FLAGS = {"simulator": "pinocchio", "controller": "tracking", "mpc_formulation": "wcm", "mass_scale": 1.0, "push": [],
+              "noise": None, "delay": 0.0, "torque_limits": False, "cone": "elliptic", "phase_duration": 3.0,
+              "reference": "rehearsed"}
+
+
+def _experiment(args):
+    """`mcwcm run`'s experiment: read from --experiment FILE, or built from the scenario and the flags."""
+    from .controllers.pipeline import Experiment, ReferenceMode
+    from .controllers.pipeline.controller_spec import by_name as controller_named
+    from .controllers.simulation.mujoco_model import FrictionCone
+    from .controllers.simulation.simulator import by_name as simulator_named
+    from .robots.scenarios import scenario
+
+    if args.experiment is not None:
+        from .controllers.pipeline.experiment_file import load_experiment
+
+        if args.name is not None:
+            raise ConfigError("give a scenario or --experiment FILE, not both")
+        changed = [f"--{k.replace('_', '-')}" for k, default in _RUN_FLAGS.items() if getattr(args, k) != default]
+        if changed:
+            raise ConfigError(f"{changed[0]} does not apply with --experiment: the file says the whole experiment")
+        return load_experiment(args.experiment)
+    if args.name is None:
+        raise ConfigError("mcwcm run needs a scenario (NAME or FILE.yaml) or --experiment FILE")
+    if args.cone != "elliptic" and args.simulator != "mujoco":
+        raise ConfigError("--cone is MuJoCo's: use --simulator mujoco")
+    if args.mpc_formulation != "wcm" and args.controller != "mpc":
+        raise ConfigError("--mpc-formulation is the MPC's: use --controller mpc")
+    settings = {"motor_limits": args.torque_limits}
+    if args.simulator == "mujoco":
+        settings["cone"] = FrictionCone(args.cone)
+    try:
+        return Experiment(scenario(args.name), controller=controller_named(args.controller, horizon=args.mpc_formulation),
+                          simulator=simulator_named(args.simulator, **settings), reference=ReferenceMode(args.reference),
+                          disturbances=_disturbances(args), phase_duration=args.phase_duration)
+    except InvalidArgument as exc:
+        raise ConfigError(f"{exc}".replace("experiment.phase_duration", "--phase-duration")) from None
 
 
 def _robustness(args) -> int:
+    from .controllers.pipeline import MPC, Experiment, Tracking
     from .controllers.pipeline.robustness import SweepSettings, robustness_table, sweep
+    from .controllers.simulation.simulator import by_name as simulator_named
     from .robots.scenarios import scenario
 
-    scenario(args.name)  # a bad name or file is refused before a cluster starts
+    chosen = scenario(args.name)  # a bad name or file is refused before a cluster starts
     if not 1 <= args.workers <= 64:
         raise ConfigError(f"--workers must be 1 to 64, got {args.workers}")
     writable_folder(args.out, "--out")
-    controllers = ("tracking", "mpc") if args.controller == "both" else (args.controller,)
-    summary = sweep(args.name, args.simulator, controllers, SweepSettings.quick() if args.quick else SweepSettings(),
-                    args.out, args.scheduler, args.workers)
+    settings = SweepSettings.quick() if args.quick else SweepSettings()
+    controllers = {"tracking": (Tracking(),), "mpc": (MPC(),), "both": (Tracking(), MPC())}[args.controller]
+    experiments = [Experiment(chosen, controller=c, simulator=simulator_named(args.simulator), phase_duration=settings.phase_duration)
+                   for c in controllers]
+    summary = sweep(experiments, settings, args.out, args.scheduler, args.workers)
     print(robustness_table(summary))
     print(f"results: {Path(args.out) / 'robustness.json'} (each simulation in robustness.jsonl), plot robustness.png")
     return 0
@@ -290,7 +340,7 @@ def _demo_motions(names, replay_dir: str, log) -> list[dict]:
     from .controllers.pipeline.motion_demo import motion_demo
     from .controllers.simulation.welded import print_progress
 
-    return [motion_demo(name, replay_dir, log=log, progress=print_progress(f"simulating {name}")) for name in names]
+    return [motion_demo(chosen, replay_dir, log=log, progress=print_progress(f"simulating {chosen.name}")) for chosen in names]
 
 
 def _demo_scenarios(names, replay_dir: str, log) -> list[tuple]:
@@ -299,8 +349,8 @@ def _demo_scenarios(names, replay_dir: str, log) -> list[tuple]:
 
     Path(replay_dir).mkdir(parents=True, exist_ok=True)
     out = []
-    for name in names:
-        report = run_scenario(name, with_visuals=True)
+    for chosen in names:
+        report = run_scenario(chosen, with_visuals=True)
         page = Path(replay_dir) / f"{report.scenario.name}.html"
         size = replay(report, page)
         log(f"replay page: {page} ({size / 1e6:.1f} MB)")
@@ -347,12 +397,10 @@ def _demo(args) -> int:
         result = analyze(load_configuration(path))
         rows.append((path.name, result))
     log = lambda line: sys.stderr.write(line + "\n")  # noqa: E731
-    from .robots.scenarios import names as scenario_names
-    from .robots.scenarios import scenario
+    from .robots.scenarios import registry, scenario
 
-    if args.scenario != "all" and not args.no_scenarios:
-        scenario(args.scenario)  # a bad name or file is refused before any work
-    names = [] if args.no_scenarios else (list(scenario_names()) if args.scenario == "all" else [args.scenario])
+    chosen = [] if args.no_scenarios else (list(registry().values()) if args.scenario == "all" else [scenario(args.scenario)])
+    names = chosen  # each resolved once, before any work: a bad name or file is refused here
     reports = _demo_scenarios(names, args.replay, log)
     motions = _demo_motions(names, args.replay, log)
     if args.json:
@@ -379,7 +427,7 @@ def _demo(args) -> int:
             print()
             print(table(report))
             print(f"replay page: {page}")
-    for name, motion in zip(names, motions, strict=True):
+    for name, motion in zip((c.name for c in names), motions, strict=True):
         from .controllers.pipeline.motion_demo import motion_table
         from .controllers.pipeline.scenario_plan import plan_summary
 

@@ -1,6 +1,6 @@
 """The paper's two scenarios run end to end, as one JSON-ready record and as a table.
 
-`run_scenario("chimney")` or `run_scenario("wall-top")` loads Talos, solves every phase's stance,
+`run_scenario(scenario("chimney"))` or `run_scenario(scenario("wall-top"))` loads Talos, solves every phase's stance,
 analyses each (classification, WCM, shifted WCM, cdd, timings) and, for the chimney, adds what
 the paper does not give: each stance's friction threshold and the wall spacing where it is lost.
 `table` prints the paper's figures beside ours. `mcwcm scenario NAME [--json]` is this module.
@@ -13,10 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .robot import Robot
+from .robots import load_robot
 from .scenario import TIMING_RUNS, PhaseResult, analyze_phase, solve_phases
-from .scenarios import Scenario, names, scenario
+from .scenarios import Scenario, names
 from .scene import Scene
-from .talos import load_talos
 
 #: The built-in scenarios' names (the registry's, `scenarios.names`).
 SCENARIOS = names()
@@ -33,17 +33,19 @@ def scene_json(scene: Scene) -> dict:
     }
 
 
-def solve_scenario(name: str, runs: int = TIMING_RUNS, with_visuals: bool = False):
-    """Talos, the scenario's scene, and each phase solved by IK and analysed: (robot, scene, results).
+def solve_scenario(chosen: Scenario, runs: int = TIMING_RUNS, with_visuals: bool = False, robot: str = "talos"):
+    """The robot, the scenario's scene, and each phase solved by IK and analysed: (robot, scene, results).
 
-    Raises:
-        UnknownName: No scenario has that name.
+    Args:
+        chosen: The `Scenario`.
+        runs: Repetitions of each timed step (0: no timings).
+        with_visuals: Load the robot's visual meshes (for a replay page).
+        robot: The robot's name (`robots.robot_names`).
     """
-    chosen = scenario(name)
-    robot = load_talos(with_visuals=with_visuals)
+    model = load_robot(robot, with_visuals=with_visuals)
     scene, phases = chosen.scene(), chosen.phases()
-    stances = solve_phases(robot, scene, phases)
-    return robot, scene, [analyze_phase(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
+    stances = solve_phases(model, scene, phases)
+    return model, scene, [analyze_phase(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,29 +82,24 @@ class ScenarioReport:
         }
 
 
-def run_scenario(name: str, runs: int = TIMING_RUNS, spacing_search: bool = True, with_visuals: bool = False) -> ScenarioReport:
+def run_scenario(chosen: Scenario, runs: int = TIMING_RUNS, spacing_search: bool = True, with_visuals: bool = False) -> ScenarioReport:
     """Run one scenario: solve and analyse every phase's stance.
 
     Args:
-        name: A built-in scenario's name or a scenario file (`scenarios.scenario`).
+        chosen: The `Scenario` (`scenarios.scenario(name_or_file)` makes one).
         runs: Repetitions of each timed step (medians are reported).
         spacing_search: Where the scenario has one (the chimney), bisect for the spacing where each
             stance is lost (about 10 s of IK).
         with_visuals: Load the robot's visual meshes too (for `replay`).
-
-    Raises:
-        UnknownName: No scenario has that name.
-        ConfigError: A scenario file is missing or malformed.
     """
-    chosen = scenario(name)
-    robot, scene, results = solve_scenario(name, runs, with_visuals)
+    robot, scene, results = solve_scenario(chosen, runs, with_visuals)
     records = []
     for r in results:
         record = r.to_json()
         if chosen.phase_extras is not None:
             record.update(chosen.phase_extras(robot, r, spacing_search))
         records.append(record)
-    return ScenarioReport(chosen, name, robot, scene, results, records)
+    return ScenarioReport(chosen, chosen.source, robot, scene, results, records)
 
 
 def table(report: ScenarioReport) -> str:

@@ -30,6 +30,8 @@ where it was made): to move a foot, give a phase without it in between, in which
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from pathlib import Path
 
 import numpy as np
@@ -103,8 +105,18 @@ def _scenario(doc: object, source: str) -> Scenario:
     known = sorted(s.name for s in surfaces)
     phases = _phases(doc["phases"], known)
     summary = _text(doc.get("summary", f"a scenario from {Path(source).name}"), "summary")
-    return Scenario(name=name, summary=summary, scene=lambda: scene, phases=lambda: list(phases), camera_offset=camera,
-                    table=table)
+    return Scenario(name=name, summary=summary, scene=_Given(scene), phases=_Given(tuple(phases)), camera_offset=camera,
+                    table=table, source=source)
+
+
+@dataclass(frozen=True)
+class _Given:
+    """A scenario file's scene or phases, returned as read (a list for phases); picklable, unlike a lambda."""
+
+    value: object
+
+    def __call__(self):
+        return list(self.value) if isinstance(self.value, tuple) else self.value
 
 
 def _keys(value: object, allowed: set[str], field: str, required: set[str] = frozenset()) -> None:

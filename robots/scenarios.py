@@ -31,6 +31,8 @@ class Scenario:
         phase_extras: ``(robot, result, spacing_search) -> dict`` of analysis added to each phase's
             record, or None.
         report_fields: Fields added to the report as they are (e.g. the chimney's wall spacing).
+        source: What it was made from: a built-in scenario's name, or a scenario file's path
+            (what an experiment file names it by; default: `name`).
     """
 
     name: str
@@ -41,6 +43,11 @@ class Scenario:
     table: Callable[[dict], str]
     phase_extras: Callable[[object, PhaseResult, bool], dict] | None = None
     report_fields: dict = field(default_factory=dict)
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.source:
+            object.__setattr__(self, "source", self.name)
 
 
 def registry() -> dict[str, Scenario]:

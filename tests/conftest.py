@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
+from mcwcm.robots.scenarios import scenario
 import mcwcm
 from mcwcm.ground_truth import BOUNDARY_BAND, ON_FACET_TOL, compare_with_lp, sample_wrenches  # noqa: F401 (used by tests)
 from mcwcm.linalg import rotation_from_z
@@ -179,14 +180,14 @@ def wall_contacts(mu, tilt=0.0, per_wall=2, rng=None, width=0.6, sides=4):
 def chimney_problem():
     from mcwcm.controllers.pipeline.closed_loop import prepare
 
-    return prepare("chimney")
+    return prepare(scenario("chimney"))
 
 
 @pytest.fixture(scope="session")
 def wall_top_problem():
     from mcwcm.controllers.pipeline.closed_loop import prepare
 
-    return prepare("wall-top")
+    return prepare(scenario("wall-top"))
 
 
 @pytest.fixture(scope="session")

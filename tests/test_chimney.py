@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from conftest import compare_with_lp, positively_spans, sample_wrenches
 
+from mcwcm.robots.scenarios import scenario
 from mcwcm.friction_threshold import with_mu
 from mcwcm.robots import chimney, load_talos
 from mcwcm.robots.report import run_scenario
@@ -13,7 +14,7 @@ pytestmark = pytest.mark.slow  # Pinocchio (Talos stances by IK)
 
 @pytest.fixture(scope="module")
 def report():
-    return run_scenario("chimney", runs=1, spacing_search=False)
+    return run_scenario(scenario("chimney"), runs=1, spacing_search=False)
 
 
 def test_stances_have_the_cycles_contacts_and_meet_them(report):

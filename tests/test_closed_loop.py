@@ -7,6 +7,7 @@ import pytest
 
 from mcwcm.controllers.control.dynamics_terms import dynamics_terms
 from mcwcm.controllers.pipeline.closed_loop import least_torque_ratio, run_closed_loop, torque_answer
+from mcwcm.controllers.simulation.simulator import LoopSetup, SimulationSpan
 from mcwcm.controllers.simulation.welded import DT, SLIP_TOL, simulate
 
 pytestmark = pytest.mark.slow  # closed loop in simulation
@@ -83,7 +84,7 @@ def test_a_diverging_run_stops_and_says_why(chimney_problem):
             object.__setattr__(cmd, "tau", 100.0 * cmd.tau + 500.0)
             return cmd
 
-    log = simulate(robot, Wild(), reference, [r.contact_set for r in problem.results], duration=1.0)
+    log = simulate(LoopSetup(robot, Wild(), reference, [r.contact_set for r in problem.results]), SimulationSpan(duration=1.0))
     assert log.stopped is not None and "diverged" in log.stopped[1]
     assert log.summary()["stopped"]["time"] < 1.0
 

@@ -30,3 +30,15 @@ def test_example_writes_its_replay_page(tmp_path):
                          capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert res.returncode == 0, res.stderr[-2000:]
     assert page.stat().st_size > 1_000_000 and f"replay page: {page}" in res.stdout
+
+
+def test_the_custom_experiment_example_is_short_runs_and_reports_every_phase(tmp_path):
+    """examples/custom_experiment.py: at most 15 lines, builds its experiment from the typed value and
+    prints one line per phase and its verdict; it exits 0 only when the run completed within 5 mm of slip."""
+    script = EXAMPLES / "custom_experiment.py"
+    assert len(script.read_text().splitlines()) <= 15
+    res = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=900, cwd=tmp_path)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    lines = res.stdout.strip().splitlines()
+    assert len(lines) == 7 and all("tracking" in line and "slip" in line for line in lines[:6])
+    assert lines[-1] == "completed, no phase slipped past 5 mm"

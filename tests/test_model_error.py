@@ -6,7 +6,10 @@ failed QP ticks."""
 
 import pytest
 
+from mcwcm.robots.scenarios import scenario
+from mcwcm.controllers.pipeline.controller_spec import MPC, Tracking
 from mcwcm.controllers.simulation.disturbances import Disturbances, ModelError
+from mcwcm.controllers.simulation.simulator import MuJoCo, SimulationSpan, Welded
 
 pytestmark = pytest.mark.slow
 
@@ -17,25 +20,26 @@ HEAVIER = Disturbances(model=ModelError(mass_scale=1.05))
 def rehearsed(request):
     from mcwcm.controllers.pipeline.closed_loop import prepare, rehearsed_reference
 
-    problem, plan = prepare(request.param, duration=3.0)
+    problem, plan = prepare(scenario(request.param), duration=3.0)
     return problem, plan, rehearsed_reference(problem, plan)
 
 
-@pytest.mark.parametrize("simulator, controller", [("pinocchio", "tracking"), ("mujoco", "tracking"), ("mujoco", "mpc")])
+@pytest.mark.parametrize("simulator, controller", [(Welded(), Tracking()), (MuJoCo(), Tracking()), (MuJoCo(), MPC())],
+                         ids=["pinocchio-tracking", "mujoco-tracking", "mujoco-mpc"])
 def test_five_percent_heavier_completes(rehearsed, simulator, controller):
-    if simulator == "mujoco":
+    if simulator.can_slip:
         pytest.importorskip("mujoco")
-    from mcwcm.controllers.pipeline.closed_loop import run_closed_loop
+    from mcwcm.controllers.pipeline.closed_loop import ReferenceMode, run_closed_loop
 
     problem, plan, reference = rehearsed
-    run = run_closed_loop(problem, plan, simulator=simulator, reference="rehearsed", controller=controller,
-                          disturbances=HEAVIER, rehearsed=reference)
+    run = run_closed_loop(problem, plan, controller, simulator, ReferenceMode.REHEARSED, SimulationSpan(disturbances=HEAVIER),
+                          rehearsed=reference)
     log, s = run.log, run.log.summary()
     assert log.stopped is None and log.fell is None, (log.stopped, log.fell)
     assert s["duration_s"] == pytest.approx(float(plan.durations.sum()))
     assert len(s["phases"]) == len(plan.durations)
     assert s["tracking_error_max_m"] < 0.02  # m: 2 cm at most from the tracked CoM in every phase
-    if simulator == "mujoco":
+    if simulator.can_slip:
         assert max(p["slip_max_m"] for p in s["phases"]) < 0.01
     if controller == "mpc":
         assert not run.controller.mpc.failures

@@ -79,19 +79,20 @@ def _geom_contact_points(m, d, g, surface, normal):
     return local @ R.T + p
 
 
-def _hold(problem, seconds, friction_scale=1.0, cone="elliptic", stance=0):
+def _hold(problem, seconds, friction_scale=1.0, stance=0):
     """A stance of the wall top (the first by default) held for `seconds` (a plan that keeps the CoM still), in MuJoCo."""
     from mcwcm.controllers.control.controller import WholeBodyController
     from mcwcm.controllers.control.motion_reference import MotionReference
     from mcwcm.controllers.planning.plan import Plan
     from mcwcm.controllers.simulation.mujoco_sim import simulate_mujoco
+    from mcwcm.controllers.simulation.simulator import LoopSetup, MuJoCo, SimulationSpan
 
     robot, first = problem.robot, problem.results[stance]
     plan = Plan.holding(first.stance.com, seconds)
     reference = MotionReference(robot, [first.stance], plan)
     controller = WholeBodyController(robot, reference, [first.contact_set])
-    return simulate_mujoco(robot, controller, reference, [first.contact_set], problem.scene, duration=seconds,
-                           friction_scale=friction_scale, cone=cone)
+    loop = LoopSetup(robot, controller, reference, [first.contact_set], problem.scene)
+    return simulate_mujoco(loop, SimulationSpan(duration=seconds), settings=MuJoCo(friction_scale=friction_scale))
 
 
 def test_a_static_stance_holds_in_mujoco(wall_top_problem):
@@ -135,7 +136,7 @@ def test_bad_mujoco_settings_are_clear_errors(wall_top_problem):
     from mcwcm.controllers.simulation.mujoco_model import build_model
 
     problem, _ = wall_top_problem
-    with pytest.raises(mcwcm.InvalidArgument, match="cone must be one of"):
+    with pytest.raises(mcwcm.InvalidArgument, match="cone must be a FrictionCone"):
         build_model(problem.robot, problem.scene, cone="square")
     with pytest.raises(mcwcm.InvalidArgument, match="friction_scale must be a number > 0"):
         build_model(problem.robot, problem.scene, friction_scale=0.0)
@@ -179,7 +180,7 @@ def test_the_same_dynamics_and_every_torque_reaches_its_joint_unclamped(wall_top
     np.testing.assert_allclose(M[np.ix_(joints, joints)], ours[6:, 6:], atol=1e-9)
     from mcwcm.controllers.simulation.mujoco_model import build_model
 
-    limited = build_model(robot, problem.scene, torque_limits=True)
+    limited = build_model(robot, problem.scene, motor_limits=True)
     dl = limited.data()
     limited.state_map.to_mujoco(q, np.zeros(robot.nv), dl.qpos, dl.qvel)
     limited.state_map.controls(tau, dl.ctrl)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from mcwcm.robots.scenarios import scenario
 from mcwcm.controllers import PlannerOptions, verify_plan
 from mcwcm.controllers.pipeline.scenario_plan import REACH_TOL, plan_report, planning_problem, reachable_plan
 
@@ -14,7 +15,7 @@ pytestmark = pytest.mark.slow  # Pinocchio IK at every knot, IPOPT
 
 @pytest.mark.parametrize("name", ["wall-top", "chimney"])
 def test_every_knot_is_within_a_millimetre_of_a_stance_ik_finds(name):
-    problem = planning_problem(name)
+    problem = planning_problem(scenario(name))
     planner = problem.planner(PlannerOptions(knots_per_phase=20))  # what `mcwcm plan` plans with
     reached = reachable_plan(problem, planner)
     plan = reached.plan

@@ -13,6 +13,7 @@ import pytest
 
 pin = pytest.importorskip("pinocchio")
 
+from mcwcm.robots.scenarios import scenario
 from mcwcm.controllers.control.motion_reference import MotionReference  # noqa: E402
 from mcwcm.controllers.control.rehearsal import (  # noqa: E402
     KnotPostures,
@@ -91,7 +92,7 @@ def wall_top():
     """The wall top at 3 s phases, its knot stances and its rehearsal."""
     from mcwcm.controllers.pipeline.closed_loop import prepare
 
-    problem, plan = prepare("wall-top", duration=3.0)
+    problem, plan = prepare(scenario("wall-top"), duration=3.0)
     stances = [r.stance for r in problem.results]
     knots = knot_stances(problem.robot, problem.scene, [r.phase for r in problem.results], stances, plan)
     postures = KnotPostures(plan, knots)

@@ -101,7 +101,7 @@ def test_the_third_scenario_is_planned_and_run_in_closed_loop():
     from mcwcm.controllers.pipeline.closed_loop import prepare, run_closed_loop
     from mcwcm.controllers.planning import verify_plan
 
-    problem, plan = prepare(str(FILES / "lean_on_table.yaml"))
+    problem, plan = prepare(scenario(str(FILES / "lean_on_table.yaml")))
     assert [len(r.contact_set) for r in problem.results] == [8, 12, 16, 12]
     assert verify_plan(plan, problem.phases, problem.mass).passed
     summary = run_closed_loop(problem, plan).log.summary()

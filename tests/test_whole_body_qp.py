@@ -150,6 +150,7 @@ def test_both_qps_satisfy_the_solver_protocol(wall_top_run):
 def test_without_torques_the_wcm_tick_skips_forces_and_torques_and_keeps_its_qdd(wall_top_problem):
     from mcwcm.controllers.control.controller import WholeBodyController
     from mcwcm.controllers.control.motion_reference import MotionReference
+    from mcwcm.controllers.simulation.simulator import LoopSetup
     from mcwcm.controllers.simulation.welded import simulate
 
     problem, plan = wall_top_problem
@@ -167,4 +168,4 @@ def test_without_torques_the_wcm_tick_skips_forces_and_torques_and_keeps_its_qdd
     with pytest.raises(mcwcm.InvalidArgument, match="torques=False"):
         WholeBodyController(robot, MotionReference(robot, stances, plan), sets, "forces", torques=False)
     with pytest.raises(mcwcm.InvalidArgument, match="torques=True"):
-        simulate(robot, cheap, cheap.reference, sets)
+        simulate(LoopSetup(robot, cheap, cheap.reference, sets))

@@ -12,10 +12,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from enum import Enum
 
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument, SolverError
+from mcwcm.robots.scenarios import Scenario
 
 from ..control.controller import WholeBodyController
 from ..control.motion_reference import MotionReference
@@ -23,14 +25,13 @@ from ..control.tasks import TaskSettings
 from ..control.torques import ContactPoints, point_jacobians
 from ..peers.tsid_controller import TSIDController
 from ..planning.plan import Plan
-from ..simulation.welded import SimulationLog, simulate
+from ..simulation.log import SimulationLog
+from ..simulation.simulator import LoopSetup, SimulationSpan, Simulator, Welded
+from .controller_spec import MPC, TSIDPeer, Tracking
 from .scenario_plan import PlanningProblem
 
 #: The LP of `torque_answer` runs at every this many control ticks (50 ms).
 TORQUE_SAMPLE_EVERY = 50
-#: The references a closed loop can track: the plan with interpolated posture and straight swings
-#: (`MotionReference`), or a rehearsal of it that keeps out of the scene (`RehearsedReference`).
-REFERENCES = ("direct", "rehearsed")
 #: The tasks for tracking a rehearsal: its posture is a whole-body motion that meets the contacts,
 #: the limits and the scene, so it is tracked as firmly as the base (weight 1, 10 rad/s), where the
 #: direct reference's posture, a mere interpolation between stances, only breaks ties (0.01). Each
@@ -39,6 +40,19 @@ REFERENCES = ("direct", "rehearsed")
 REHEARSED_TASKS = TaskSettings(posture_gains=(100.0, 20.0), contact_gains=(100.0, 20.0), integral_gains=(200.0, 200.0),
                                weights=(("com", 100.0), ("angular_momentum", 1.0), ("posture", 1.0), ("base", 1.0),
                                         ("swing", 10.0)))
+#: What `run_closed_loop` runs unless told otherwise: the WCM controller tracking the plan, welded.
+DEFAULT_CONTROLLER, DEFAULT_SIMULATOR = Tracking(), Welded()
+
+
+class ReferenceMode(Enum):
+    """What a closed loop tracks: the plan as it is, or the plan rehearsed out of the scene first."""
+
+    #: The plan with interpolated posture and straight swings (`MotionReference`), tracked with
+    #: the controller's default tasks.
+    DIRECT = "direct"
+    #: A rehearsal of the plan that keeps out of the scene (`rehearsed_reference`), tracked with
+    #: `REHEARSED_TASKS`.
+    REHEARSED = "rehearsed"
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,7 +61,8 @@ class ClosedLoopRun:
 
     Attributes:
         scenario: The scenario's name.
-        formulation: ``"wcm"``, ``"forces"`` or ``"tsid"``; torque_limits: whether the controller had them.
+        choice: What ran: `Tracking`, `MPC` or `TSIDPeer` (`controller_spec`).
+        simulator: Where: `Welded` or `MuJoCo` (`simulation.simulator`).
         problem, plan: What was tracked (`PlanningProblem`, `Plan`).
         controller: The `WholeBodyController` (or `TSIDController`).
         log: The `SimulationLog`.
@@ -56,8 +71,8 @@ class ClosedLoopRun:
     """
 
     scenario: str
-    formulation: str
-    torque_limits: bool
+    choice: Tracking | MPC | TSIDPeer
+    simulator: Simulator
     problem: PlanningProblem
     plan: Plan
     controller: WholeBodyController | TSIDController
@@ -67,28 +82,25 @@ class ClosedLoopRun:
 
     @property
     def label(self) -> str:
-        """E.g. ``"wcm"``, ``"forces"``, ``"forces + torque limits"``."""
-        return self.formulation + (" + torque limits" if self.torque_limits else "")
+        """E.g. ``"wcm"``, ``"forces"``, ``"forces + torque limits"``, ``"tsid"``."""
+        if isinstance(self.choice, TSIDPeer):
+            return self.choice.name
+        return self.choice.contact_model.label
 
 
-def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False, duration: float | None = None):
+def prepare(scenario: Scenario, knots: int = 20, log=None, with_visuals: bool = False, duration: float | None = None,
+            robot: str = "talos"):
     """The scenario's planning problem and its CoM plan: (problem, plan).
 
     `duration`: each phase's seconds, where the scenario does not give its own (None: the
-    default, `scenario_plan.PHASE_DURATION`).
+    default, `scenario_plan.PHASE_DURATION`); `robot`: the robot's name.
     """
     from ..planning.com_planner import PlannerOptions
     from .scenario_plan import PHASE_DURATION, planning_problem
 
-    problem = planning_problem(name, PHASE_DURATION if duration is None else duration, with_visuals=with_visuals)
+    problem = planning_problem(scenario, PHASE_DURATION if duration is None else duration, with_visuals, robot)
     plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
     return problem, plan
-
-
-#: What gives the whole-body QP its CoM: the tracked reference, or a receding-horizon re-plan of it.
-CONTROLLERS = ("tracking", "mpc")
-#: The closed-loop simulators: welded contacts in Pinocchio, or MuJoCo's own contact and friction.
-SIMULATORS = ("pinocchio", "mujoco")
 
 
 def rehearsed_reference(problem, plan, log=None):
@@ -107,87 +119,52 @@ def rehearsed_reference(problem, plan, log=None):
     return RehearsedReference(robot, stances, plan, rehearsal), rehearsal
 
 
-def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
-                    duration: float | None = None, simulator: str = "pinocchio", motor_limits: bool = False,
-                    cone: str = "elliptic", friction_scale: float = 1.0, reference: str = "direct",
-                    log=None, disturbances=None, controller: str = "tracking", mpc_formulation: str = "wcm",
-                    mpc_settings=None, start=None, rehearsed=None) -> ClosedLoopRun:
-    """Simulate a controller along `plan` from the first stance.
+def run_closed_loop(problem, plan, controller: Tracking | MPC | TSIDPeer = DEFAULT_CONTROLLER,
+                    simulator: Simulator = DEFAULT_SIMULATOR, reference: ReferenceMode = ReferenceMode.DIRECT,
+                    span: SimulationSpan | None = None, progress=None, log=None, rehearsed=None) -> ClosedLoopRun:
+    """Simulate a controller along `plan` from the first stance (or `span.start`).
 
     Args:
         problem: The `PlanningProblem`.
         plan: The `Plan` to track.
-        formulation: ``"wcm"`` or ``"forces"`` (`WholeBodyController`), or ``"tsid"`` (TSID
-            itself, `peers.TSIDController`; needs TSID's environment, and no torque limits).
-        torque_limits: The force-variable controller keeps its torques within the URDF's limits.
+        controller: `Tracking` (the reference's CoM), `MPC` (re-planned by the receding-horizon
+            planner) or `TSIDPeer` (TSID itself; needs TSID's environment), each with its contacts.
+        simulator: `Welded` or `MuJoCo`, each with its settings (`simulation.simulator`).
+        reference: What is tracked (`ReferenceMode`).
+        span: How long, from which state, under which disturbances (None: the whole plan from
+            rest, undisturbed).
         progress: Called with the fraction done.
-        duration: Seconds (default: the whole plan).
-        simulator: ``"pinocchio"`` (`simulation.welded.simulate`) or ``"mujoco"``
-            (`simulation.mujoco_sim.simulate_mujoco`).
-        motor_limits: The simulated motors saturate at the URDF's efforts (the controller is not
-            told: see `torque_limits` for one that plans within them).
-        cone: MuJoCo's friction cone (`mujoco_model`).
-        friction_scale: MuJoCo's μ times this.
-        reference: ``"direct"`` (`MotionReference`, the controller's default tasks) or
-            ``"rehearsed"`` (`rehearsed_reference`, tracked with `REHEARSED_TASKS`).
         log: Called with progress lines (the rehearsal's).
-        disturbances: `simulation.disturbances.Disturbances` (pushes, model error, noise, delay)
-            for the simulated world; None: none.
-        controller: ``"tracking"`` (the reference's CoM) or ``"mpc"`` (re-planned every 40 ms by
-            the receding-horizon planner, `planning.receding_horizon`).
-        mpc_formulation: The MPC's contacts: ``"wcm"`` or ``"forces"`` (the baseline).
-        mpc_settings: Its `HorizonSettings` (None: the defaults).
-        start: None, or (t, q, v): the simulation starts from this state at t (`simulate`).
         rehearsed: (`RehearsedReference`, `Rehearsal`) already made for this plan (a sweep
-            reuses one; None: rehearsed here when `reference` is ``"rehearsed"``).
+            reuses one; None: rehearsed here when `reference` is `ReferenceMode.REHEARSED`).
 
     Raises:
-        InvalidArgument: An unknown simulator or reference, or an option the simulator does not have.
+        InvalidArgument: A controller, simulator or reference that is not one of their values.
     """
-    if simulator not in SIMULATORS:
-        raise InvalidArgument(f"simulator must be one of {list(SIMULATORS)}, got {simulator!r}")
-    if simulator == "pinocchio" and (cone != "elliptic" or friction_scale != 1.0):
-        raise InvalidArgument("cone and friction_scale are MuJoCo's: use simulator='mujoco'")
-    if reference not in REFERENCES:
-        raise InvalidArgument(f"reference must be one of {list(REFERENCES)}, got {reference!r}")
-    if controller not in CONTROLLERS:
-        raise InvalidArgument(f"controller must be one of {list(CONTROLLERS)}, got {controller!r}")
-    if controller == "mpc" and formulation == "tsid":
-        raise InvalidArgument("the MPC feeds this project's whole-body QP: use formulation 'wcm' or 'forces'")
+    if not isinstance(controller, (Tracking, MPC, TSIDPeer)):
+        raise InvalidArgument(f"controller must be Tracking, MPC or TSIDPeer, got {controller!r}")
+    if not isinstance(simulator, Simulator):
+        raise InvalidArgument(f"simulator must be Welded or MuJoCo, got {simulator!r}")
+    if not isinstance(reference, ReferenceMode):
+        raise InvalidArgument(f"reference must be a ReferenceMode, got {reference!r}")
     robot = problem.robot
     stances = [r.stance for r in problem.results]
     contact_sets = [r.contact_set for r in problem.results]
-    if formulation == "tsid" and torque_limits:
-        raise InvalidArgument("the TSID peer runs without torque limits, as the WCM controller")
     rehearsal, settings = None, None
-    if reference == "rehearsed":
+    if reference is ReferenceMode.REHEARSED:
         tracked, rehearsal = rehearsed if rehearsed is not None else rehearsed_reference(problem, plan, log)
         settings = REHEARSED_TASKS
     else:
         tracked = MotionReference(robot, stances, plan)
-    mpc = mpc_formulation if controller == "mpc" else None
-    if formulation == "tsid":
-        controller = TSIDController(robot, tracked, contact_sets, settings=settings)
-    else:
-        controller = WholeBodyController(robot, tracked, contact_sets, formulation, torque_limits, settings=settings, mpc=mpc,
-                                         mpc_settings=mpc_settings)
+    built = controller.build(robot, tracked, contact_sets, settings)
     t = time.perf_counter()
     try:
-        names = [p.name for p in problem.phases]
-        if simulator == "mujoco":
-            from ..simulation.mujoco_sim import simulate_mujoco
-
-            sim_log = simulate_mujoco(robot, controller, tracked, contact_sets, problem.scene, problem.wcms, names,
-                                      duration, progress, torque_limits_on=motor_limits, cone=cone,
-                                      friction_scale=friction_scale, disturbances=disturbances, start=start)
-        else:
-            sim_log = simulate(robot, controller, tracked, contact_sets, problem.wcms, names, duration, progress,
-                               motor_limits=motor_limits, disturbances=disturbances, start=start)
+        loop = LoopSetup(robot, built, tracked, contact_sets, problem.scene, problem.wcms, [p.name for p in problem.phases])
+        sim_log = simulator.simulate(loop, span or SimulationSpan(), progress)
     finally:
-        if formulation == "tsid":
-            controller.close()
-    return ClosedLoopRun(problem.name, formulation, torque_limits, problem, plan, controller, sim_log, time.perf_counter() - t,
-                         rehearsal)
+        if isinstance(controller, TSIDPeer):
+            built.close()
+    return ClosedLoopRun(problem.name, controller, simulator, problem, plan, built, sim_log, time.perf_counter() - t, rehearsal)
 
 
 def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: ContactPoints | None = None) -> float:

@@ -1,6 +1,6 @@
 """One scenario end to end: stances, CoM plan, whole-body control in simulation, page, plots.
 
-`motion_demo("wall-top", "replay")` writes into the folder
+`motion_demo(scenario("wall-top"), "replay")` writes into the folder
 - ``wall-top-plan.png``: the CoM plan (`plot.plot_plan`);
 - ``wall-top-control.png``: CoM tracking, WCM and contact margins, torque ratios (`plot.plot_runs`);
 - ``wall-top-motion.html``: the simulated motion (`robots.motion_replay.motion_page`);
@@ -14,36 +14,40 @@ from pathlib import Path
 
 import numpy as np
 
+from mcwcm.robots.scenarios import Scenario
+
 from ..planning.verification import verify_plan
-from .closed_loop import prepare, run_closed_loop, torque_answer
+from .closed_loop import ReferenceMode, torque_answer
+from .experiment import Experiment
 from .plot import plot_plan, plot_runs
-from .scenario_plan import plan_report
+from .scenario_plan import PHASE_DURATION, plan_report
 
 
-def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
+def motion_demo(chosen: Scenario, out_dir, log=None, progress=None) -> dict:
     """Run the scenario end to end and write its page and plots (see the module docstring).
 
+    The run is `demo_experiment(chosen)`: the WCM controller tracking the plan directly, welded.
+
     Args:
-        name: A scenario of the registry (`mcwcm.robots.scenarios`).
+        chosen: The `Scenario`.
         out_dir: The output folder (made if missing).
         log: Called with progress lines (None: silent).
         progress: Called with the simulation's fraction done (None: silent).
     """
-    from mcwcm.robots.scenarios import scenario
-
     from ..simulation.log import DT
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = log or (lambda line: None)
-    chosen = scenario(name)
     label = chosen.name  # a scenario file's own name: what its output files are called
-    problem, plan = prepare(name, log=log, with_visuals=True)
+    experiment = demo_experiment(chosen)
+    prepared = experiment.prepare(log=log, with_visuals=True)
+    problem, plan = prepared.problem, prepared.plan
     check = verify_plan(plan, problem.phases, problem.mass)
     report = {"plan": plan_report(problem, plan, check)}
     plot_plan(plan, [p.name for p in problem.phases], out / f"{label}-plan.png", title=f"{label} CoM plan")
     say(f"closed loop: {label}, {plan.durations.sum():.1f} s at {1 / DT:.0f} Hz")
-    run = run_closed_loop(problem, plan, progress=progress)
+    run = experiment.run(prepared, progress=progress).run
     report["closed_loop"] = run.log.summary()
     report["closed_loop"]["wall_s"] = run.wall_s
     report["torques"] = torque_answer(run)
@@ -54,6 +58,11 @@ def motion_demo(name: str, out_dir, log=None, progress=None) -> dict:
     report["files"] = {"motion_page": str(page), "plan_plot": str(out / f"{label}-plan.png"),
                        "control_plot": str(out / f"{label}-control.png")}
     return report
+
+
+def demo_experiment(chosen: Scenario) -> Experiment:
+    """The demo's run of a scenario: the WCM controller tracking the plan directly (1 s phases), welded."""
+    return Experiment(chosen, reference=ReferenceMode.DIRECT, phase_duration=PHASE_DURATION)
 
 
 def run_page(run, path, camera_offset) -> int:

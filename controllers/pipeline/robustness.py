@@ -1,12 +1,12 @@
 """How much disturbance a scenario's closed loop survives: a sweep of simulations on Dask.
 
-`sweep("wall-top", ...)` measures, for each controller (the fixed-plan tracker and the MPC) in
-one simulator:
+`sweep([Experiment(scenario("wall-top"), controller=Tracking()), Experiment(..., controller=MPC())])`
+measures, for each experiment (its controller, its simulator; the sweep adds the disturbances):
 
 - **pushes**, per phase and direction: the largest force on the pelvis, `SweepSettings.push_duration`
   long and starting `push_after` seconds into the phase, that the run survives, by bisection on
   the magnitude between 0 and `push_max` (to `push_max / 2^bisections`). Each push run starts from
-  the undisturbed run's state at the phase's start (`closed_loop.run_closed_loop(start=...)`) and
+  the undisturbed run's state at the phase's start (`Experiment.run(start=...)`) and
   ends `settle` seconds after the push;
 - **mass error**: the smallest and largest scale of the simulated robot's masses and inertias
   (`ModelError.mass_scale`) the whole motion survives, by bisection within `mass_range`;
@@ -17,8 +17,9 @@ A run survives (`survived`) when it neither stops nor falls, its CoM stays withi
 `SimulationLog.com_reference`), and, welded (where nothing can slip or fall), no
 surface's wrench leaves its cone by more than `WELDED_MARGIN` of the weight.
 
-Every simulation is one Dask task (`run_case`), on a local cluster by default or on the cluster
-at `scheduler`. Each worker prepares a scenario once (plan, stances, rehearsal) and keeps it.
+Every simulation is one Dask task (`run_case` of a `SweepCase`, which holds its `Experiment` as
+it is), on a local cluster by default or on the cluster at `scheduler`. Each worker prepares a
+motion once (plan, stances, rehearsal: `Experiment.prepare`) and keeps it.
 Results are appended to ``DIR/robustness.jsonl`` as they finish, one JSON object per
 simulation; a sweep started again with the same settings reads that file first and runs only
 what is missing, so an interrupted sweep resumes. The summary goes to ``DIR/robustness.json``
@@ -27,17 +28,21 @@ and a bar chart to ``DIR/robustness.png``.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 import time
 from dataclasses import asdict, dataclass, field
-from functools import lru_cache
+from enum import Enum
 from pathlib import Path
 
 import numpy as np
 
 from mcwcm.benchmark import machine
 from mcwcm.exceptions import InvalidArgument, MissingDependency
+
+from ..simulation.disturbances import Disturbances, ModelError, Push, Sensing
+from .experiment import Experiment, Prepared
 
 #: Welded contacts hold any wrench; a surface whose wrench leaves its cone by more than this share
 #: of the weight would have slipped or lifted off (the undisturbed wall top in MuJoCo reaches
@@ -46,7 +51,9 @@ WELDED_MARGIN = 0.25
 #: The directions pushes are swept along (world frame, horizontal: the scenarios' supports carry
 #: vertical loads by design).
 DIRECTIONS = {"+x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "+y": (0.0, 1.0, 0.0), "-y": (0.0, -1.0, 0.0)}
-CONTROLLERS = ("tracking", "mpc")
+#: Motions a worker keeps prepared (plan, stances, rehearsal): a sweep runs one scenario with a
+#: few controllers, and each preparation holds the robot's model and a rehearsal (tens of MB).
+PREPARED_KEPT = 4
 
 
 @dataclass(frozen=True)
@@ -85,8 +92,8 @@ class SweepSettings:
         return cls(bisections=3, directions=("+x", "+y"), mass_bisections=2, noise_levels=(1e-3, 1e-2))
 
 
-def survived(log) -> tuple[bool, str]:
-    """(whether the run survived, why not) — see the module docstring."""
+def survived(log, can_slip: bool) -> tuple[bool, str]:
+    """(whether the run survived, why not) — see the module docstring; `can_slip`: the simulator's."""
     from ..simulation.mujoco_sim import FALL_DISTANCE
 
     if log.fell is not None:
@@ -96,7 +103,7 @@ def survived(log) -> tuple[bool, str]:
     worst = float(log.tracking_error.max()) if len(log.times) else 0.0
     if worst > FALL_DISTANCE:
         return False, f"the CoM went {worst * 1e3:.0f} mm from its reference"
-    if log.simulator == "pinocchio" and len(log.times):
+    if not can_slip and len(log.times):
         margin = float(np.min(log.contact_margin))
         if margin < -WELDED_MARGIN:
             return False, f"a welded surface needed {-margin:.2f} of the weight beyond its cone"
@@ -105,49 +112,97 @@ def survived(log) -> tuple[bool, str]:
 
 # ---- one simulation, on a worker ----------------------------------------------------------------
 
-@lru_cache(maxsize=4)
-def _prepared(scenario: str, phase_duration: float):
-    """The scenario's problem, plan and rehearsal (once per worker process)."""
-    from .closed_loop import prepare, rehearsed_reference
+class CaseKind(Enum):
+    """What one simulation of the sweep disturbs."""
 
-    problem, plan = prepare(scenario, duration=phase_duration, log=lambda line: None)
-    return problem, plan, rehearsed_reference(problem, plan)
+    NONE = "none"
+    PUSH = "push"
+    MASS = "mass"
+    NOISE = "noise"
 
 
-def run_case(case: dict) -> dict:
-    """One simulation of the sweep: `case` as `cases` makes it; returns it with its outcome.
+@dataclass(frozen=True, eq=False)
+class SweepCase:
+    """One simulation of the sweep: an experiment with one disturbance, and where it starts and ends.
 
-    Runs on a Dask worker (or anywhere): everything it needs is in `case` (the start state as
-    lists of numbers).
+    Attributes:
+        experiment: The `Experiment`, its disturbances those of this case (`disturbed`).
+        kind: What is disturbed; value: how much (N for a push, the mass scale, σ_q).
+        phase, direction: A push's phase (from 0) and direction (a key of `DIRECTIONS`).
+        start: None, or (t, [q], [v]) as lists: the state the run starts from.
+        until: Seconds the run ends at (None: the plan's end).
+        want_starts: Report the state at each phase's start (the undisturbed run).
     """
-    from ..simulation.disturbances import Disturbances, ModelError, Push, Sensing
-    from .closed_loop import run_closed_loop
 
-    problem, plan, rehearsed = _prepared(case["scenario"], case["phase_duration"])
+    experiment: Experiment
+    kind: CaseKind
+    value: float
+    phase: int | None = None
+    direction: str | None = None
+    start: tuple | None = None
+    until: float | None = None
+    want_starts: bool = False
+
+    def fields(self) -> dict:
+        """The case as plain data (what its JSON line records, and what keys it)."""
+        e = self.experiment
+        return {"scenario": e.scenario.source, "simulator": e.simulator.name, "controller": e.controller.name,
+                "phase_duration": e.phase_duration, "kind": self.kind.value, "value": self.value,
+                **({} if self.phase is None else {"phase": self.phase, "direction": self.direction}),
+                **({} if self.kind is not CaseKind.PUSH else {"push_time": e.disturbances.pushes[0].time,
+                                                              "push_duration": e.disturbances.pushes[0].duration}),
+                **({} if self.until is None else {"until": self.until})}
+
+    def key(self) -> str:
+        """What identifies the case in ``robustness.jsonl`` (its fields, sorted)."""
+        return json.dumps(self.fields(), sort_keys=True)
+
+
+def disturbed(experiment: Experiment, kind: CaseKind, value: float, push: tuple | None = None) -> Experiment:
+    """The experiment with the case's one disturbance: a push (`push` = (time, direction, duration)),
+    a mass scale, or noise σ_q (σ_v = 10 σ_q, seeded)."""
     pushes, model, sensing = (), ModelError(), Sensing()
-    if case["kind"] == "push":
-        force = case["value"] * np.asarray(DIRECTIONS[case["direction"]])
-        pushes = (Push(case["push_time"], tuple(force), case["push_duration"]),)
-    elif case["kind"] == "mass":
-        model = ModelError(mass_scale=case["value"])
-    elif case["kind"] == "noise":
-        sensing = Sensing(sigma_q=case["value"], sigma_v=10.0 * case["value"], seed=1)
-    start = None if case.get("start") is None else (case["start"][0], np.array(case["start"][1]), np.array(case["start"][2]))
+    if kind is CaseKind.PUSH:
+        t, direction, duration = push
+        pushes = (Push(t, tuple(value * np.asarray(DIRECTIONS[direction])), duration),)
+    elif kind is CaseKind.MASS:
+        model = ModelError(mass_scale=value)
+    elif kind is CaseKind.NOISE:
+        sensing = Sensing(sigma_q=value, sigma_v=10.0 * value, seed=1)
+    return dataclasses.replace(experiment, disturbances=Disturbances(pushes, model, sensing))
+
+
+_PREPARED: dict = {}
+
+
+def _prepared(experiment: Experiment) -> Prepared:
+    """The experiment's motion prepared once per worker process (what `Experiment.prepare` makes
+    depends on the scenario, the robot, the reference, the phases' seconds and the knots only)."""
+    e = experiment
+    key = (e.scenario.source, e.robot, e.reference, e.phase_duration, e.knots)
+    if key not in _PREPARED:
+        if len(_PREPARED) >= PREPARED_KEPT:
+            _PREPARED.pop(next(iter(_PREPARED)))
+        _PREPARED[key] = e.prepare(log=lambda line: None)
+    return _PREPARED[key]
+
+
+def run_case(case: SweepCase) -> dict:
+    """One simulation of the sweep; returns its fields with its outcome (runs on a Dask worker, or anywhere)."""
+    start = None if case.start is None else (case.start[0], np.array(case.start[1]), np.array(case.start[2]))
     t0 = time.perf_counter()
-    run = run_closed_loop(problem, plan, simulator=case["simulator"], reference="rehearsed", controller=case["controller"],
-                          disturbances=Disturbances(pushes, model, sensing), start=start, duration=case.get("until"),
-                          rehearsed=rehearsed)
-    ok, why = survived(run.log)
-    s = run.log.summary()
-    out = {k: v for k, v in case.items() if k != "start"}
+    result = case.experiment.run(_prepared(case.experiment), start=start, until=case.until)
+    log, plan = result.run.log, result.run.plan
+    ok, why = survived(log, case.experiment.simulator.can_slip)
+    s = log.summary()
+    out = case.fields()
     out.update({"survived": ok, "why": why, "tracking_max_mm": 1e3 * s["tracking_error_max_m"],
                 "contact_margin_min": s["contact_margin_min"], "qp_failures": s["qp_failures"],
                 "softened_ticks": s["softened_ticks"], "simulated_s": s["duration_s"], "wall_s": time.perf_counter() - t0})
-    mpc = run.controller.mpc
-    if mpc is not None and mpc.solve_s:
-        out["mpc_solve_ms"] = {"median": 1e3 * float(np.median(mpc.solve_s)), "p95": 1e3 * float(np.percentile(mpc.solve_s, 95))}
-    if case.get("want_starts"):
-        log = run.log
+    mpc = result.timings.mpc
+    if mpc is not None and mpc.replans:
+        out["mpc_solve_ms"] = {"median": mpc.median, "p95": mpc.p95}
+    if case.want_starts:
         starts = []
         for k in range(len(plan.durations)):
             i = int(np.searchsorted(log.times, float(np.concatenate([[0.0], plan.phase_ends])[k]) - 1e-9))
@@ -191,10 +246,6 @@ class _Bisection:
         self.done = self.steps <= 0
 
 
-def _key(case: dict) -> str:
-    return json.dumps({k: case[k] for k in sorted(case) if k not in ("start", "want_starts")}, sort_keys=True)
-
-
 class _Runner:
     """Submits cases to Dask, reads and appends the JSON lines, counts progress."""
 
@@ -210,14 +261,14 @@ class _Runner:
                 self.done[row["key"]] = row
         self.ran = 0
 
-    def run(self, cases: list[dict]) -> list[dict]:
+    def run(self, cases: list[SweepCase]) -> list[dict]:
         """Every case's result, in order: from the file where it is there, else simulated."""
         from distributed import as_completed
 
         results: dict = {}
         todo = []
         for i, case in enumerate(cases):
-            key = _key(case)
+            key = case.key()
             if key in self.done:
                 results[i] = self.done[key]
             else:
@@ -235,36 +286,32 @@ class _Runner:
         return [results[i] for i in range(len(cases))]
 
 
-def sweep(scenario: str, simulator: str = "pinocchio", controllers=CONTROLLERS, settings: SweepSettings | None = None,
-          out_dir="robustness", scheduler: str | None = None, workers: int = 2, log=None) -> dict:
+def sweep(experiments: list[Experiment], settings: SweepSettings | None = None, out_dir="robustness",
+          scheduler: str | None = None, workers: int = 2, log=None) -> dict:
     """Run the sweep (module docstring) and write its files; returns the summary.
 
     Args:
-        scenario: A scenario name or file.
-        simulator: ``"pinocchio"`` or ``"mujoco"``.
-        controllers: Any of ``"tracking"``, ``"mpc"``.
+        experiments: One per controller swept, all of one scenario and simulator, undisturbed
+            (the sweep adds each case's disturbance); their phase duration is `settings`'.
         settings: `SweepSettings` (None: the defaults).
         out_dir: Where ``robustness.jsonl``, ``robustness.json`` and ``robustness.png`` go.
         scheduler: A Dask scheduler's address (None: a local cluster of `workers` processes).
         workers: The local cluster's worker processes, one thread each.
         log: Called with progress lines (None: stderr).
+
+    Raises:
+        InvalidArgument: No experiment, experiments of different scenarios or simulators, a
+            disturbed one, two of one controller, or an unknown direction.
     """
     try:
         from distributed import Client, LocalCluster
     except ImportError:
         raise MissingDependency("the robustness sweep runs on Dask: pip install 'dask[distributed]'") from None
-    from mcwcm.robots.scenarios import scenario as find_scenario
-
-    for c in controllers:
-        if c not in CONTROLLERS:
-            raise InvalidArgument(f"controller must be one of {list(CONTROLLERS)}, got {c!r}")
-    if simulator not in ("pinocchio", "mujoco"):
-        raise InvalidArgument(f"simulator must be 'pinocchio' or 'mujoco', got {simulator!r}")
     settings = settings or SweepSettings()
-    for d in settings.directions:
-        if d not in DIRECTIONS:
-            raise InvalidArgument(f"direction must be one of {list(DIRECTIONS)}, got {d!r}")
-    name = find_scenario(scenario).name
+    _check_sweep(experiments, settings)
+    experiments = [dataclasses.replace(e, phase_duration=settings.phase_duration) for e in experiments]
+    first = experiments[0]
+    name, simulator = first.scenario.name, first.simulator.name
     say = log or (lambda line: sys.stderr.write(line + "\n"))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -279,11 +326,10 @@ def sweep(scenario: str, simulator: str = "pinocchio", controllers=CONTROLLERS, 
         say(f"robustness of {name} in {simulator}: Dask at {client.scheduler.address}, "
             f"{len(client.scheduler_info()['workers'])} workers")
         runner = _Runner(client, out / "robustness.jsonl", _progress_line(say))
-        base = {"scenario": scenario, "simulator": simulator, "phase_duration": settings.phase_duration}
         summary = {"scenario": name, "simulator": simulator, "settings": asdict(settings), "machine": machine(),
                    "controllers": {}}
-        for controller in controllers:
-            summary["controllers"][controller] = _sweep_controller(runner, {**base, "controller": controller}, settings)
+        for e in experiments:
+            summary["controllers"][e.controller.name] = _sweep_controller(runner, e, settings)
         summary["wall_s"] = time.perf_counter() - started
         summary["simulations_run"] = runner.ran
     finally:
@@ -295,8 +341,28 @@ def sweep(scenario: str, simulator: str = "pinocchio", controllers=CONTROLLERS, 
     return summary
 
 
-def _sweep_controller(runner: _Runner, base: dict, s: SweepSettings) -> dict:
-    nominal = runner.run([{**base, "kind": "none", "value": 0.0, "want_starts": True}])[0]
+def _check_sweep(experiments, settings: SweepSettings) -> None:
+    if not experiments:
+        raise InvalidArgument("experiments must hold at least one Experiment")
+    for i, e in enumerate(experiments):
+        if not isinstance(e, Experiment):
+            raise InvalidArgument(f"experiments[{i}] must be an Experiment, got {type(e).__name__}")
+        if not e.disturbances.none:
+            raise InvalidArgument(f"experiments[{i}] is disturbed: the sweep adds its own disturbances")
+    first = experiments[0]
+    if len({(e.scenario.source, e.simulator) for e in experiments}) > 1:
+        raise InvalidArgument("experiments must share one scenario and one simulator (one sweep per pair)")
+    names = [e.controller.name for e in experiments]
+    if len(set(names)) < len(names):
+        raise InvalidArgument(f"experiments name a controller twice: {names}")
+    for d in settings.directions:
+        if d not in DIRECTIONS:
+            raise InvalidArgument(f"direction must be one of {list(DIRECTIONS)}, got {d!r}")
+    del first
+
+
+def _sweep_controller(runner: _Runner, base: Experiment, s: SweepSettings) -> dict:
+    nominal = runner.run([SweepCase(base, CaseKind.NONE, 0.0, want_starts=True)])[0]
     starts = nominal.get("starts") or []
     phases = len(starts)
     bisections = {}
@@ -304,26 +370,26 @@ def _sweep_controller(runner: _Runner, base: dict, s: SweepSettings) -> dict:
         if starts[k] is None or (s.phases is not None and k not in s.phases):
             continue
         for d in s.directions:
-            bisections[("push", k, d)] = _Bisection(0.0, s.push_max, s.bisections)
+            bisections[(CaseKind.PUSH, k, d)] = _Bisection(0.0, s.push_max, s.bisections)
     if s.mass_bisections:
-        bisections[("mass", "low")] = _Bisection(0.0, 1.0 - s.mass_range[0], s.mass_bisections)
-        bisections[("mass", "high")] = _Bisection(0.0, s.mass_range[1] - 1.0, s.mass_bisections)
-    ends = np.cumsum([base["phase_duration"]] * phases)
+        bisections[(CaseKind.MASS, -1)] = _Bisection(0.0, 1.0 - s.mass_range[0], s.mass_bisections)
+        bisections[(CaseKind.MASS, 1)] = _Bisection(0.0, s.mass_range[1] - 1.0, s.mass_bisections)
+    ends = np.cumsum([base.phase_duration] * phases)
     while True:
         batch, owners = [], []
         for key, b in bisections.items():
             value = b.next_value()
             if value is None:
                 continue
-            if key[0] == "push":
+            if key[0] is CaseKind.PUSH:
                 k = key[1]
                 t_push = float(starts[k][0]) + s.push_after
-                case = {**base, "kind": "push", "phase": k, "direction": key[2], "value": value, "push_time": t_push,
-                        "push_duration": s.push_duration, "until": min(float(ends[-1]), t_push + s.push_duration + s.settle),
-                        "start": starts[k]}
+                pushed = disturbed(base, CaseKind.PUSH, value, (t_push, key[2], s.push_duration))
+                case = SweepCase(pushed, CaseKind.PUSH, value, k, key[2], tuple(starts[k]),
+                                 min(float(ends[-1]), t_push + s.push_duration + s.settle))
             else:
-                scale = 1.0 - value if key[1] == "low" else 1.0 + value
-                case = {**base, "kind": "mass", "value": round(scale, 6)}
+                scale = round(1.0 + key[1] * value, 6)
+                case = SweepCase(disturbed(base, CaseKind.MASS, scale), CaseKind.MASS, scale)
             batch.append(case)
             owners.append((key, value))
         if not batch:
@@ -331,16 +397,16 @@ def _sweep_controller(runner: _Runner, base: dict, s: SweepSettings) -> dict:
         for (key, value), row in zip(owners, runner.run(batch), strict=True):
             bisections[key].record(value, row["survived"])
             bisections[key].results.append(row)
-    noise = runner.run([{**base, "kind": "noise", "value": level} for level in s.noise_levels])
+    noise = runner.run([SweepCase(disturbed(base, CaseKind.NOISE, level), CaseKind.NOISE, level) for level in s.noise_levels])
     pushes = []
     for (kind, *rest), b in bisections.items():
-        if kind != "push":
+        if kind is not CaseKind.PUSH:
             continue
         k, d = rest
         pushes.append({"phase": k, "direction": d, "largest_survived_N": b.low, "first_failed_N": b.failed,
                        "impulse_Ns": b.low * s.push_duration,
                        "why_failed": next((r["why"] for r in b.results if not r["survived"] and r["value"] == b.failed), None)})
-    low, high = bisections.get(("mass", "low")), bisections.get(("mass", "high"))
+    low, high = bisections.get((CaseKind.MASS, -1)), bisections.get((CaseKind.MASS, 1))
     survived_noise = [r["value"] for r in noise if r["survived"]]
     solve = [r["mpc_solve_ms"]["median"] for rows in [b.results for b in bisections.values()] for r in rows if "mpc_solve_ms" in r]
     return {"nominal": {k: nominal.get(k) for k in ("survived", "why", "tracking_max_mm", "qp_failures", "softened_ticks")},
@@ -355,7 +421,7 @@ def _sweep_controller(runner: _Runner, base: dict, s: SweepSettings) -> dict:
 
 def _progress_line(say):
     def show(n: int, row: dict) -> None:
-        what = (f"phase {row['phase']} {row['direction']} {row['value']:.0f} N" if row["kind"] == "push"
+        what = (f"phase {row['phase']} {row['direction']} {row['value']:.0f} N" if "direction" in row
                 else f"{row['kind']} {row['value']:g}")
         say(f"  [{n:4d}] {row['controller']:<8} {what:<24} {'survived' if row['survived'] else 'failed: ' + row['why'][:70]}")
     return show

@@ -15,6 +15,7 @@ import numpy as np
 from mcwcm.phases import ContactPhase
 from mcwcm.robots.robot import Robot
 from mcwcm.robots.scenario import PhaseResult, contacts_json
+from mcwcm.robots.scenarios import Scenario
 from mcwcm.robots.scene import Scene
 from mcwcm.robots.stance import Stance
 from mcwcm.wcm import WCM
@@ -78,22 +79,23 @@ class PlanningProblem:
                           regions=self.regions, options=options, formulation=formulation)
 
 
-def planning_problem(name: str, duration: float = PHASE_DURATION, with_visuals: bool = False) -> PlanningProblem:
+def planning_problem(chosen: Scenario, duration: float = PHASE_DURATION, with_visuals: bool = False,
+                     robot: str = "talos") -> PlanningProblem:
     """Solve the scenario's stances and build its planning problem (see the module docstring).
 
     `duration` is each phase's, seconds, unless the phase gives its own; `with_visuals` loads the
-    robot's visual meshes too (for a replay page).
+    robot's visual meshes too (for a replay page); `robot` names the robot (`robots.robot_names`).
     """
     from mcwcm.robots.report import solve_scenario
 
-    robot, scene, results = solve_scenario(name, runs=0, with_visuals=with_visuals)  # no timings, no cdd
+    robot, scene, results = solve_scenario(chosen, runs=0, with_visuals=with_visuals, robot=robot)  # no timings, no cdd
     phases, stances = [r.phase for r in results], [r.stance for r in results]
     contact_phases = tuple(ContactPhase(duration if p.duration is None else p.duration, r.contact_set, p.name)
                            for p, r in zip(phases, results, strict=True))
     coms = np.array([s.com for s in stances])
     switches = switch_stances(robot, scene, phases, stances)
     regions = com_regions(coms, [None if s is None else s.com for s in switches])
-    return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
+    return PlanningProblem(chosen.name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
 
 
 def reach_checks(problem: PlanningProblem, plan: Plan, knots=None) -> list[KnotReach]:
@@ -184,12 +186,12 @@ def _finite(x: float):
     return None if not np.isfinite(x) else float(x)
 
 
-def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reach: bool = True) -> dict:
+def run_plan(chosen: Scenario, knots: int = 20, plot: str | None = None, log=None, reach: bool = True) -> dict:
     """Plan a scenario, verify it by the LP (and, with `reach`, every knot by IK), optionally plot it.
 
     Returns the plan's JSON report (`plan_report`).
     """
-    problem = planning_problem(name)
+    problem = planning_problem(chosen)
     planner = problem.planner(PlannerOptions(knots_per_phase=knots))
     reached = reachable_plan(problem, planner, log) if reach else None
     plan = planner.solve(log=log) if reached is None else reached.plan
@@ -198,7 +200,7 @@ def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reac
     if plot:
         from .plot import plot_plan
 
-        plot_plan(plan, [p.name for p in problem.phases], plot, title=f"{name} CoM plan")
+        plot_plan(plan, [p.name for p in problem.phases], plot, title=f"{chosen.name} CoM plan")
         report["plot"] = plot
     return report
 

@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from enum import Enum
 from pathlib import Path
 
 import numpy as np
@@ -63,8 +64,11 @@ SURFACE_BOX_DEPTH = 0.02
 #: The radius of an edge surface's capsule, metres: small against the foot, large against the
 #: penetration depth.
 EDGE_RADIUS = 0.004
-#: The friction cones MuJoCo offers.
-CONES = ("pyramidal", "elliptic")
+class FrictionCone(Enum):
+    """The friction cones MuJoCo offers: the exact Coulomb cone, or MuJoCo's pyramid (condim 3)."""
+
+    ELLIPTIC = "elliptic"
+    PYRAMIDAL = "pyramidal"
 #: MuJoCo's soft friction lets a contact under a tangential load creep (about 15 mm/s here for a
 #: foot on the wall top's incline, measured with no noslip pass) where Coulomb friction holds it
 #: still. The noslip pass re-solves the friction forces without softness: inside the cone
@@ -145,42 +149,43 @@ class MujocoModel:
         state_map: The `StateMap` to and from Pinocchio's state.
         surface_geoms: Robot surface name -> its geom id (the box or capsule that touches).
         block_geoms: Scene block name -> its geom id.
-        torque_limits: Whether the motors are limited to the URDF's efforts.
-        cone: ``"elliptic"`` or ``"pyramidal"``.
+        motor_limits: Whether the motors are limited to the URDF's efforts.
+        cone: The `FrictionCone`.
     """
 
     model: object
     state_map: StateMap
     surface_geoms: dict
     block_geoms: dict
-    torque_limits: bool
-    cone: str
+    motor_limits: bool
+    cone: FrictionCone
 
     def data(self):
         """A fresh `mujoco.MjData` for this model."""
         return _mujoco().MjData(self.model)
 
 
-def build_model(robot, scene, torque_limits: bool = False, cone: str = "elliptic", friction_scale: float = 1.0) -> MujocoModel:
+def build_model(robot, scene, motor_limits: bool = False, cone: FrictionCone = FrictionCone.ELLIPTIC,
+                friction_scale: float = 1.0) -> MujocoModel:
     """The MuJoCo model of `robot` (built from `robot.urdf`) standing in `scene` (see the module docstring).
 
     Args:
         robot: The `Robot` (its `urdf` names the file; ``package://`` paths are resolved against
             the nearest folder above it that holds them).
         scene: The `Scene`: its blocks become box geoms.
-        torque_limits: Clamp each motor to the URDF's effort limit (else unlimited).
-        cone: ``"elliptic"`` (the Coulomb cone) or ``"pyramidal"`` (`CONES`).
+        motor_limits: Clamp each motor to the URDF's effort limit (else unlimited).
+        cone: The `FrictionCone` (elliptic: the Coulomb cone).
         friction_scale: Every block's μ times this, > 0: a scene more (or less) slippery than
             the one the controller plans with.
 
     Raises:
-        InvalidArgument: `cone` is not one of `CONES`, `friction_scale` is not > 0, or the robot
+        InvalidArgument: `cone` is not a `FrictionCone`, `friction_scale` is not > 0, or the robot
             has no URDF.
         MissingDependency: mujoco is not installed.
     """
     mujoco = _mujoco()
-    if cone not in CONES:
-        raise InvalidArgument(f"cone must be one of {list(CONES)}, got {cone!r}")
+    if not isinstance(cone, FrictionCone):
+        raise InvalidArgument(f"cone must be a FrictionCone ({', '.join(c.value for c in FrictionCone)}), got {cone!r}")
     if not (isinstance(friction_scale, (int, float)) and np.isfinite(friction_scale) and friction_scale > 0):
         raise InvalidArgument(f"friction_scale must be a number > 0, got {friction_scale!r}")
     if not getattr(robot, "urdf", None):
@@ -189,7 +194,7 @@ def build_model(robot, scene, torque_limits: bool = False, cone: str = "elliptic
     spec.worldbody.first_body().add_freejoint()
     spec.option.timestep = TIMESTEP
     spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{INTEGRATOR.upper()}")
-    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{cone.upper()}")
+    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{cone.value.upper()}")
     spec.option.noslip_iterations = NOSLIP_ITERATIONS
     spec.option.impratio = IMPRATIO
     model = robot.model
@@ -226,7 +231,7 @@ def build_model(robot, scene, torque_limits: bool = False, cone: str = "elliptic
     for name, limit in zip(names, limits, strict=True):
         act = spec.add_actuator(name=f"motor:{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.gear = [1.0, 0, 0, 0, 0, 0]
-        if torque_limits:
+        if motor_limits:
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
             act.ctrlrange = [-limit, limit]
         else:
@@ -238,7 +243,7 @@ def build_model(robot, scene, torque_limits: bool = False, cone: str = "elliptic
     surface_geoms = {n: compiled.geom(f"surface:{n}").id for n in surface_names}
     block_geoms = {b.name: compiled.geom(f"block:{b.name}").id for b in scene.blocks}
     return MujocoModel(compiled, StateMap(qpos_index, qvel_index, actuator_index), surface_geoms, block_geoms,
-                       torque_limits, cone)
+                       motor_limits, cone)
 
 
 def _urdf_with_paths(urdf: Path) -> str:

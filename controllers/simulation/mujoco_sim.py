@@ -33,12 +33,13 @@ from mcwcm.linalg import cross3
 from mcwcm.robots.stance_problem import ancestors, carried_joints
 
 from ..control.torques import torque_limits
-from .disturbances import NO_DISTURBANCES, StateFeed, perturb_mujoco
+from .disturbances import StateFeed, perturb_mujoco
 from .log import DT, FRAME_EVERY, SimulationLog
 from .mujoco_model import TIMESTEP, build_model, link_of
 from .progress import steps_with_progress
 from .surface_cones import cone_margins, surface_cones
-from .welded import MAX_FAILED_TICKS, SLIP_TOL, stop_reason
+from .simulator import LoopSetup, SimulationSpan
+from .welded import SLIP_TOL, stop_reason
 
 #: The CoM this far from its reference (metres) is a fall: the robot is no longer on the motion.
 FALL_DISTANCE = 0.10
@@ -48,42 +49,37 @@ FALL_DISTANCE = 0.10
 FALL_LOAD = 0.1
 
 
-def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None, phase_names=None,
-                    duration: float | None = None, progress=None, max_failed_ticks: int = MAX_FAILED_TICKS,
-                    torque_limits_on: bool = False, cone: str = "elliptic", friction_scale: float = 1.0,
-                    disturbances=None, start=None) -> SimulationLog:
-    """Run the controller in MuJoCo from the first stance at rest (see the module docstring).
+def simulate_mujoco(loop: LoopSetup, span: SimulationSpan | None = None, progress=None, settings=None) -> SimulationLog:
+    """Run the controller in MuJoCo (see the module docstring; `simulator.MuJoCo` runs this).
 
     Args:
-        robot: The robot.
-        controller: A `WholeBodyController` (or TSID's) along `reference`, with torques.
-        reference: The `MotionReference`.
-        contact_sets: Per phase, the `ContactSet` the controller uses (true μ).
-        scene: The `Scene` the robot stands in.
-        wcms: Per phase, its WCM, for the logged margin of the commanded wrench (None: not logged).
-        phase_names: Per phase, its name.
-        duration: Seconds (default: the whole plan).
+        loop: The robot, the controller (a `WholeBodyController` or TSID's, with torques), the
+            `MotionReference`, the contact sets per phase (true μ), the `Scene` the robot stands
+            in, and optionally the WCMs (for the logged margin of the commanded wrench) and the
+            phase names.
+        span: How long, from which state (Pinocchio's coordinates; MuJoCo's solver starts cold
+            there: its warm start is not kept), under which disturbances (pushes through
+            `mj_applyFT`, the bodies' masses and inertias changed, the controller's noisy,
+            delayed view); None: the whole plan from the first stance at rest, undisturbed.
         progress: Called with the fraction done, every 100 steps.
-        max_failed_ticks: The run stops after this many consecutive failed QP ticks.
-        torque_limits_on: The motors are limited to the URDF's efforts.
-        cone: MuJoCo's friction cone, ``"elliptic"`` or ``"pyramidal"`` (`mujoco_model`).
-        friction_scale: The scene's μ in MuJoCo times this (the controller keeps the true μ).
-        disturbances: `disturbances.Disturbances` (pushes through `mj_applyFT`, the bodies'
-            masses and inertias changed, the controller's noisy, delayed view); None: nothing.
-        start: None (the first stance at rest, t = 0), or (t, q, v) in Pinocchio's coordinates:
-            from this state (MuJoCo's solver starts cold there: its warm start is not kept).
+        settings: The `simulator.MuJoCo` value: its friction cone, friction scale and whether
+            the motors are limited to the URDF's efforts (None: its defaults).
 
     Returns:
         The `SimulationLog`; its `slip` is per step, `fell` None or (time, what touched or how far).
     """
     import mujoco
 
+    from .simulator import MuJoCo
+
+    span, settings = span or SimulationSpan(), settings or MuJoCo()
+    robot, controller, reference, contact_sets, scene = loop.robot, loop.controller, loop.reference, loop.contact_sets, loop.scene
+    wcms, disturbances, start = loop.wcms, span.disturbances, span.start
     if not getattr(controller, "torques", True):
         raise InvalidArgument("the simulation drives the motors: make the controller with torques=True")
     if abs(TIMESTEP - DT) > 1e-15:
         raise InvalidArgument(f"the MuJoCo step ({TIMESTEP}) must be the control period ({DT})")
-    disturbances = disturbances or NO_DISTURBANCES
-    built = build_model(robot, scene, torque_limits_on, cone, friction_scale)
+    built = build_model(robot, scene, settings.motor_limits, settings.cone, settings.friction_scale)
     m, d, smap = built.model, built.data(), built.state_map
     perturb_mujoco(m, disturbances.model)
     feed = StateFeed(robot.model, disturbances.sensing, DT)
@@ -96,9 +92,9 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
     smap.to_mujoco(np.asarray(q0, dtype=float), np.asarray(v0, dtype=float), d.qpos, d.qvel)
     mujoco.mj_forward(m, d)
     first = round(t_start / DT)
-    steps = round((reference.duration if duration is None else duration) / DT) - first
+    steps = round((reference.duration if span.duration is None else span.duration) / DT) - first
     weight, limits = robot.weight, torque_limits(robot)
-    log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
+    log = SimulationLog(phase_names=list(loop.phase_names or map(str, range(len(contact_sets)))),
                         joint_names=[robot.model.names[j] for j in range(2, robot.model.njoints)], simulator="mujoco")
     phase, cones, failed, anchors, origins = -1, {}, 0, {}, {}
     force = np.zeros(6)
@@ -138,7 +134,7 @@ def simulate_mujoco(robot, controller, reference, contact_sets, scene, wcms=None
             log.fell = (t, ", ".join(f"{b} leans on the scene with {f:.0f} N" for b, f in sorted(leaning.items())))
         elif drift > FALL_DISTANCE:
             log.fell = (t, f"the CoM is {drift * 1e3:.0f} mm from its reference")
-        reason = log.fell[1] if log.fell else stop_reason(d.qpos, d.qvel, failed, max_failed_ticks, command, log)
+        reason = log.fell[1] if log.fell else stop_reason(d.qpos, d.qvel, failed, span.max_failed_ticks, command, log)
         if reason is not None:
             log.stopped = (t, reason)
             break

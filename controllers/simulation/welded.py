@@ -23,9 +23,10 @@ import numpy as np
 from mcwcm.exceptions import InvalidArgument
 
 from ..control.torques import torque_limits
-from .disturbances import NO_DISTURBANCES, StateFeed, perturbed_robot, push_generalised_force
+from .disturbances import StateFeed, perturbed_robot, push_generalised_force
 from .log import DT, FRAME_EVERY, TICK_PARTS, SimulationLog
 from .progress import print_progress, steps_with_progress
+from .simulator import MAX_FAILED_TICKS, LoopSetup, SimulationSpan
 from .surface_cones import cone_margins, surface_cones
 from .welds import CONTACT_KD, CONTACT_KP, ContactWelds
 
@@ -37,21 +38,12 @@ __all__ = ["CONTACT_KD", "CONTACT_KP", "DIVERGED_SPEED", "DT", "FRAME_EVERY", "M
 #: the commanded ones by their drift correction (Baumgarte), tenths of a newton; a corner the
 #: controller leaves unloaded (on its pyramid's apex) sees that as a margin of about -3e-4.
 SLIP_TOL = 1e-3
-#: Consecutive failed QP ticks after which a run stops (0.3 s at 1 kHz). A failed tick brakes and
-#: keeps its contacts, so the run goes on while the next tick may recover. A push the controller
-#: does not know about can keep its QP infeasible for as long as it acts: with 1250 N for 0.1 s in
-#: the wall top's second phase (welded) the QP failed 127 ticks in a row, from 21 ms into the push
-#: to 48 ms after it, and then tracked again; the 0.1 s this was once stopped that run. Three
-#: times the sweep's push leaves the recovery room and still ends a controller that has given up.
-MAX_FAILED_TICKS = 300
 #: A joint or base speed above this (rad/s, m/s) means the run has come apart: it stops there.
 DIVERGED_SPEED = 100.0
 
 
-def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=None, duration: float | None = None,
-             progress=None, max_failed_ticks: int = MAX_FAILED_TICKS, motor_limits: bool = False,
-             disturbances=None, start=None) -> SimulationLog:
-    """Run the controller in closed loop from the first stance at rest.
+def simulate(loop: LoopSetup, span: SimulationSpan | None = None, progress=None, motor_limits: bool = False) -> SimulationLog:
+    """Run the controller in closed loop, welded (see the module docstring; `simulator.Welded` runs this).
 
     Each step: switch the welds at a phase change (`_enter_phase`), tick the controller on the
     simulated state, step the constrained dynamics, check each surface's wrench in its cone, log,
@@ -59,29 +51,23 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
     (`stop_reason`).
 
     Args:
-        robot: The robot.
-        controller: A `WholeBodyController` along `reference`.
-        reference: The `MotionReference` (its stances and plan).
-        contact_sets: Per phase, the `ContactSet` the controller uses.
-        wcms: Per phase, its WCM, for the logged margin of the commanded wrench (None: not logged).
-        phase_names: Per phase, its name (default: its index).
-        duration: Seconds (default: the whole plan).
+        loop: The robot, the controller (a `WholeBodyController` or TSID's, with torques), the
+            `MotionReference` it follows, the contact sets per phase, and optionally the WCMs
+            (for the logged margin of the commanded wrench) and the phase names.
+        span: How long, from which state, under which disturbances (`SimulationSpan`; None: the
+            whole plan from the first stance at rest, undisturbed). The run stops after
+            `span.max_failed_ticks` consecutive ticks whose QP failed (the controller has no
+            answer: with torque limits, the motors cannot make the motion).
         progress: Called with the fraction done, every 100 steps (None: silent).
-        max_failed_ticks: The run stops after this many consecutive ticks whose QP failed (the
-            controller has no answer: with torque limits, the motors cannot make the motion).
         motor_limits: The motors saturate at the URDF's effort limits (else any torque is applied).
-        disturbances: What the simulated world does that the controller does not know
-            (`disturbances.Disturbances`: pushes, the simulated robot's model error, the
-            controller's noisy, delayed view of the state); None: nothing.
-        start: None (from the first stance at rest, t = 0), or (t, q, v): from this state at
-            this time (a sweep restarts a logged run at a phase's start; the controller enters
-            that phase there, as it would have).
     """
     import pinocchio as pin
 
+    span = span or SimulationSpan()
+    robot, controller, reference, contact_sets = loop.robot, loop.controller, loop.reference, loop.contact_sets
+    wcms, disturbances, start = loop.wcms, span.disturbances, span.start
     if not getattr(controller, "torques", True):
         raise InvalidArgument("the simulation drives the motors: make the controller with torques=True")
-    disturbances = disturbances or NO_DISTURBANCES
     simulated = perturbed_robot(robot, disturbances.model)  # the controller keeps `robot`
     model = simulated.model
     welds = ContactWelds(simulated, model.createData())
@@ -89,9 +75,9 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
     t_start, q, v = (0.0, reference.stances[0].q.copy(), np.zeros(model.nv)) if start is None else start
     q, v = np.array(q, dtype=float), np.array(v, dtype=float)
     first = round(t_start / DT)
-    steps = round((reference.duration if duration is None else duration) / DT) - first
+    steps = round((reference.duration if span.duration is None else span.duration) / DT) - first
     weight, limits = robot.weight, torque_limits(robot)
-    log = SimulationLog(phase_names=list(phase_names or map(str, range(len(contact_sets)))),
+    log = SimulationLog(phase_names=list(loop.phase_names or map(str, range(len(contact_sets)))),
                         joint_names=[model.names[j] for j in range(2, model.njoints)])
     phase, cones, failed = -1, {}, 0
     for i in steps_with_progress(steps, progress):
@@ -115,7 +101,7 @@ def simulate(robot, controller, reference, contact_sets, wcms=None, phase_names=
         v = v + a * DT
         q = pin.integrate(model, q, v * DT)
         failed = 0 if command.solved else failed + 1
-        reason = stop_reason(q, v, failed, max_failed_ticks, command, log)
+        reason = stop_reason(q, v, failed, span.max_failed_ticks, command, log)
         if reason is not None:
             log.stopped = (t, reason)
             break
