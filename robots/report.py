@@ -14,9 +14,10 @@ import numpy as np
 
 from .robot import Robot
 from .robots import load_robot
-from .scenario import TIMING_RUNS, PhaseResult, analyze_phase, solve_phases
+from .scenario import PhaseResult, analyze_phase, solve_phases
 from .scenarios import Scenario, names
 from .scene import Scene
+from .timing import TIMING_RUNS, phase_timings
 
 #: The built-in scenarios' names (the registry's, `scenarios.names`).
 SCENARIOS = names()
@@ -33,19 +34,18 @@ def scene_json(scene: Scene) -> dict:
     }
 
 
-def solve_scenario(chosen: Scenario, runs: int = TIMING_RUNS, with_visuals: bool = False, robot: str = "talos"):
+def solve_scenario(chosen: Scenario, with_visuals: bool = False, robot: str = "talos"):
     """The robot, the scenario's scene, and each phase solved by IK and analysed: (robot, scene, results).
 
     Args:
         chosen: The `Scenario`.
-        runs: Repetitions of each timed step (0: no timings).
         with_visuals: Load the robot's visual meshes (for a replay page).
         robot: The robot's name (`robots.robot_names`).
     """
     model = load_robot(robot, with_visuals=with_visuals)
     scene, phases = chosen.scene(), chosen.phases()
     stances = solve_phases(model, scene, phases)
-    return model, scene, [analyze_phase(p, s, runs=runs) for p, s in zip(phases, stances, strict=True)]
+    return model, scene, [analyze_phase(p, s) for p, s in zip(phases, stances, strict=True)]
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,10 +92,11 @@ def run_scenario(chosen: Scenario, runs: int = TIMING_RUNS, spacing_search: bool
             stance is lost (about 10 s of IK).
         with_visuals: Load the robot's visual meshes too (for `replay`).
     """
-    robot, scene, results = solve_scenario(chosen, runs, with_visuals)
+    robot, scene, results = solve_scenario(chosen, with_visuals)
     records = []
     for r in results:
-        record = r.to_json()
+        timing, cdd_rows = phase_timings(r, runs)
+        record = {**r.to_json(), "cdd_rows": cdd_rows, "timing_ms": timing}
         if chosen.phase_extras is not None:
             record.update(chosen.phase_extras(robot, r, spacing_search))
         records.append(record)

@@ -1,4 +1,4 @@
-"""Running a scenario: stances phase by phase, and each phase's WCM with its timings.
+"""Running a scenario: stances phase by phase, and each phase's contact set and WCM.
 
 A scenario is a scene and a list of phases; a phase lists the placements that hold in it.
 Phases are solved in order, each starting from the previous stance (and, if that fails, from the
@@ -12,23 +12,15 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-import numpy as np
 
-from mcwcm.benchmark import cdd_span_to_face, time_call
 from mcwcm.contact_set import ContactSet
-from mcwcm.exceptions import MissingDependency, UnreachableStance
-from mcwcm.force_cone import classify_force_cone
-from mcwcm.lp import paper_lp
+from mcwcm.exceptions import UnreachableStance
 from mcwcm.wcm import WCM
 
 from .placement import Placement
 from .robot import Robot
 from .scene import Scene
 from .stance import Stance, solve_stance
-
-#: Each timed step runs this many times; the tables give the median.
-TIMING_RUNS = 15
-
 
 @dataclass(frozen=True)
 class Phase:
@@ -74,18 +66,14 @@ class PhaseResult:
         stance: Its stance (q, residuals).
         contact_set: Its contacts, where Pinocchio puts them (4-sided pyramids unless told).
         wcm: The WCM about the stance's CoM.
-        timing_ms: Medians: ``lp`` (our first-case decision), ``lp_linprog`` (the paper's LP,
-            eq. 5, HiGHS), ``wcm`` (fresh ContactSet to W), ``shifted`` (eq. 14, a 1 cm shift),
-            ``cdd`` (double description of the same cone; None when pycddlib is missing or fails).
-        cdd_rows: Rows of cdd's answer, or None.
+
+    What its steps cost is measured apart (`timing.phase_timings`).
     """
 
     phase: Phase
     stance: Stance
     contact_set: ContactSet
     wcm: WCM
-    timing_ms: dict
-    cdd_rows: int | None
 
     @property
     def lp_skipped(self) -> bool:
@@ -106,9 +94,7 @@ class PhaseResult:
             "arbitrary_com_acceleration": cs.allows_arbitrary_com_acceleration(),
             "lp_skipped": self.lp_skipped,
             "rows": self.wcm.k,
-            "cdd_rows": self.cdd_rows,
             "W": self.wcm.W.tolist(),
-            "timing_ms": self.timing_ms,
             "paper": self.phase.paper,
         }
 
@@ -117,21 +103,6 @@ def contacts_json(contact_set: ContactSet) -> list[dict]:
     """Each contact as ``{"name", "position", "rotation", "mu", "sides"}`` (world frame, SI units)."""
     return [{"name": c.name, "position": c.position.tolist(), "rotation": c.rotation.tolist(), "mu": c.mu, "sides": c.sides}
             for c in contact_set]
-
-
-def _median_ms(step, runs: int) -> float:
-    return 1e3 * float(np.median(time_call(step, runs, warmup=1)))
-
-
-def _cdd(G: np.ndarray) -> int | None:
-    """Cdd's row count for cone(G), or None when pycddlib is missing or fails.
-
-    Its float mode can report a "numerical inconsistency" on these cones (docs/solvers.md, cdd).
-    """
-    try:
-        return cdd_span_to_face(G)
-    except (MissingDependency, RuntimeError):
-        return None
 
 
 def residual_text(record: dict) -> str:
@@ -145,30 +116,10 @@ def ms_text(x: float | None) -> str:
     return "-" if x is None else f"{x:.3f}"
 
 
-def analyze_phase(phase: Phase, stance: Stance, sides: int = 4, mu: float | None = None, runs: int = TIMING_RUNS) -> PhaseResult:
-    """The phase's contact set and WCM about the CoM, with timings (medians of `runs`) and cdd's rows.
-
-    `runs=0` skips the timings and cdd (a planning problem needs neither): `timing_ms` is then
-    empty and `cdd_rows` None.
-    """
-    contacts = stance.contacts(sides, mu)
-    cs = ContactSet(contacts)
-    com = stance.com
-    wcm = cs.wcm(com)
-    if runs == 0:
-        return PhaseResult(phase, stance, cs, wcm, {}, None)
-    U, normals = cs.force_generators(), cs.normals
-    G = cs.wrench_generators(com)
-    delta = np.array([0.01, 0.0, 0.0])
-    cdd_rows = _cdd(G)
-    timing = {
-        "lp": _median_ms(lambda: classify_force_cone(U, normals), runs),
-        "lp_linprog": _median_ms(lambda: paper_lp(U), max(3, runs // 3)),
-        "wcm": _median_ms(lambda: ContactSet(contacts).wcm(com), runs),
-        "shifted": _median_ms(lambda: wcm.shift(delta), 10 * runs),
-        "cdd": None if cdd_rows is None else _median_ms(lambda: _cdd(G), max(3, runs // 3)),
-    }
-    return PhaseResult(phase, stance, cs, wcm, timing, cdd_rows)
+def analyze_phase(phase: Phase, stance: Stance, sides: int = 4, mu: float | None = None) -> PhaseResult:
+    """The phase's contact set (m-sided pyramids, μ as the stance's targets give it unless `mu`) and its WCM about the CoM."""
+    cs = ContactSet(stance.contacts(sides, mu))
+    return PhaseResult(phase, stance, cs, cs.wcm(stance.com))
 
 
 def solve_phases(robot: Robot, scene: Scene, phases: list[Phase], q_start=None, max_iterations: int = 500) -> list[Stance]:

@@ -341,10 +341,34 @@ def test_run_of_a_scenario_file_names_its_files_after_the_scenario(tmp_path):
     """`mcwcm run FILE.yaml --out DIR` once crashed: it named the files after the file's path."""
     path = Path(__file__).resolve().parents[1] / "examples" / "scenarios" / "wall_top.yaml"
     status = cli.main(["run", str(path), "--reference", "direct", "--phase-duration", "1", "--out", str(tmp_path),
-                       "--json", str(tmp_path / "run.json")])
-    files = json.loads((tmp_path / "run.json").read_text())["files"]
+                       "--json", str(tmp_path / "run.json"), "--save-experiment", str(tmp_path / "experiment.yaml")])
+    report = json.loads((tmp_path / "run.json").read_text())
+    files = report["files"]
     assert status in (0, 1) and sorted(Path(f).name for f in files.values()) == sorted(p.name for p in tmp_path.glob("*-pinocchio-*"))
     assert all(Path(f).exists() and Path(f).parent == tmp_path for f in files.values())
+    from mcwcm.controllers.pipeline import load_experiment
+
+    saved = load_experiment(tmp_path / "experiment.yaml")  # the run as a file: it reads back as what ran
+    assert saved.to_json() == report["experiment"] and saved.scenario.source == str(path) and saved.phase_duration == 1.0
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["run"], "error: mcwcm run needs a scenario (NAME or FILE.yaml) or --experiment FILE"),
+    (["run", "chimney", "--experiment", "x.yaml"], "error: give a scenario or --experiment FILE, not both"),
+    (["run", "--experiment", "x.yaml", "--simulator", "mujoco"], "error: --simulator does not apply with --experiment"),
+    (["run", "chimney", "--mpc-formulation", "forces"], "error: --mpc-formulation is the MPC's: use --controller mpc"),
+])
+def test_run_refuses_an_experiment_given_twice_or_not_at_all(argv, message, capsys):
+    assert cli.main(argv) == 2
+    assert capsys.readouterr().err.strip().startswith(message)
+
+
+def test_run_names_a_bad_experiment_file_and_its_field(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text("scenario: chimney\nsimulator: {kind: mujoco, cone: round}\n")
+    assert cli.main(["run", "--experiment", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"error: {path}: simulator.cone must be one of elliptic, pyramidal, got 'round'"
 
 
 @pytest.mark.parametrize("flags, message", [

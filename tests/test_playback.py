@@ -20,7 +20,7 @@ def first_phase():
     robot = load_talos(with_visuals=True)
     phases = wall_top.phases()[:1]
     stances = solve_phases(robot, wall_top.scene(), phases)
-    return robot, [analyze_phase(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
+    return robot, [analyze_phase(p, s) for p, s in zip(phases, stances, strict=True)]
 
 
 def _screenshot(page, png, profile, size="800,600"):

@@ -9,6 +9,7 @@ from conftest import cdd_inequalities, certify_facet, compare_with_lp, rows_matc
 
 from mcwcm.robots import load_talos, wall_top
 from mcwcm.robots.scenario import analyze_phase, solve_phases
+from mcwcm.robots.timing import phase_timings
 
 pytestmark = pytest.mark.slow  # Pinocchio (Talos stances by IK)
 
@@ -18,7 +19,7 @@ def results():
     robot = load_talos()
     phases = wall_top.phases()
     stances = solve_phases(robot, wall_top.scene(), phases)
-    return [analyze_phase(p, s, runs=1) for p, s in zip(phases, stances, strict=True)]
+    return [analyze_phase(p, s) for p, s in zip(phases, stances, strict=True)]
 
 
 def test_contact_counts_are_table_one(results):
@@ -68,9 +69,11 @@ def test_every_phase_w_agrees_with_the_lp(results):
 
 def test_json_has_the_documented_fields(results):
     doc = results[0].to_json()
-    for key in ("name", "contacts", "com", "mass", "arbitrary_com_acceleration", "W", "timing_ms"):
+    for key in ("name", "contacts", "com", "mass", "arbitrary_com_acceleration", "W"):
         assert key in doc
-    assert set(doc["timing_ms"]) >= {"lp", "wcm", "shifted", "cdd"}
+    timing, cdd_rows = phase_timings(results[0], runs=1)
+    assert set(timing) >= {"lp", "wcm", "shifted", "cdd"} and timing["wcm"] > 0
+    assert cdd_rows is None or cdd_rows > 0
     assert set(doc["contacts"][0]) >= {"name", "position", "rotation", "mu", "sides"}
     assert np.array(doc["W"]).shape == (results[0].wcm.k, 6)
 

@@ -88,7 +88,7 @@ def planning_problem(chosen: Scenario, duration: float = PHASE_DURATION, with_vi
     """
     from mcwcm.robots.report import solve_scenario
 
-    robot, scene, results = solve_scenario(chosen, runs=0, with_visuals=with_visuals, robot=robot)  # no timings, no cdd
+    robot, scene, results = solve_scenario(chosen, with_visuals, robot)
     phases, stances = [r.phase for r in results], [r.stance for r in results]
     contact_phases = tuple(ContactPhase(duration if p.duration is None else p.duration, r.contact_set, p.name)
                            for p, r in zip(phases, results, strict=True))
