@@ -10,6 +10,7 @@ from mcwcm.exceptions import InvalidConfiguration, InvalidContact, UnknownName
 from mcwcm.validation import real_array
 from mcwcm.wcm import weight
 
+from .configuration import BASE_NQ, JointBounds, joint_position_limits, joint_positions
 from .surfaces import SURFACE_TO_CONTACT, RobotSurface
 
 #: A configuration's free-flyer quaternion must have unit norm to this: Pinocchio normalises
@@ -66,6 +67,11 @@ class Robot:
         return self.model.nv
 
     @property
+    def joint_bounds(self) -> JointBounds:
+        """The model's joint limits (position, velocity, effort), the free-flyer's entries dropped: a read-only copy."""
+        return JointBounds.of(self.model)
+
+    @property
     def surfaces(self) -> dict[str, RobotSurface]:
         """The end-effector surfaces by name."""
         return dict(self._surfaces)
@@ -92,10 +98,10 @@ class Robot:
         norm = np.linalg.norm(q[3:7])
         if abs(norm - 1.0) > QUATERNION_NORM_TOL:
             raise InvalidConfiguration(f"q[3:7] (the base quaternion) must have unit norm, got norm {norm:.9g}")
-        lower, upper = self.model.lowerPositionLimit[7:], self.model.upperPositionLimit[7:]
-        bad = np.flatnonzero((q[7:] < lower - 1e-9) | (q[7:] > upper + 1e-9))
+        lower, upper = joint_position_limits(self.model)
+        bad = np.flatnonzero((joint_positions(q) < lower - 1e-9) | (joint_positions(q) > upper + 1e-9))
         if bad.size:
-            j = int(bad[0]) + 7
+            j = int(bad[0]) + BASE_NQ
             name = self.joint_name_of_q(j)
             raise InvalidConfiguration(f"q[{j}] ({name}) must be within [{self.model.lowerPositionLimit[j]:.4g}, "
                                  f"{self.model.upperPositionLimit[j]:.4g}], got {q[j]:.6g}")

@@ -14,6 +14,7 @@ import numpy as np
 
 from mcwcm.exceptions import InvalidArgument, InvalidContact
 
+from .configuration import joint_position_limits, joint_positions, joint_rows, set_joint_positions
 from .ik_step import prioritised_step
 from .mesh_vertices import MeshVertices, mesh_vertices
 from .placement import Placement, Target, resolve
@@ -155,13 +156,14 @@ class StanceProblem:
         owner = self.vertices.owner  # each vertex's limit and whether it is checked never change
         self._limit = np.where(np.isin(owner, self.contact_joints), PUSH_DEPTH, -CLEARANCE)
         self._checked = ~np.isin(owner, self.contact_carriers)
-        self.lower = model.lowerPositionLimit[7:] + limit_margin
-        self.upper = model.upperPositionLimit[7:] - limit_margin
+        lower, upper = joint_position_limits(model)
+        self.lower = lower + limit_margin
+        self.upper = upper - limit_margin
 
     def within_limits(self, q: np.ndarray) -> np.ndarray:
         """A copy of q with its joints clipped into the limits less the margin."""
         q = q.copy()
-        q[7:] = np.clip(q[7:], self.lower, self.upper)
+        set_joint_positions(q, np.clip(joint_positions(q), self.lower, self.upper))
         return q
 
     def measure(self, q: np.ndarray) -> Iterate:
@@ -201,8 +203,8 @@ class StanceProblem:
         damping = 1e-5 + 1e-2 * min(float(np.linalg.norm(s.e)), 1.0)
         step_lower = np.full(model.nv, -radius)
         step_upper = np.full(model.nv, radius)
-        step_lower[6:] = np.maximum(step_lower[6:], self.lower - s.q[7:])
-        step_upper[6:] = np.minimum(step_upper[6:], self.upper - s.q[7:])
+        joint_rows(step_lower)[:] = np.maximum(joint_rows(step_lower), self.lower - joint_positions(s.q))
+        joint_rows(step_upper)[:] = np.minimum(joint_rows(step_upper), self.upper - joint_positions(s.q))
         return prioritised_step(s.J, s.e, damping, np.vstack(secondary_J), np.concatenate(secondary_e), C, d,
                                 step_lower, step_upper)
 

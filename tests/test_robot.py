@@ -97,6 +97,14 @@ def test_bad_names_and_configurations(talos):
         talos.com(q)
 
 
+def test_joint_bounds_are_the_models_limits_without_the_free_flyer(talos):
+    b, m = talos.joint_bounds, talos.model
+    assert b.lower.shape == b.upper.shape == (talos.nq - 7,) and b.velocity.shape == b.effort.shape == (talos.nv - 6,)
+    assert np.array_equal(b.lower, m.lowerPositionLimit[7:]) and np.array_equal(b.upper, m.upperPositionLimit[7:])
+    assert np.array_equal(b.velocity, m.velocityLimit[6:]) and np.array_equal(b.effort, m.effortLimit[6:])
+    assert np.all(b.lower <= b.upper) and np.all(b.effort > 0)
+
+
 def test_with_joints_sets_named_joints_and_checks_them(talos):
     q = talos.with_joints(talos.q_reference, {"leg_left_4_joint": 1.2})
     assert q[talos.model.joints[talos.model.getJointId("leg_left_4_joint")].idx_q] == 1.2
