@@ -18,6 +18,7 @@ import numpy as np
 
 from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import InvalidArgument, InvalidConfiguration
+from mcwcm.robots.configuration import joint_rows
 
 from .dynamics_terms import DynamicsTerms, dynamics_terms
 from .force_distribution import ForceDistributor
@@ -216,7 +217,7 @@ class WholeBodyController:
             split = self._distributors[k].distribute_checked(step.wrench, terms.com)
             forces, how = split.forces, split.status
             t3 = time.perf_counter()
-            tau = inverse_dynamics(self.robot, terms, step.qdd, self._points[k], forces)[6:]
+            tau = joint_rows(inverse_dynamics(self.robot, terms, step.qdd, self._points[k], forces))
         t4 = time.perf_counter() if tau is not None else t3
         return Command(tau, step.qdd, forces, step.wrench, step, how, k, ref, terms,
                        {"terms": t1 - t0, "qp": t2 - t1, "forces": t3 - t2, "torques": t4 - t3},

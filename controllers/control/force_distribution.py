@@ -198,7 +198,7 @@ class ForceDistributor:
         cols = ~np.repeat(unloaded, 3)
         B = np.vstack([self._A[:, cols], self._faces[active][:, cols]])
         try:
-            Y = np.linalg.solve(B @ B.T, np.eye(B.shape[0])[:, :6])
+            Y = np.linalg.solve(B @ B.T, np.eye(B.shape[0])[:, _ActiveSet.WRENCH_ROWS])
         except np.linalg.LinAlgError:
             return None
         descent = (self._E.T @ self._A.T)[unloaded[self._edge_owner]] if unloaded.any() else None
@@ -254,6 +254,11 @@ class _ActiveSet:
         descent: Shape (e, 6) or None: λ -> A_iᵀ λ · e for every edge of an unloaded contact.
     """
 
+    #: B's rows (and y's) are the six wrench equalities [F; M] (λ), then one per active face (μ_a):
+    #: a wrench's six rows, not the free flyer's.
+    WRENCH_ROWS = slice(0, 6)
+    FACE_ROWS = slice(WRENCH_ROWS.stop, None)
+
     cols: np.ndarray
     B: np.ndarray
     Y: np.ndarray
@@ -268,19 +273,19 @@ class _ActiveSet:
         y = self.Y @ w
         fl = self.B.T @ y
         error = self.B @ fl
-        error[:6] -= w
+        error[self.WRENCH_ROWS] -= w
         if not np.linalg.norm(error) <= tol:
             return None
         scale = PYRAMID_FACE_TOL * (1.0 + np.abs(y).max())
-        if y[6:].min(initial=0.0) < -scale:
+        if y[self.FACE_ROWS].min(initial=0.0) < -scale:
             return None
         f = np.zeros(self.cols.shape[0])
         f[self.cols] = fl
         if (self.inactive @ f).min(initial=0.0) < -PYRAMID_FACE_TOL * (1.0 + np.linalg.norm(f)):
             return None
-        if self.descent is not None and (self.descent @ y[:6]).max() > scale:
+        if self.descent is not None and (self.descent @ y[self.WRENCH_ROWS]).max() > scale:
             return None
-        return f, error[:6]  # the unloaded contacts' columns carry nothing: A f - w is B's first six rows
+        return f, error[self.WRENCH_ROWS]  # the unloaded contacts' columns carry nothing: A f - w is B's first six rows
 
 
 def _residual(r0: np.ndarray, d: np.ndarray) -> float:

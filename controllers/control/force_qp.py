@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.robots.configuration import base_rows, joint_rows
+
 from ..solvers.qp_solver import INFINITY
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .force_distribution import stacked_pyramid_faces
@@ -74,15 +76,15 @@ class ForceQP:
         H[nv:, nv:] = FORCE_REGULARIZATION * np.eye(nf)
         g = np.concatenate([gq, np.zeros(nf)])
         JcT = self.weight * Jc.T  # generalized force per unit of φ
-        A = np.vstack([np.hstack([Aq, np.zeros((Aq.shape[0], nf))]), np.hstack([M[:6], -JcT[:6]])])
-        b = np.concatenate([bq, -h[:6]])
+        A = np.vstack([np.hstack([Aq, np.zeros((Aq.shape[0], nf))]), np.hstack([base_rows(M), -base_rows(JcT)])])
+        b = np.concatenate([bq, -base_rows(h)])
         faces = self._faces[ref.phase]
         C = [np.hstack([np.zeros((faces.shape[0], nv)), faces])]
         l_in, u_in = [np.zeros(faces.shape[0])], [np.full(faces.shape[0], INFINITY)]
         if self.torque_limits:
-            C.append(np.hstack([M[6:], -JcT[6:]]))
-            l_in.append(-self._tau_max - h[6:])
-            u_in.append(self._tau_max - h[6:])
+            C.append(np.hstack([joint_rows(M), -joint_rows(JcT)]))
+            l_in.append(-self._tau_max - joint_rows(h))
+            u_in.append(self._tau_max - joint_rows(h))
         C, l_in, u_in = np.vstack(C), np.concatenate(l_in), np.concatenate(u_in)
         lower = np.concatenate([lo, np.full(nf, -INFINITY)])
         upper = np.concatenate([hi, np.full(nf, INFINITY)])
@@ -91,6 +93,6 @@ class ForceQP:
             qdd = fallback_acceleration(terms, ref.contacts)
             return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), None, sol)
         qdd, phi = x[:nv], x[nv:]
-        tau = M[6:] @ qdd + h[6:] - JcT[6:] @ phi
+        tau = joint_rows(M) @ qdd + joint_rows(h) - joint_rows(JcT) @ phi
         return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), self.weight * phi.reshape(-1, 3), sol, tau, slack)
 

@@ -29,6 +29,7 @@ import dataclasses
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument
+from mcwcm.robots.configuration import joint_positions
 
 
 class IntegralAction:
@@ -64,7 +65,7 @@ class IntegralAction:
         e_c = target.com - terms.com
         if np.linalg.norm(e_c) < self.band_com:
             self.com = np.clip(self.com + self.dt * e_c, -self.limit, self.limit)
-        e_q = target.posture - terms.q[7:]
+        e_q = target.posture - joint_positions(terms.q)
         e_q = np.where(np.abs(e_q) < self.band_posture, e_q, 0.0)
         self.posture = np.clip((0.0 if self.posture is None else self.posture) + self.dt * e_q, -self.limit, self.limit)
         return dataclasses.replace(ref, com_acceleration=ref.com_acceleration + self.ki_com * self.com,

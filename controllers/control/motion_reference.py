@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mcwcm.exceptions import McwcmError
+from mcwcm.robots.configuration import joint_positions
 
 #: Peak lift of a swing along the normals it leaves and meets, metres: clears the wall-top edge
 #: and the incline's lip with a margin for tracking error.
@@ -157,7 +158,7 @@ class MotionReference:
         T = float(self.plan.durations[k])
         sig, dsig, ddsig = minimum_jerk((t - self.starts[k]) / T, T)
         q0 = self.stances[k].q
-        dq = self.stances[min(k + 1, len(self.stances) - 1)].q[7:] - q0[7:]
+        dq = joint_positions(self.stances[min(k + 1, len(self.stances) - 1)].q) - joint_positions(q0)
         base = _slerp(self._pin, *self._base, sig, dsig, ddsig)
         swings = {}
         beta = _bump((t - self.starts[k]) / T, T)
@@ -166,7 +167,7 @@ class MotionReference:
             velocity[:3], velocity[3:] = dp * dsig + beta[1] * lift, axis * dsig
             acceleration[:3], acceleration[3:] = dp * ddsig + beta[2] * lift, axis * ddsig
             swings[name] = FrameReference(R0 @ self._pin.exp3(sig * w), p0 + dp * sig + beta[0] * lift, velocity, acceleration)
-        return Reference(k, c, cd, cdd, ld, q0[7:] + dq * sig, dq * dsig, dq * ddsig, base, swings, self.contacts[k],
+        return Reference(k, c, cd, cdd, ld, joint_positions(q0) + dq * sig, dq * dsig, dq * ddsig, base, swings, self.contacts[k],
                          self._anchors)
 
 

@@ -13,11 +13,12 @@ import numpy as np
 
 from mcwcm.exceptions import InvalidContact
 from mcwcm.linalg import skew
+from mcwcm.robots.configuration import joint_effort_limits, joint_rows
 
 
 def torque_limits(robot) -> np.ndarray:
     """Shape (nv - 6,): each actuated joint's effort limit from the URDF, N m (or N)."""
-    return np.asarray(robot.model.effortLimit[6:], dtype=float)
+    return np.asarray(joint_effort_limits(robot.model), dtype=float)
 
 
 def joint_torques(robot, q, v, a, contacts, forces) -> np.ndarray:
@@ -54,7 +55,7 @@ def joint_torques(robot, q, v, a, contacts, forces) -> np.ndarray:
 
 def torque_ratios(robot, tau: np.ndarray) -> np.ndarray:
     """Shape (nv - 6,): |τ_i| / τ_i,max for the actuated joints."""
-    return np.abs(tau[6:]) / torque_limits(robot)
+    return np.abs(joint_rows(tau)) / torque_limits(robot)
 
 
 class ContactPoints:

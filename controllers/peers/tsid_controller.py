@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument, MissingDependency, SolverError
+from mcwcm.robots.configuration import joint_rows
 
 from ..control.acceleration_problem import contact_wrench, fallback_acceleration
 from ..control.controller import FRICTION_SAFETY, Command, phase_terms, with_friction_safety
@@ -183,7 +184,7 @@ class TSIDController:
         else:  # TSID's answer is not one: brake as our controllers do, with forces and torques to match
             split = self._distributors[k].distribute_checked(wrench, terms.com)
             forces, how = split.forces, split.status
-            tau = inverse_dynamics(self.robot, terms, qdd, self._points[k], forces)[6:]
+            tau = joint_rows(inverse_dynamics(self.robot, terms, qdd, self._points[k], forces))
         step = QPStep(qdd, wrench, forces if solved else None, QPSolution(qdd, np.zeros(0), np.zeros(0), None, solved, status, 0),
                       tau if solved else None)
         return Command(tau, qdd, forces, wrench, step, how, k, ref, terms, timing)

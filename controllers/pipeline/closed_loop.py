@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument, SolverError
+from mcwcm.robots.configuration import BASE_NV, base_columns, base_rows, joint_columns, joint_rows
 
 from ..control.controller import WholeBodyController
 from ..control.motion_reference import MotionReference
@@ -212,15 +213,15 @@ def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: Conta
     limits = torque_limits(robot)
     F = stacked_pyramid_faces(contact_set)[0]
     # τ_j = tau0_j - J_jᵀ f; |τ_j| <= s τmax_j as two rows each: ±(tau0_j - J_jᵀ f) - s τmax_j <= 0
-    Jj = J[:, 6:].T
+    Jj = joint_columns(J).T
     A_ub = np.vstack([np.hstack([-F, np.zeros((F.shape[0], 1))]),
                       np.hstack([-Jj, -limits[:, None]]), np.hstack([Jj, -limits[:, None]])])
-    b_ub = np.concatenate([np.zeros(F.shape[0]), -tau0[6:], tau0[6:]])
-    A_eq = np.hstack([J[:, :6].T, np.zeros((6, 1))])
+    b_ub = np.concatenate([np.zeros(F.shape[0]), -joint_rows(tau0), joint_rows(tau0)])
+    A_eq = np.hstack([base_columns(J).T, np.zeros((BASE_NV, 1))])
     c = np.zeros(n3 + 1)
     c[-1] = 1.0
     for method in ("highs-ds", "highs-ipm"):  # the dual simplex, and when it reports trouble, the interior point
-        res = linprog(c, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=tau0[:6], bounds=[(None, None)] * n3 + [(0, None)],
+        res = linprog(c, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=base_rows(tau0), bounds=[(None, None)] * n3 + [(0, None)],
                       method=method)
         if res.status in (0, 2):
             break

@@ -222,8 +222,8 @@ class RecedingHorizonPlanner:
         free_c = np.concatenate([c0 + (times[k] - times[0]) * v0 for k in range(N + 1)])  # c with z = 0
         free_v = np.tile(v0, N + 1)
         targets = np.array([np.concatenate(self.target(s)) for s in times])  # Shape (N + 1, 9)
-        tc, tv, ta = targets[:, :3].reshape(-1), targets[:, 3:6].reshape(-1), targets[:, 6:].reshape(-1)
-        tj = (targets[1:, 6:] - targets[:-1, 6:]) / h[:, None]
+        tc, tv, ta = targets[:, :3].reshape(-1), targets[:, 3:6].reshape(-1), targets[:, 6:9].reshape(-1)
+        tj = (targets[1:, 6:9] - targets[:-1, 6:9]) / h[:, None]
         H, g = self._cost(Mc, Mv, Ma, free_c - tc, free_v - tv, -ta, tj, h)
         phases = [self._phases_at(times, k) for k in range(N + 1)]
         l_dot = np.array([self.l_dot(s) for s in times])
@@ -231,7 +231,7 @@ class RecedingHorizonPlanner:
             guess = [self._last.sample(s) for s in times]
             lin_c, lin_a = np.array([g[0] for g in guess]), np.array([g[2] for g in guess])
         else:
-            lin_c, lin_a = targets[:, :3], targets[:, 6:]
+            lin_c, lin_a = targets[:, :3], targets[:, 6:9]
         solve = self._solve_wcm if self.formulation == "wcm" else self._solve_forces
         z, solved, status, rounds, rows, violation = solve(H, g, Mc, Ma, free_c, phases, l_dot, lin_c, lin_a)
         C = (free_c + Mc @ z).reshape(N + 1, 3)

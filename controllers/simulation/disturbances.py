@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument
+from mcwcm.robots.configuration import joint_position_limits, joint_positions, set_joint_positions
 from mcwcm.validation import positive_number, real_array, tolerance
 
 from .log import DT
@@ -261,7 +262,7 @@ class StateFeed:
         if sq:
             q_seen = self._integrate(self.model, q_seen, self._rng.normal(0.0, sq, self.model.nv))
             # the joint angles stay within their limits: the encoders do not read beyond them
-            q_seen[7:] = np.clip(q_seen[7:], self.model.lowerPositionLimit[7:], self.model.upperPositionLimit[7:])
+            set_joint_positions(q_seen, np.clip(joint_positions(q_seen), *joint_position_limits(self.model)))
         if sv:
             v_seen = v_seen + self._rng.normal(0.0, sv, self.model.nv)
         return q_seen, v_seen

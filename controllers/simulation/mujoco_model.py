@@ -47,6 +47,7 @@ from pathlib import Path
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument, MissingDependency
+from mcwcm.robots.configuration import BASE_NQ, BASE_NV, joint_effort_limits, joint_positions, joint_rows, set_joint_positions
 from mcwcm.robots.stance_problem import carried_joints
 
 #: Integration step, seconds: the control period, so that each step is one controller tick.
@@ -105,23 +106,23 @@ class StateMap:
         """Write Pinocchio's q Shape (nq,) and v Shape (nv,) into MuJoCo's qpos and qvel."""
         qpos[:3] = q[:3]
         qpos[3], qpos[4:7] = q[6], q[3:6]
-        qpos[self.qpos_index] = q[7:]
+        qpos[self.qpos_index] = joint_positions(q)
         R = _rotation(q[3:7])
         qvel[:3] = R @ v[:3]
         qvel[3:6] = v[3:6]
-        qvel[self.qvel_index] = v[6:]
+        qvel[self.qvel_index] = joint_rows(v)
 
     def from_mujoco(self, qpos: np.ndarray, qvel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Pinocchio's (q Shape (nq,), v Shape (nv,)) from MuJoCo's qpos and qvel."""
-        q = np.empty(7 + self.qpos_index.shape[0])
+        q = np.empty(BASE_NQ + self.qpos_index.shape[0])
         q[:3] = qpos[:3]
         q[3:6], q[6] = qpos[4:7], qpos[3]
         q[3:7] /= np.linalg.norm(q[3:7])
-        q[7:] = qpos[self.qpos_index]
-        v = np.empty(6 + self.qvel_index.shape[0])
+        set_joint_positions(q, qpos[self.qpos_index])
+        v = np.empty(BASE_NV + self.qvel_index.shape[0])
         v[:3] = _rotation(q[3:7]).T @ qvel[:3]
         v[3:6] = qvel[3:6]
-        v[6:] = qvel[self.qvel_index]
+        joint_rows(v)[:] = qvel[self.qvel_index]
         return q, v
 
     def controls(self, tau: np.ndarray, ctrl: np.ndarray) -> None:
@@ -221,7 +222,7 @@ def build_model(robot, scene, torque_limits: bool = False, cone: str = "elliptic
                                 pos=block.center, quat=_quaternion_wxyz(block.rotation), contype=0, conaffinity=1,
                                 condim=3, friction=[mu, 0.0, 0.0], solref=SOLREF, solimp=SOLIMP,
                                 rgba=[0.6, 0.6, 0.65, 1.0])
-    limits = np.asarray(model.effortLimit[6:], dtype=float)
+    limits = np.asarray(joint_effort_limits(model), dtype=float)
     names = [model.names[j] for j in range(2, model.njoints)]
     for name, limit in zip(names, limits, strict=True):
         act = spec.add_actuator(name=f"motor:{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.robots.configuration import joint_positions, joint_rows
+
 from .joint_limits import JointLimits
 
 
@@ -24,7 +26,7 @@ class BrakingLimits(JointLimits):
     def acceleration_bounds(self, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """As `JointLimits.acceleration_bounds`, tightened (see the class docstring)."""
         lower, upper = super().acceleration_bounds(q, v, dt)
-        qj, vj = q[7:], v[6:]
+        qj, vj = joint_positions(q), joint_rows(v)
         upper = np.minimum(upper, (np.sqrt(self.a_max * np.maximum(self.upper - qj, 0.0)) - vj) / dt)
         lower = np.maximum(lower, (-np.sqrt(self.a_max * np.maximum(qj - self.lower, 0.0)) - vj) / dt)
         return np.minimum(lower, upper), upper

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.robots.configuration import joint_position_limits, joint_positions, joint_rows, joint_velocity_limits
+
 #: Joint accelerations are not in the URDF; this bound (rad s⁻²) is well above what the plans ask
 #: of any joint and keeps a bad tick from commanding a jump.
 ACCELERATION_LIMIT = 60.0
@@ -22,8 +24,9 @@ class JointLimits:
 
     def __init__(self, robot) -> None:
         m = robot.model
-        self.lower, self.upper = np.array(m.lowerPositionLimit[7:]), np.array(m.upperPositionLimit[7:])
-        self.velocity = np.array(m.velocityLimit[6:])
+        lower, upper = joint_position_limits(m)
+        self.lower, self.upper = np.array(lower), np.array(upper)
+        self.velocity = np.array(joint_velocity_limits(m))
         self.acceleration = np.full(self.velocity.shape, ACCELERATION_LIMIT)
 
     def acceleration_bounds(self, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -35,7 +38,7 @@ class JointLimits:
         to the upper: braking wins, and the QP stays feasible.
         """
         T, Tv = POSITION_LIMIT_HORIZON, max(dt, VELOCITY_LIMIT_HORIZON)
-        qj, vj = q[7:], v[6:]
+        qj, vj = joint_positions(q), joint_rows(v)
         upper = np.minimum(np.minimum(2 * (self.upper - qj - vj * T) / T**2, (self.velocity - vj) / Tv), self.acceleration)
         lower = np.maximum(np.maximum(2 * (self.lower - qj - vj * T) / T**2, (-self.velocity - vj) / Tv), -self.acceleration)
         return np.minimum(lower, upper), upper

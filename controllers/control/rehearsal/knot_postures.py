@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.robots.configuration import joint_positions
+
 from ...planning.reachability import EXACT, KnotReach, knot_reach
 from ..motion_reference import base_rotation, minimum_jerk
 
@@ -80,7 +82,7 @@ class KnotPostures:
             mine = [kn for kn, k in zip(mine, keep, strict=True) if k]
             times = times[keep]
             B0 = base_rotation(mine[0].q)
-            joints = CubicSpline(times, np.array([kn.q[7:] for kn in mine]), axis=0, bc_type="clamped")
+            joints = CubicSpline(times, np.array([joint_positions(kn.q) for kn in mine]), axis=0, bc_type="clamped")
             base = CubicSpline(times, np.array([pin.log3(B0.T @ base_rotation(kn.q)) for kn in mine]), axis=0, bc_type="clamped")
             following = next((kn.q for kn in knots if kn.phase == p + 1), None)
             self._phases.append((joints, B0, base, following, starts[p], starts[p + 1]))
@@ -95,7 +97,7 @@ class KnotPostures:
             return q, v, a, R, w, dw
         duration = (t1 - t0) * (1.0 - BLEND_START)
         b, db, ddb = minimum_jerk(((t - t0) / (t1 - t0) - BLEND_START) / (1.0 - BLEND_START), duration)
-        dq = following[7:] - q
+        dq = joint_positions(following) - q
         phi = pin.log3(R.T @ base_rotation(following))
         return (q + b * dq, (1 - b) * v + db * dq, (1 - b) * a - 2 * db * v + ddb * dq,
                 R @ pin.exp3(b * phi), (1 - b) * w + db * (R @ phi), (1 - b) * dw + ddb * (R @ phi))

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.robots.configuration import joint_positions, joint_rows
+
 from ..motion_reference import FrameReference, MotionReference, Reference, base_rotation
 
 
@@ -77,6 +79,7 @@ class RehearsedReference(MotionReference):
             swings[s] = FrameReference(pin.exp3(vel[3:] * tau + 0.5 * acc[3:] * tau**2) @ R, p + vel[:3] * tau + 0.5 * acc[:3] * tau**2,
                                        vel + acc * tau, acc)
         c, c_dot, c_ddot = self.com_state(t)
+        qj, vj, aj = joint_positions(q), joint_rows(v), joint_rows(a)
         return Reference(k, c, c_dot, c_ddot, l_dot,
-                         q[7:] + v[6:] * tau + 0.5 * a[6:] * tau**2, v[6:] + a[6:] * tau, a[6:],
+                         qj + vj * tau + 0.5 * aj * tau**2, vj + aj * tau, aj,
                          FrameReference(B, np.zeros(3), velocity, acceleration), swings, self.contacts[k], self._anchors)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from mcwcm.robots.configuration import joint_positions, joint_rows, joint_slice
+
 from .task import TaskRows
 
 
@@ -24,6 +26,6 @@ class PostureTask:
     def rows(self, terms, ref) -> tuple[TaskRows, ...]:
         """One row per joint (nv - 6 of them), the identity on the joints' columns of q̈."""
         kp, kd = self.gains
-        q, v = terms.q[7:], terms.v[6:]
+        q, v = joint_positions(terms.q), joint_rows(terms.v)
         b = ref.posture_acceleration + kp * (ref.posture - q) + kd * (ref.posture_velocity - v)
-        return (TaskRows(slice(6, terms.v.shape[0]), None, b),)
+        return (TaskRows(joint_slice(terms.v.shape[0]), None, b),)
