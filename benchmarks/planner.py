@@ -22,10 +22,10 @@ import time
 import numpy as np
 
 from mcwcm import benchmark
-from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
+from mcwcm.controllers import CoMPlanner, ForceVariables, PlannerOptions, RowMode, WCMRows, verify_plan
 from mcwcm.controllers.pipeline.scenario_plan import planning_problem
 
-FORMULATIONS = (("lazy", "wcm", "lazy"), ("all rows", "wcm", "all"), ("forces", "forces", "all"))
+FORMULATIONS = (("lazy", WCMRows()), ("all rows", WCMRows(rows=RowMode.ALL)), ("forces", ForceVariables()))
 #: The re-plan's start moves this far (metres, along x).
 REPLAN_SHIFT = 0.02
 #: IPOPT linear solvers probed: which of them work here is reported beside the results.
@@ -54,15 +54,15 @@ def _stats(values: list[float]) -> dict:
 def bench_case(label, problem, extra: dict, knots: int, runs: int, linear_solver: str = "mumps") -> dict:
     out = {"case": label, "knots_per_phase": knots, "phases": len(problem.phases)}
     plans = {}
-    for name, formulation, rows in FORMULATIONS:
-        if formulation == "forces" and extra.get("robustness_weight"):
+    for name, contact_model in FORMULATIONS:
+        if isinstance(contact_model, ForceVariables) and extra.get("robustness_weight"):
             continue  # the robustness objective is the WCM's rows; forces have none to maximise
-        options = PlannerOptions(knots_per_phase=knots, rows=rows, linear_solver=linear_solver, **extra)
+        options = PlannerOptions(knots_per_phase=knots, linear_solver=linear_solver, **extra)
         first, built, replan, build = [], [], [], []
         for _ in range(runs):
             planner = CoMPlanner(problem.phases, problem.mass, problem.start, problem.goal,
                                  references=problem.stance_coms, regions=problem.regions, options=options,
-                                 formulation=formulation)
+                                 contact_model=contact_model)
             t = time.perf_counter()
             plan = planner.solve(log=lambda line: None)
             first.append(time.perf_counter() - t)
@@ -131,7 +131,7 @@ def table(results: list[dict]) -> str:
               f"{'rounds':>6} {'rows':>6} {'cost':>12} {'LP check':>13}")
     lines = [header, "-" * len(header)]
     for r in results:
-        for name, _, _ in FORMULATIONS:
+        for name, _ in FORMULATIONS:
             if name not in r:
                 continue
             x = r[name]

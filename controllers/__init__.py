@@ -23,24 +23,28 @@ from .control import (
     distribute,
 )
 from .pipeline.closed_loop import ClosedLoopRun, least_torque_ratio, prepare, run_closed_loop, torque_answer
-from .planning import CoMPlanner, Plan, PlanCheck, PlannerOptions, verify_plan
+from .planning import CoMPlanner, ContactModel, ForceVariables, Plan, PlanCheck, PlannerOptions, RowMode, WCMRows, verify_plan
 from .simulation import SimulationLog, simulate
 
 __all__ = [
     "ClosedLoopRun",
     "CoMPlanner",
     "Command",
+    "ContactModel",
     "ForceDistribution",
     "ForceDistributor",
     "ForceQP",
+    "ForceVariables",
     "MotionReference",
     "Plan",
     "PlanCheck",
     "PlannerOptions",
     "QPStep",
     "Reference",
+    "RowMode",
     "SimulationLog",
     "TaskSettings",
+    "WCMRows",
     "WholeBodyController",
     "WholeBodyQP",
     "distribute",

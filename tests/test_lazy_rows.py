@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import mcwcm
-from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
+from mcwcm.controllers import CoMPlanner, PlannerOptions, RowMode, WCMRows, verify_plan
 from mcwcm.controllers.planning.working_set import WorkingSet
 
 MASS = 60.0
@@ -21,9 +21,9 @@ def _step_sideways(duration=0.6):
             mcwcm.ContactPhase(duration, mcwcm.ContactSet(left), "left")]
 
 
-def _planner(rows="lazy", **options):
+def _planner(rows=RowMode.LAZY, **options):
     return CoMPlanner(_step_sideways(), MASS, [0.0, 0.0, 0.85], [0.0, 0.1, 0.85],
-                      options=PlannerOptions(knots_per_phase=6, rows=rows, **options))
+                      options=PlannerOptions(knots_per_phase=6, **options), contact_model=WCMRows(rows=rows))
 
 
 def test_working_set_adds_the_violated_rows_and_their_neighbours():
@@ -47,7 +47,7 @@ def test_a_working_set_missing_a_needed_row_is_completed_by_the_check():
     large as it can be): the first answer violates rows it was not given, and the rounds add them
     until the plan is the full-row one."""
     lazy = _planner(initial_rows=1, robustness_weight=1.0).solve(log=lambda line: None)
-    full = _planner(rows="all", robustness_weight=1.0).solve(log=lambda line: None)
+    full = _planner(rows=RowMode.ALL, robustness_weight=1.0).solve(log=lambda line: None)
     assert lazy.stats["rounds"] >= 2 and lazy.stats["rows"] == "lazy"
     assert lazy.stats["rows_used"] < full.stats["rows_used"]
     assert lazy.cost == pytest.approx(full.cost, rel=1e-6)
@@ -59,7 +59,7 @@ def test_a_working_set_missing_a_needed_row_is_completed_by_the_check():
 
 @pytest.mark.slow  # IPOPT
 def test_lazy_and_full_rows_agree_without_robustness():
-    lazy, full = _planner().solve(log=lambda line: None), _planner(rows="all").solve(log=lambda line: None)
+    lazy, full = _planner().solve(log=lambda line: None), _planner(rows=RowMode.ALL).solve(log=lambda line: None)
     assert lazy.cost == pytest.approx(full.cost, rel=1e-6)
     assert np.abs(lazy.com - full.com).max() < 1e-4
     assert sum(lazy.stats["rows_per_knot"]) == lazy.stats["rows_used"]

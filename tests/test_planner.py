@@ -5,7 +5,7 @@ import pytest
 from conftest import sample_wrenches
 
 import mcwcm
-from mcwcm.controllers import CoMPlanner, PlannerOptions, verify_plan
+from mcwcm.controllers import CoMPlanner, ForceVariables, PlannerOptions, verify_plan
 from mcwcm.controllers.pipeline.scenario_plan import planning_problem
 from mcwcm.controllers.planning.contact_constraints import wcm_rows_numeric
 from mcwcm.friction_threshold import with_mu
@@ -35,7 +35,7 @@ def test_wall_top_plan_passes_the_lp_everywhere(wall_top):
 
 def test_contact_force_baseline_finds_the_same_plan(wall_top):
     problem, plan = wall_top
-    forces = problem.planner(OPTIONS, formulation="forces").solve(log=lambda line: None)
+    forces = problem.planner(OPTIONS, contact_model=ForceVariables()).solve(log=lambda line: None)
     assert forces.cost == pytest.approx(plan.cost, rel=1e-3)
     np.testing.assert_allclose(forces.com, plan.com, atol=2e-3)
     assert verify_plan(forces, problem.phases, problem.mass).passed
@@ -98,8 +98,8 @@ def test_too_little_friction_fails_naming_the_phase(wall_top):
 def test_bad_planner_input():
     cs = mcwcm.ContactSet(mcwcm.rectangle([0, 0, 0], np.eye(3), 0.2, 0.1, 0.8))
     phases = [mcwcm.ContactPhase(1.0, cs, "stand")]
-    with pytest.raises(mcwcm.InvalidArgument, match="formulation"):
-        CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], formulation="magic")
+    with pytest.raises(mcwcm.InvalidArgument, match="contact_model"):
+        CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], contact_model="forces")
     with pytest.raises(mcwcm.InvalidArgument, match="knots_per_phase"):
         CoMPlanner(phases, 90.0, [0, 0, 0.9], [0, 0, 0.9], options=PlannerOptions(knots_per_phase=1))
     with pytest.raises(mcwcm.InvalidArgument, match="mass"):

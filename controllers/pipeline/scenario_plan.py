@@ -20,6 +20,7 @@ from mcwcm.robots.stance import Stance
 from mcwcm.wcm import WCM
 
 from ..planning.com_planner import CoMPlanner, PlannerOptions
+from ..planning.contact_model import WCM_ROWS, ContactModel
 from ..planning.plan import Plan
 from ..planning.reachability import KnotReach, com_regions, reach_check, reach_cuts, switch_stances
 from ..planning.verification import PlanCheck, verify_plan
@@ -72,10 +73,10 @@ class PlanningProblem:
         """Per phase, its WCM about the stance's CoM (computed once, with the scenario's report)."""
         return [r.wcm for r in self.results]
 
-    def planner(self, options: PlannerOptions | None = None, formulation: str = "wcm") -> CoMPlanner:
+    def planner(self, options: PlannerOptions | None = None, contact_model: ContactModel = WCM_ROWS) -> CoMPlanner:
         """The planner for this problem; each phase's WCM is computed about its stance's CoM."""
         return CoMPlanner(self.phases, self.mass, self.start, self.goal, references=self.stance_coms,
-                          regions=self.regions, options=options, formulation=formulation)
+                          regions=self.regions, options=options, contact_model=contact_model)
 
 
 def planning_problem(name: str, duration: float = PHASE_DURATION, with_visuals: bool = False) -> PlanningProblem:

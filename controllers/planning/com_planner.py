@@ -10,8 +10,9 @@ jerk between them), L̇ = 0 or free with a cost, minimising ∫|jerk|² (+ optio
 The NLP (`trajectory_nlp`) is built once per structure and re-solved with new numbers. In the WCM
 formulation the rows are **lazy** by default (`working_set`): each knot imposes a few rows, every
 row is checked at the answer, the violated ones join and IPOPT solves again from the answer,
-until none is violated; the result is the full-row problem's answer (`rows="all"` solves that
-problem directly, for comparison).
+until none is violated; the result is the full-row problem's answer (`WCMRows(rows=RowMode.ALL)`
+solves that problem directly, for comparison). The contact model (`contact_model`) is a value:
+the planner picks its solve for it once (`_solver_for`), and compares no names.
 
 `CoMPlanner(...).solve()` returns a `Plan`; a failure raises `SolverError` naming the phase and
 knot where the constraints are most violated.
@@ -19,6 +20,7 @@ knot where the constraints are most violated.
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 from dataclasses import dataclass
@@ -32,14 +34,12 @@ from mcwcm.wcm import GRAVITY
 
 from .com_trajectory import KnotGrid, knot_times
 from .contact_constraints import wcm_rows_numeric
+from .contact_model import WCM_ROWS, ContactModel, ForceVariables, RowMode, WCMRows, unknown_contact_model
 from .plan import Plan
 from .trajectory_nlp import NLPStructure, TrajectoryNLP
 from .verification import BETWEEN
 from .working_set import WorkingSet
 
-FORMULATIONS = ("wcm", "forces")
-#: How the WCM formulation imposes its rows: a working set grown until no row is violated, or all.
-ROW_MODES = ("lazy", "all")
 #: A row below its bound by more than this (units of the robot's weight) at an answer is violated
 #: and joins the working set: IPOPT's own tolerance (ipopt.tol), so that a plan that passes holds
 #: every row as exactly as the rows IPOPT was given.
@@ -64,9 +64,9 @@ class PlannerOptions:
         max_iterations: IPOPT's iteration cap.
         prune_tol: None: each phase's W as computed; a number: W without the rows the others
             imply to that depth (`mcwcm.redundancy.prune`, an LP per row, once per phase).
-        rows: ``"lazy"``: each knot starts with `initial_rows` rows (least value at the guess) and
-            gains the rows an answer violates, until none is; ``"all"``: every row at every knot.
-        initial_rows: Rows per knot in the first round (lazy).
+        initial_rows: Rows per knot in the first round (lazy rows, `RowMode.LAZY`: each knot starts
+            with this many rows, least value at the guess, and gains the rows an answer violates,
+            until none is).
         near_rows: With a violated row, the rows within this of their bound (units of the
             weight) join too, so that the next round does not have to find them (lazy).
         max_rounds: Lazy rounds before giving up (each adds at least one row).
@@ -80,7 +80,6 @@ class PlannerOptions:
     duration_bounds: tuple[float, float] | None = None
     max_iterations: int = 1000
     prune_tol: float | None = None
-    rows: str = "lazy"
     initial_rows: int = 4
     near_rows: float = 0.02
     max_rounds: int = 50
@@ -126,24 +125,22 @@ class CoMPlanner:
             the phase's region, else of start and goal); the plan does not depend on it.
         regions: Per phase, None or Shape (2, 3) (lower and upper corner of a CoM box).
         options: `PlannerOptions`.
-        formulation: ``"wcm"`` (the paper's) or ``"forces"`` (contact forces, the baseline).
+        contact_model: `WCMRows` (the paper's, lazy or all rows) or `ForceVariables` (contact
+            forces, the baseline).
     """
 
     def __init__(self, phases, mass: float, start, goal, references=None, regions=None,
-                 options: PlannerOptions | None = None, formulation: str = "wcm") -> None:
+                 options: PlannerOptions | None = None, contact_model: ContactModel = WCM_ROWS) -> None:
         self.phases: tuple[ContactPhase, ...] = check_sequence(phases)
         self.mass = positive_number(mass, "mass", InvalidArgument)
         self.start = real_array(start, (3,), "start", InvalidArgument)
         self.goal = real_array(goal, (3,), "goal", InvalidArgument)
         self.options = options or PlannerOptions()
         whole_number(self.options.knots_per_phase, "knots_per_phase", InvalidArgument, 2)
-        if self.options.rows not in ROW_MODES:
-            raise InvalidArgument(f"rows must be one of {list(ROW_MODES)}, got {self.options.rows!r}")
         whole_number(self.options.initial_rows, "initial_rows", InvalidArgument, 1)
         whole_number(self.options.max_rounds, "max_rounds", InvalidArgument, 1)
-        if formulation not in FORMULATIONS:
-            raise InvalidArgument(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
-        self.formulation = formulation
+        self.contact_model = contact_model
+        self._solve_contacts = self._solver_for(contact_model)
         P = len(self.phases)
         self.regions = [None] * P if regions is None else [None if r is None else real_array(r, (2, 3), f"regions[{i}]", InvalidArgument)
                                                            for i, r in enumerate(regions)]
@@ -201,17 +198,34 @@ class CoMPlanner:
         log = log or (lambda line: sys.stderr.write(line + "\n"))
         started = time.perf_counter()
         limits = self._limits(self.start if start is None else real_array(start, (3,), "start", InvalidArgument), knot_boxes, cuts)
-        if self.formulation == "forces" or self.options.rows == "all":
-            return self._solve_once(warm_start, started, limits)
-        return self._solve_lazy(warm_start, started, limits, log, progress_after_s)
+        return self._solve_contacts(warm_start, started, limits, log, progress_after_s)
+
+    # -- the contact model's solve -------------------------------------------------------------
+
+    @functools.singledispatchmethod
+    def _solver_for(self, model):
+        """The solve for this contact model: called as (warm_start, started, limits, log, progress_after_s).
+
+        Raises:
+            InvalidArgument: `model` is no contact model.
+        """
+        raise unknown_contact_model(model)
+
+    @_solver_for.register(WCMRows)
+    def _wcm_rows_solver(self, model: WCMRows):
+        return {RowMode.LAZY: self._solve_lazy, RowMode.ALL: self._solve_all_rows}[model.rows]
+
+    @_solver_for.register(ForceVariables)
+    def _force_variables_solver(self, model: ForceVariables):
+        return self._solve_forces
 
     # -- the NLPs ------------------------------------------------------------------------------
 
-    def _structure(self, limits: CoMLimits, slots=(), fixed_rows: bool = False, sample_slots=()) -> NLPStructure:
+    def _structure(self, limits: CoMLimits, slots=(), fixed_rows: bool = False, sample_slots=(), generators=()) -> NLPStructure:
+        """The NLP's shape: row slots (the WCM's rows), or `generators` per phase (force variables)."""
         o = self.options
-        generators = tuple(p.contact_set.n_generators for p in self.phases) if self.formulation == "forces" else ()
-        return NLPStructure(o.knots_per_phase, len(self.phases), tuple(slots), generators, o.free_angular_momentum,
-                            o.duration_bounds is not None, o.robustness_weight > 0 and self.formulation == "wcm", fixed_rows,
+        return NLPStructure(o.knots_per_phase, len(self.phases), tuple(slots), tuple(generators), o.free_angular_momentum,
+                            o.duration_bounds is not None, o.robustness_weight > 0 and not generators, fixed_rows,
                             tuple(sample_slots) if any(sample_slots) else (), BETWEEN if any(sample_slots) else 0,
                             limits.cut_slots)
 
@@ -327,12 +341,21 @@ class CoMPlanner:
                 "lam_x": np.asarray(out["lam_x"]).reshape(-1), "f": float(out["f"]), "success": bool(stats["success"]),
                 "status": str(stats["return_status"]), "iterations": int(stats["iter_count"])}
 
-    def _solve_once(self, warm_start: Plan | None, started: float, limits: CoMLimits) -> Plan:
-        """Forces, or every row of every phase at every knot: one NLP, one solve."""
-        slots = [] if self.formulation == "forces" else [w.k for w in self.wcms]
-        nlp = self._nlp(self._structure(limits, slots, fixed_rows=self.formulation == "wcm"))
+    def _solve_forces(self, warm_start: Plan | None, started: float, limits: CoMLimits, log, progress_after_s: float) -> Plan:
+        """Contact forces, one α per generator of each phase at each knot: one NLP, one solve."""
+        nlp = self._nlp(self._structure(limits, generators=[p.contact_set.n_generators for p in self.phases]))
+        return self._solve_once(nlp, None, warm_start, started, limits)
+
+    def _solve_all_rows(self, warm_start: Plan | None, started: float, limits: CoMLimits, log, progress_after_s: float) -> Plan:
+        """Every row of every phase at every knot: one NLP, one solve."""
+        nlp = self._nlp(self._structure(limits, [w.k for w in self.wcms], fixed_rows=True))
+        active = [np.ones((self.grid.knots_per_phase + 1, w.k), bool) for w in self.wcms]
+        return self._solve_once(nlp, active, warm_start, started, limits)
+
+    def _solve_once(self, nlp: TrajectoryNLP, active: list[np.ndarray] | None, warm_start: Plan | None, started: float,
+                    limits: CoMLimits) -> Plan:
+        """One solve of `nlp`: `active` per phase Shape (N + 1, k), every row (None: force variables, no rows)."""
         lbx, ubx = self._bounds(nlp, limits)
-        active = None if self.formulation == "forces" else [np.ones((self.grid.knots_per_phase + 1, w.k), bool) for w in self.wcms]
         lbg, ubg = nlp.row_bounds(active or [])
         p = nlp.parameters(self._durations(), self.references, cuts=limits.cuts)
         state = warm_start.solver_state if warm_start is not None else None
@@ -341,11 +364,17 @@ class CoMPlanner:
                            state["lam_x"] if same else None, p, lbx, ubx, lbg, ubg)
         if not result["success"]:
             raise self._failure(nlp, result)
+        rows_per_knot = None
+        if active is not None:
+            rows_per_knot = np.zeros(self.grid.n_knots, int)
+            for p, w in enumerate(self.wcms):
+                rows_per_knot[list(self.grid.knots_of(p))] += w.k
         return self._plan(nlp, result, started, rounds=1, rows_used=None if active is None else sum(int(a.sum()) for a in active),
-                          solver_state={"structure": nlp.structure, "lam_x": result["lam_x"]})
+                          solver_state={"structure": nlp.structure, "lam_x": result["lam_x"]}, rows=RowMode.ALL,
+                          rows_per_knot=rows_per_knot)
 
     def _solve_lazy(self, warm_start: Plan | None, started: float, limits: CoMLimits, log, progress_after_s: float) -> Plan:
-        """Constraint generation (`working_set`) until no row is violated.
+        """The WCM's rows, lazily: constraint generation (`working_set`) until no row is violated.
 
         Solve with each knot's working set of rows, add the rows the answer violates at the knots
         and at the LP check's points between them, and re-solve from the answer.
@@ -398,7 +427,7 @@ class CoMPlanner:
                                   solver="ipopt", status="max_rounds")
         return self._plan(nlp, {**result, "iterations": iterations}, started, rounds=rounds, rows_used=knots.size + samples.size,
                           solver_state={"structure": nlp.structure, "lam_x": lam_x, "working": knots,
-                                        "samples": samples},
+                                        "samples": samples}, rows=RowMode.LAZY,
                           rows_per_knot=knots.per_knot(self.grid), rows_between=samples.size)
 
     def _slots(self, working: WorkingSet, initial: int) -> tuple[int, ...]:
@@ -477,16 +506,12 @@ class CoMPlanner:
     # -- results -------------------------------------------------------------------------------
 
     def _plan(self, nlp: TrajectoryNLP, result: dict, started: float, rounds: int, rows_used: int | None,
-              solver_state: dict, rows_per_knot: np.ndarray | None = None, rows_between: int = 0) -> Plan:
+              solver_state: dict, rows: RowMode, rows_per_knot: np.ndarray | None = None, rows_between: int = 0) -> Plan:
+        """The `Plan` of an answer; `rows` how it was solved (`RowMode.ALL` for force variables: one solve)."""
         C, V, A, J, Ld, durations, _ = self._trajectory(nlp, result["x"])
         times = knot_times(self.grid, durations)
         per_phase, per_knot = self.margins(C, A, Ld)
-        if rows_per_knot is None and self.formulation == "wcm":
-            rows_per_knot = np.zeros(self.grid.n_knots, int)
-            for p, w in enumerate(self.wcms):
-                rows_per_knot[list(self.grid.knots_of(p))] += w.k
-        lazy = self.formulation == "wcm" and self.options.rows == "lazy"
-        stats = {"formulation": self.formulation, "rows": "lazy" if lazy else "all", "status": result["status"],
+        stats = {"formulation": self.contact_model.name, "rows": rows.value, "status": result["status"],
                  "iterations": int(result["iterations"]), "solve_s": time.perf_counter() - started,
                  "build_s": self.build_s, "rounds": rounds, "rows_used": rows_used, "variables": nlp.nx,
                  "constraints": nlp.ng, "linear_solver": self.options.linear_solver}
@@ -522,7 +547,7 @@ class CoMPlanner:
             t = knot_times(self.grid, self._durations())[k]
             where = (f"most violated in phase {p} ({self.phases[p].name!r}) at knot {k} (t = {t:.3f} s): "
                      f"a contact row is {value:.3g} times the robot's weight")
-        return SolverError(f"no CoM plan found ({self.formulation} formulation, IPOPT: {status}); {where}",
+        return SolverError(f"no CoM plan found ({self.contact_model.name} formulation, IPOPT: {status}); {where}",
                            solver="ipopt", status=status)
 
 
