@@ -25,7 +25,8 @@ from mcwcm.benchmark import machine
 from mcwcm.controllers.control.controller import FRICTION_SAFETY, with_friction_safety
 from mcwcm.controllers.pipeline.closed_loop import prepare
 from mcwcm.controllers.pipeline.run_report import RUN_PHASE_DURATION
-from mcwcm.controllers.planning.receding_horizon import HorizonSettings, mpc_for
+from mcwcm.controllers.planning.contact_model import ForceVariables, WCMRows
+from mcwcm.controllers.planning.receding_horizon import HorizonSettings, HorizonSolver, mpc_for
 
 SCENARIOS = ("wall-top", "chimney")
 #: Re-plans every this many seconds along the motion (the closed loop's period).
@@ -64,24 +65,24 @@ def bench(name: str, runs: int) -> dict:
     out = {"scenario": name, "duration_s": float(plan.durations.sum()), "wcm_rows_per_phase": [w.k for w in wcms],
            "generators_per_phase": [cs.n_generators for cs in sets], "cases": {}}
     for disturbed in (False, True):
-        for solver in ("proxsuite", "quadprog"):
-            for formulation in ("wcm", "forces"):
+        for solver in (HorizonSolver.PROXSUITE, HorizonSolver.QUADPROG):
+            for contact_model in (WCMRows(), ForceVariables()):
                 settings = HorizonSettings(solver=solver)
-                mpc = mpc_for(plan, problem.robot.mass, wcms, sets, formulation, settings)
+                mpc = mpc_for(plan, problem.robot.mass, wcms, sets, contact_model, settings)
                 _times(mpc, plan, disturbed, np.random.default_rng(7))  # warm-up: builds, caches, warm starts
                 seconds, info = [], {}
                 for _ in range(runs):
                     s, info = _times(mpc, plan, disturbed, np.random.default_rng(7))
                     seconds += s
-                key = f"{'disturbed' if disturbed else 'undisturbed'}/{solver}/{formulation}"
+                key = f"{'disturbed' if disturbed else 'undisturbed'}/{solver.value}/{contact_model.name}"
                 out["cases"][key] = {**_stat(seconds), **info}
                 print(f"  {name:<9} {key:<32} median {out['cases'][key]['median_ms']:7.3f} ms  p90 {out['cases'][key]['p90_ms']:7.3f}"
                       f"  p95 {out['cases'][key]['p95_ms']:7.3f}  rounds <= {info['rounds_max']}  unsolved {info['unsolved']}")
-            w, f = out["cases"][f"{'disturbed' if disturbed else 'undisturbed'}/{solver}/wcm"], out["cases"][
-                f"{'disturbed' if disturbed else 'undisturbed'}/{solver}/forces"]
+            w, f = out["cases"][f"{'disturbed' if disturbed else 'undisturbed'}/{solver.value}/wcm"], out["cases"][
+                f"{'disturbed' if disturbed else 'undisturbed'}/{solver.value}/forces"]
             ratio = f["median_ms"] / w["median_ms"]
-            out["cases"][f"{'disturbed' if disturbed else 'undisturbed'}/{solver}/forces_over_wcm"] = ratio
-            print(f"  {name:<9} {'disturbed' if disturbed else 'undisturbed'}/{solver}: forces / WCM median {ratio:.2f}x, "
+            out["cases"][f"{'disturbed' if disturbed else 'undisturbed'}/{solver.value}/forces_over_wcm"] = ratio
+            print(f"  {name:<9} {'disturbed' if disturbed else 'undisturbed'}/{solver.value}: forces / WCM median {ratio:.2f}x, "
                   f"p95 {f['p95_ms'] / w['p95_ms']:.2f}x")
     return out
 

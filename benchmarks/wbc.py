@@ -7,7 +7,7 @@ distance between its CoM path and the WCM controller's. Then the force-variable 
 torque limits: how far it gets, and its largest torque ratio.
 
 Our ticks are Pinocchio terms and references + QP + force distribution + torques; a WCM
-controller made with ``torques=False`` skips the last two, and its tick is the first two parts. TSID's
+controller made with ``WCMRows(torques=False)`` skips the last two, and its tick is the first two parts. TSID's
 (`peers.TSIDController`, in its own environment: `python controllers/peers/tsid_environment.py` makes it) are
 what its server measures: references and `computeProblemData`, the HQP solve, reading q̈, τ and
 the forces out; the pipe between the processes is not counted. Without TSID's environment its
@@ -25,11 +25,13 @@ import platform
 import numpy as np
 
 from mcwcm.benchmark import machine
-from mcwcm.controllers.peers import tsid_python
+from mcwcm.controllers.peers import TSIDController, tsid_python
 from mcwcm.controllers.pipeline.closed_loop import prepare, run_closed_loop, torque_answer
+from mcwcm.controllers.planning.contact_model import ForceVariables, WCMRows
 from mcwcm.controllers.simulation.welded import TICK_PARTS
 
-CONTROLLERS = ("wcm", "forces", "tsid")
+#: Each controller's key in the results, and its contact model (None: TSID itself).
+CONTROLLERS = {"wcm": WCMRows(), "forces": ForceVariables(), "tsid": None}
 
 
 def _summary(runs) -> dict:
@@ -40,7 +42,7 @@ def _summary(runs) -> dict:
     """
     parts = np.concatenate([r.log.tick_parts for r in runs])
     round_trip = np.concatenate([r.log.tick_s for r in runs])
-    ticks = parts.sum(axis=1) if runs[0].formulation == "tsid" else round_trip
+    ticks = parts.sum(axis=1) if isinstance(runs[0].controller, TSIDController) else round_trip
     s = runs[0].log.summary()
     cheap = parts[:, 0] + parts[:, 1]  # terms and references + QP: the tick of a caller who wants no torques
     return {"tick_ms_median": float(np.median(ticks) * 1e3), "tick_ms_p90": float(np.percentile(ticks, 90) * 1e3),
@@ -58,10 +60,12 @@ def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
     problem, plan = prepare(name)
     out = {"scenario": name, "phases": len(problem.phases), "duration_s": float(plan.durations.sum())}
     motions = {}
-    for formulation in CONTROLLERS if with_tsid else CONTROLLERS[:2]:
-        done = [run_closed_loop(problem, plan, formulation) for _ in range(runs)]
-        out[formulation] = _summary(done)
-        motions[formulation] = done[0]
+    for key, contact_model in CONTROLLERS.items():
+        if contact_model is None and not with_tsid:
+            continue
+        done = [run_closed_loop(problem, plan, contact_model) for _ in range(runs)]
+        out[key] = _summary(done)
+        motions[key] = done[0]
     if with_tsid:
         out["tsid"]["version"] = motions["tsid"].controller.version
     w, f = out["wcm"], out["forces"]
@@ -76,7 +80,7 @@ def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
         out["com_path_difference_tsid_mm"] = float(1e3 * np.abs(motions["wcm"].log.com - motions["tsid"].log.com).max())
     out["torques_wcm"] = torque_answer(motions["wcm"])
     if limits:
-        limited = run_closed_loop(problem, plan, "forces", torque_limits=True)
+        limited = run_closed_loop(problem, plan, ForceVariables(torque_limits=True))
         s = limited.log.summary()
         out["forces_torque_limits"] = {
             "stopped": s["stopped"], "steps": s["steps"], "qp_failures": s["qp_failures"],

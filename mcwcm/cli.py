@@ -234,7 +234,7 @@ def _run(args) -> int:
     report = run_report(args.name, args.simulator, args.torque_limits, args.cone, args.out,
                         log=lambda line: sys.stderr.write(line + "\n"), phase_duration=args.phase_duration,
                         reference=args.reference, disturbances=disturbances, controller=args.controller,
-                        mpc_formulation=args.mpc_formulation)
+                        mpc_model=_contact_model(args.mpc_formulation))
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     print(run_table(report))
@@ -267,6 +267,13 @@ def _numbers(text: str, count: int, flag: str, names: str) -> list[float]:
     if len(values) != count or not all(math.isfinite(x) for x in values):
         raise ConfigError(f"{flag} takes {names} ({count} finite numbers separated by commas), got {one_line(repr(text), 60)}")
     return values
+
+
+def _contact_model(name: str):
+    """The contact model a command line names (``"wcm"`` or ``"forces"``), with its default options."""
+    from .controllers.planning.contact_model import CONTACT_MODELS
+
+    return {m.name: m for m in CONTACT_MODELS}[name]()
 
 
 def _disturbances(args):

@@ -7,6 +7,7 @@ import pytest
 
 from mcwcm.controllers.control.dynamics_terms import dynamics_terms
 from mcwcm.controllers.pipeline.closed_loop import least_torque_ratio, run_closed_loop, torque_answer
+from mcwcm.controllers.planning.contact_model import ForceVariables
 from mcwcm.controllers.simulation.welded import DT, SLIP_TOL, simulate
 
 pytestmark = pytest.mark.slow  # closed loop in simulation
@@ -61,7 +62,7 @@ def test_least_torque_ratio_is_the_lp_optimum(chimney_run):
 
 def test_torque_limited_controller_keeps_the_motors_within_limits(wall_top_problem):
     problem, plan = wall_top_problem
-    run = run_closed_loop(problem, plan, "forces", torque_limits=True, duration=0.5)
+    run = run_closed_loop(problem, plan, ForceVariables(torque_limits=True), duration=0.5)
     assert run.log.stopped is None and run.log.solved.all()
     assert run.log.torque_ratio.max() <= 1.0 + 1e-4
 
@@ -98,5 +99,5 @@ def test_a_bad_state_is_a_clear_error(chimney_run):
         ctl.tick(0.0, q, v)
     with pytest.raises(mcwcm.InvalidConfiguration, match="shape"):
         ctl.tick(0.0, log.q[0], v[:-1])
-    with pytest.raises(mcwcm.InvalidArgument, match="formulation"):
-        type(ctl)(ctl.robot, ctl.reference, [r.contact_set for r in chimney_run.problem.results], formulation="tsid")
+    with pytest.raises(mcwcm.InvalidArgument, match="contact_model"):
+        type(ctl)(ctl.robot, ctl.reference, [r.contact_set for r in chimney_run.problem.results], contact_model="tsid")

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from conftest import assert_close
 
+from mcwcm.controllers.planning.contact_model import ForceVariables, WCMRows
 from mcwcm.controllers.planning.receding_horizon import HorizonSettings, _propagation, mpc_for
 from mcwcm.exceptions import InvalidArgument
 from mcwcm.feasibility import wrench_residual_lp
@@ -14,7 +15,7 @@ from mcwcm.wcm import GRAVITY
 @pytest.mark.parametrize("kwargs, field", [
     ({"horizon": 0.0}, "horizon"), ({"max_knots": 1}, "max_knots"),
     ({"replan_every": 0.0}, "replan_every"), ({"weights": (1.0, 1.0, 1.0)}, "weights"),
-    ({"weights": (1.0, -1.0, 1.0, 1.0)}, "w_v"), ({"solver": "osqp"}, "solver"), ({"max_rounds": 0}, "max_rounds"),
+    ({"weights": (1.0, -1.0, 1.0, 1.0)}, "w_v"), ({"solver": "quadprog"}, "solver"), ({"max_rounds": 0}, "max_rounds"),
 ])
 def test_bad_horizon_settings_name_their_field(kwargs, field):
     with pytest.raises(InvalidArgument, match=field):
@@ -49,25 +50,25 @@ def test_the_propagation_is_constant_jerk_integration(rng):
         assert Pa[k + 1] @ z == pytest.approx(a, rel=1e-12, abs=1e-14)
 
 
-def _mpc(problem, plan, formulation, **settings):
-    return mpc_for(plan, problem.robot.mass, problem.wcms, [r.contact_set for r in problem.results], formulation,
+def _mpc(problem, plan, contact_model, **settings):
+    return mpc_for(plan, problem.robot.mass, problem.wcms, [r.contact_set for r in problem.results], contact_model,
                    HorizonSettings(**settings))
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("formulation", ["wcm", "forces"])
-def test_undisturbed_the_first_replan_is_the_offline_plan(wall_top_problem, formulation):
+@pytest.mark.parametrize("contact_model", [WCMRows(), ForceVariables()], ids=lambda m: m.name)
+def test_undisturbed_the_first_replan_is_the_offline_plan(wall_top_problem, contact_model):
     """From the plan's own state at t (its start, a phase switch, mid-phase) the re-plan is the plan
     over the whole window, within 0.1 mm and 1 mm/s (the plan holds its rows at its knots to
     IPOPT's tolerance; the window's first knot is between the plan's)."""
     problem, plan = wall_top_problem
-    mpc = _mpc(problem, plan, formulation)
+    mpc = _mpc(problem, plan, contact_model)
     for t in (0.0, float(plan.phase_ends[0]), 4.37):
         c, v, _, _ = plan.sample(t)
         replan = mpc.solve(t, c, v)
         # the WCM's rows at the plan hold at once; the forces' equalities may need a second
         # round to reach 1e-6 of the weight (proxsuite's own 1e-6 N tolerance; seen on a clean install)
-        assert replan.solved and replan.rounds <= (1 if formulation == "wcm" else 2)
+        assert replan.solved and replan.rounds <= (1 if isinstance(contact_model, WCMRows) else 2)
         for k, s in enumerate(replan.times):
             pc, pv, _, _ = plan.sample(s)
             assert np.linalg.norm(replan.com[k] - pc) < 1e-4
@@ -84,7 +85,7 @@ def test_a_disturbed_replan_is_feasible_by_the_lp_at_every_knot(wall_top_problem
     """Ground truth: at every knot of re-plans from disturbed states, the wrench the CoM motion
     needs, [m (c̈ - g); L̇] about the CoM, is a combination of the phase's generators (the LP)."""
     problem, plan = wall_top_problem
-    mpc = _mpc(problem, plan, "wcm")
+    mpc = _mpc(problem, plan, WCMRows())
     m, weight = problem.robot.mass, problem.robot.weight
     worst, checked = 0.0, 0
     for t in rng.uniform(0.0, float(plan.times[-1]) - 0.5, 12):
@@ -104,7 +105,7 @@ def test_the_force_mpc_plans_the_same_motion_as_the_wcm_mpc(wall_top_problem, rn
     """Both constrain the same cone (the WCM is the force cone's face form): from the same disturbed
     states they find the same optimum."""
     problem, plan = wall_top_problem
-    wcm, forces = _mpc(problem, plan, "wcm"), _mpc(problem, plan, "forces")
+    wcm, forces = _mpc(problem, plan, WCMRows()), _mpc(problem, plan, ForceVariables())
     for t in (0.7, 3.9, 10.2):
         state = _disturbed(plan, t, rng)
         a, b = wcm.solve(t, *state), forces.solve(t, *state)
@@ -116,7 +117,7 @@ def test_the_force_mpc_plans_the_same_motion_as_the_wcm_mpc(wall_top_problem, rn
 def test_a_replan_pulls_a_pushed_com_back_toward_the_plan(chimney_problem):
     """After a sideways velocity error the window's end is nearer the plan than coasting would be."""
     problem, plan = chimney_problem
-    mpc = _mpc(problem, plan, "wcm")
+    mpc = _mpc(problem, plan, WCMRows())
     c, v, _, _ = plan.sample(1.0)
     replan = mpc.solve(1.0, c, v + np.array([0.0, 0.3, 0.0]))
     end = replan.times[-1]

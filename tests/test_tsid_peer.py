@@ -13,6 +13,7 @@ import mcwcm
 from mcwcm.controllers.control.controller import FRICTION_SAFETY, WholeBodyController
 from mcwcm.controllers.control.motion_reference import MotionReference
 from mcwcm.controllers.peers import TSIDController, tsid_python
+from mcwcm.controllers.planning.contact_model import WCMRows
 
 pytestmark = pytest.mark.slow  # Pinocchio, a TSID server process
 
@@ -23,7 +24,7 @@ needs_tsid = pytest.mark.skipif(tsid_python() is None, reason="TSID's environmen
 def _controllers(problem, plan):
     robot = problem.robot
     stances, sets = [r.stance for r in problem.results], [r.contact_set for r in problem.results]
-    ours = WholeBodyController(robot, MotionReference(robot, stances, plan), sets, "wcm")
+    ours = WholeBodyController(robot, MotionReference(robot, stances, plan), sets, WCMRows())
     return ours, TSIDController(robot, MotionReference(robot, stances, plan), sets)
 
 
@@ -128,7 +129,7 @@ def test_tsid_runs_the_chimney_in_closed_loop(chimney_problem, chimney_run):
     from mcwcm.controllers.pipeline.closed_loop import run_closed_loop
 
     problem, plan = chimney_problem
-    run = run_closed_loop(problem, plan, "tsid")
+    run = run_closed_loop(problem, plan, contact_model=None)  # TSID itself
     s, w = run.log.summary(), chimney_run.log.summary()
     assert s["stopped"] is None and s["qp_failures"] == 0 and s["steps"] == w["steps"]
     assert s["contact_margin_min"] > -1e-3

@@ -13,6 +13,7 @@ from mcwcm.controllers.control.force_qp import ForceQP
 from mcwcm.controllers.control.tasks import TaskSettings
 from mcwcm.controllers.control.torques import ContactPoints, inverse_dynamics, joint_torques
 from mcwcm.controllers.control.whole_body_qp import ROW_TOL, WholeBodyQP
+from mcwcm.controllers.planning.contact_model import WCMRows
 
 pytestmark = pytest.mark.slow  # closed-loop runs and Pinocchio
 
@@ -156,7 +157,7 @@ def test_without_torques_the_wcm_tick_skips_forces_and_torques_and_keeps_its_qdd
     robot = problem.robot
     stances, sets = [r.stance for r in problem.results], [r.contact_set for r in problem.results]
     full = WholeBodyController(robot, MotionReference(robot, stances, plan), sets)
-    cheap = WholeBodyController(robot, MotionReference(robot, stances, plan), sets, torques=False)
+    cheap = WholeBodyController(robot, MotionReference(robot, stances, plan), sets, WCMRows(torques=False))
     q, v = stances[0].q.copy(), np.zeros(robot.nv)
     v[6:] = 0.1 * np.sin(np.arange(robot.nv - 6))
     a, b = full.tick(0.3, q, v), cheap.tick(0.3, q, v)
@@ -164,7 +165,5 @@ def test_without_torques_the_wcm_tick_skips_forces_and_torques_and_keeps_its_qdd
     np.testing.assert_allclose(b.qdd, a.qdd, rtol=1e-12, atol=1e-12)  # the same QP, to rounding
     np.testing.assert_allclose(b.wrench, a.wrench, rtol=1e-12, atol=1e-9)
     assert b.timing["forces"] == b.timing["torques"] == 0.0 and a.timing["forces"] > 0.0
-    with pytest.raises(mcwcm.InvalidArgument, match="torques=False"):
-        WholeBodyController(robot, MotionReference(robot, stances, plan), sets, "forces", torques=False)
     with pytest.raises(mcwcm.InvalidArgument, match="torques=True"):
         simulate(robot, cheap, cheap.reference, sets)

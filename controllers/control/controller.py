@@ -1,11 +1,13 @@
 """One control tick: Pinocchio terms, the whole-body QP, contact forces, joint torques.
 
-Two formulations, the same tasks:
-- ``"wcm"`` (the paper's): `WholeBodyQP` chooses q̈ under the shifted WCM; `ForceDistributor`
+Two contact models (`planning.contact_model`), the same tasks:
+- `WCMRows` (the paper's): `WholeBodyQP` chooses q̈ under the shifted WCM; `ForceDistributor`
   then splits the wrench it needs over the contacts (least total squared force), and inverse
   dynamics gives the torques;
-- ``"forces"`` (the baseline, TSID-style): `ForceQP` chooses q̈ and the forces together, and
+- `ForceVariables` (the baseline, TSID-style): `ForceQP` chooses q̈ and the forces together, and
   with ``torque_limits=True`` keeps every torque within the URDF's effort limits.
+
+The QP of each model is `model_qp.whole_body_qp`'s (registered per model class).
 """
 
 from __future__ import annotations
@@ -19,17 +21,16 @@ import numpy as np
 from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import InvalidArgument, InvalidConfiguration
 
+from ..planning.contact_model import WCM_ROWS, ContactModel
+from ..planning.receding_horizon import MPCOptions, mpc_for
 from .dynamics_terms import DynamicsTerms, dynamics_terms
 from .force_distribution import ForceDistributor
-from .force_qp import ForceQP
 from .integral_action import IntegralAction
+from .model_qp import whole_body_qp
 from .motion_reference import MotionReference, Reference
 from .qp_step import QPStep, WholeBodyQPSolver
 from .tasks import TaskSettings
 from .torques import ContactPoints, inverse_dynamics
-from .whole_body_qp import WholeBodyQP
-
-FORMULATIONS = ("wcm", "forces")
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,8 +38,8 @@ class Command:
     """What one tick commands, and why.
 
     Attributes:
-        tau: Shape (nv - 6,): joint torques, N m (None from a WCM controller made with
-            ``torques=False``).
+        tau: Shape (nv - 6,): joint torques, N m (None from a controller made with
+            ``WCMRows(torques=False)``).
         qdd: Shape (nv,): the accelerations the QP chose.
         forces: Shape (n, 3), world frame, N: the contact forces at the phase's contacts (None
             where `tau` is).
@@ -136,58 +137,49 @@ class WholeBodyController:
         robot: The robot.
         reference: The motion to track.
         contact_sets: Per phase, its `ContactSet` (each contact knows its `surface`), true μ.
-        formulation: ``"wcm"`` or ``"forces"``.
-        torque_limits: With ``"forces"``: keep torques within the effort limits.
+        contact_model: `WCMRows` (``torques=False``: skip the force distribution and inverse
+            dynamics, for a caller that wants q̈ and the certified wrench only; its commands have
+            no τ) or `ForceVariables` (``torque_limits=True``: keep torques within the effort
+            limits).
         settings: Task gains, weights and priorities.
         dt: Control period, seconds.
         friction_safety: In (0, 1]: the share of μ the controller uses (`FRICTION_SAFETY`).
-        torques: With ``"wcm"``: False skips the force distribution and inverse dynamics, for a
-            caller that wants q̈ (and the certified wrench) only; its commands have no τ.
-        mpc: None: track the reference's CoM; ``"wcm"`` or ``"forces"``: re-plan it with the
-            receding-horizon planner of that formulation (`mpc_reference.MPCFeed`). Its rows
-            are this controller's (μ × `friction_safety`, each phase's WCM about its stance's
-            CoM), so that what the MPC plans the whole-body QP can make.
-        mpc_settings: The MPC's `HorizonSettings` (None: the defaults).
+        mpc: None: track the reference's CoM; `MPCOptions`: re-plan it with the receding-horizon
+            planner of its contact model and settings (`mpc_reference.MPCFeed`). Its rows are
+            this controller's (μ × `friction_safety`, each phase's WCM about its stance's CoM),
+            so that what the MPC plans the whole-body QP can make.
 
     Attributes:
+        torques: The ticks compute joint torques (`ContactModel.torques`).
         mpc: The `MPCFeed`, or None.
         integral: The `IntegralAction` (`TaskSettings.integral_gains` not both zero), or None.
         contact_sets: Per phase, the contacts with μ scaled by `friction_safety`.
         wcms: Per phase, their WCM (about the phase's stance CoM), computed once here.
     """
 
-    def __init__(self, robot, reference: MotionReference, contact_sets, formulation: str = "wcm",
-                 torque_limits: bool = False, settings: TaskSettings | None = None, dt: float = 1e-3,
-                 friction_safety: float = FRICTION_SAFETY, torques: bool = True, mpc: str | None = None,
-                 mpc_settings=None) -> None:
-        if formulation not in FORMULATIONS:
-            raise InvalidArgument(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
-        if torque_limits and formulation != "forces":
-            raise InvalidArgument("torque_limits needs the force variables: use formulation='forces'")
-        if not torques and formulation != "wcm":
-            raise InvalidArgument("torques=False is the WCM controller's: the force-variable QP makes its forces anyway")
-        self.robot, self.reference, self.formulation, self.torques = robot, reference, formulation, torques
+    def __init__(self, robot, reference: MotionReference, contact_sets, contact_model: ContactModel = WCM_ROWS,
+                 settings: TaskSettings | None = None, dt: float = 1e-3, friction_safety: float = FRICTION_SAFETY,
+                 mpc: MPCOptions | None = None) -> None:
+        if mpc is not None and not isinstance(mpc, MPCOptions):
+            raise InvalidArgument(f"mpc must be None or MPCOptions(...), got {mpc!r}")
+        self.robot, self.reference, self.contact_model = robot, reference, contact_model
         self.contact_sets = with_friction_safety(contact_sets, friction_safety)
         self.wcms = [cs.wcm(st.com) for cs, st in zip(self.contact_sets, reference.stances, strict=True)]
         self.settings = settings or TaskSettings()
-        self.qp: WholeBodyQPSolver
-        if formulation == "wcm":
-            self.qp = WholeBodyQP(robot, self.wcms, self.settings, dt)
-        else:
-            self.qp = ForceQP(robot, self.contact_sets, self.settings, dt, torque_limits)
+        self.qp: WholeBodyQPSolver = whole_body_qp(contact_model, robot, self.wcms, self.contact_sets, self.settings, dt)
+        self.torques = contact_model.torques
         # the WCM controller's forces, and either's when its QP fails and the fallback needs them
         self._distributors = [ForceDistributor(cs) for cs in self.contact_sets]
         self._points = [ContactPoints(cs) for cs in self.contact_sets]
         self._phase = -1
-        self.mpc = None if mpc is None else self._mpc(mpc, mpc_settings)
+        self.mpc = None if mpc is None else self._mpc(mpc)
         self.integral = IntegralAction(self.settings, dt) if any(self.settings.integral_gains) else None
 
-    def _mpc(self, formulation: str, settings):
-        from ..planning.receding_horizon import mpc_for
+    def _mpc(self, options: MPCOptions):
         from .mpc_reference import MPCFeed
 
-        return MPCFeed(mpc_for(self.reference.plan, self.robot.mass, self.wcms, self.contact_sets, formulation, settings,
-                               target=self.reference.com_state))
+        return MPCFeed(mpc_for(self.reference.plan, self.robot.mass, self.wcms, self.contact_sets, options.contact_model,
+                               options.settings, target=self.reference.com_state))
 
     def tick(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:
         """The command for the measured state (q Shape (nq,), v Shape (nv,)) at time t.

@@ -22,7 +22,9 @@ from ..control.motion_reference import MotionReference
 from ..control.tasks import TaskSettings
 from ..control.torques import ContactPoints, point_jacobians
 from ..peers.tsid_controller import TSIDController
+from ..planning.contact_model import WCM_ROWS, ContactModel
 from ..planning.plan import Plan
+from ..planning.receding_horizon import HorizonSettings, MPCOptions
 from ..simulation.welded import SimulationLog, simulate
 from .scenario_plan import PlanningProblem
 
@@ -47,7 +49,7 @@ class ClosedLoopRun:
 
     Attributes:
         scenario: The scenario's name.
-        formulation: ``"wcm"``, ``"forces"`` or ``"tsid"``; torque_limits: whether the controller had them.
+        formulation: The controller's `ContactModel`, or None for TSID itself (`TSIDController`).
         problem, plan: What was tracked (`PlanningProblem`, `Plan`).
         controller: The `WholeBodyController` (or `TSIDController`).
         log: The `SimulationLog`.
@@ -56,8 +58,7 @@ class ClosedLoopRun:
     """
 
     scenario: str
-    formulation: str
-    torque_limits: bool
+    formulation: ContactModel | None
     problem: PlanningProblem
     plan: Plan
     controller: WholeBodyController | TSIDController
@@ -67,8 +68,8 @@ class ClosedLoopRun:
 
     @property
     def label(self) -> str:
-        """E.g. ``"wcm"``, ``"forces"``, ``"forces + torque limits"``."""
-        return self.formulation + (" + torque limits" if self.torque_limits else "")
+        """E.g. ``"wcm"``, ``"forces"``, ``"forces + torque limits"``, ``"tsid"``."""
+        return "tsid" if self.formulation is None else self.formulation.label
 
 
 def prepare(name: str, knots: int = 20, log=None, with_visuals: bool = False, duration: float | None = None):
@@ -107,25 +108,25 @@ def rehearsed_reference(problem, plan, log=None):
     return RehearsedReference(robot, stances, plan, rehearsal), rehearsal
 
 
-def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool = False, progress=None,
+def run_closed_loop(problem, plan, contact_model: ContactModel | None = WCM_ROWS, progress=None,
                     duration: float | None = None, simulator: str = "pinocchio", motor_limits: bool = False,
                     cone: str = "elliptic", friction_scale: float = 1.0, reference: str = "direct",
-                    log=None, disturbances=None, controller: str = "tracking", mpc_formulation: str = "wcm",
+                    log=None, disturbances=None, controller: str = "tracking", mpc_model: ContactModel = WCM_ROWS,
                     mpc_settings=None, start=None, rehearsed=None) -> ClosedLoopRun:
     """Simulate a controller along `plan` from the first stance.
 
     Args:
         problem: The `PlanningProblem`.
         plan: The `Plan` to track.
-        formulation: ``"wcm"`` or ``"forces"`` (`WholeBodyController`), or ``"tsid"`` (TSID
-            itself, `peers.TSIDController`; needs TSID's environment, and no torque limits).
-        torque_limits: The force-variable controller keeps its torques within the URDF's limits.
+        contact_model: `WCMRows` or `ForceVariables` (`WholeBodyController`; with
+            ``torque_limits=True`` the force-variable controller keeps its torques within the
+            URDF's limits), or None: TSID itself (`peers.TSIDController`; needs TSID's environment).
         progress: Called with the fraction done.
         duration: Seconds (default: the whole plan).
         simulator: ``"pinocchio"`` (`simulation.welded.simulate`) or ``"mujoco"``
             (`simulation.mujoco_sim.simulate_mujoco`).
         motor_limits: The simulated motors saturate at the URDF's efforts (the controller is not
-            told: see `torque_limits` for one that plans within them).
+            told: see `ForceVariables.torque_limits` for one that plans within them).
         cone: MuJoCo's friction cone (`mujoco_model`).
         friction_scale: MuJoCo's μ times this.
         reference: ``"direct"`` (`MotionReference`, the controller's default tasks) or
@@ -135,7 +136,7 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
             for the simulated world; None: none.
         controller: ``"tracking"`` (the reference's CoM) or ``"mpc"`` (re-planned every 40 ms by
             the receding-horizon planner, `planning.receding_horizon`).
-        mpc_formulation: The MPC's contacts: ``"wcm"`` or ``"forces"`` (the baseline).
+        mpc_model: The MPC's contacts: `WCMRows` or `ForceVariables` (the baseline).
         mpc_settings: Its `HorizonSettings` (None: the defaults).
         start: None, or (t, q, v): the simulation starts from this state at t (`simulate`).
         rehearsed: (`RehearsedReference`, `Rehearsal`) already made for this plan (a sweep
@@ -152,25 +153,22 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
         raise InvalidArgument(f"reference must be one of {list(REFERENCES)}, got {reference!r}")
     if controller not in CONTROLLERS:
         raise InvalidArgument(f"controller must be one of {list(CONTROLLERS)}, got {controller!r}")
-    if controller == "mpc" and formulation == "tsid":
-        raise InvalidArgument("the MPC feeds this project's whole-body QP: use formulation 'wcm' or 'forces'")
+    if controller == "mpc" and contact_model is None:
+        raise InvalidArgument("the MPC feeds this project's whole-body QP: use contact_model WCMRows() or ForceVariables()")
     robot = problem.robot
     stances = [r.stance for r in problem.results]
     contact_sets = [r.contact_set for r in problem.results]
-    if formulation == "tsid" and torque_limits:
-        raise InvalidArgument("the TSID peer runs without torque limits, as the WCM controller")
     rehearsal, settings = None, None
     if reference == "rehearsed":
         tracked, rehearsal = rehearsed if rehearsed is not None else rehearsed_reference(problem, plan, log)
         settings = REHEARSED_TASKS
     else:
         tracked = MotionReference(robot, stances, plan)
-    mpc = mpc_formulation if controller == "mpc" else None
-    if formulation == "tsid":
+    mpc = MPCOptions(mpc_model, mpc_settings or HorizonSettings()) if controller == "mpc" else None
+    if contact_model is None:
         controller = TSIDController(robot, tracked, contact_sets, settings=settings)
     else:
-        controller = WholeBodyController(robot, tracked, contact_sets, formulation, torque_limits, settings=settings, mpc=mpc,
-                                         mpc_settings=mpc_settings)
+        controller = WholeBodyController(robot, tracked, contact_sets, contact_model, settings=settings, mpc=mpc)
     t = time.perf_counter()
     try:
         names = [p.name for p in problem.phases]
@@ -184,10 +182,9 @@ def run_closed_loop(problem, plan, formulation: str = "wcm", torque_limits: bool
             sim_log = simulate(robot, controller, tracked, contact_sets, problem.wcms, names, duration, progress,
                                motor_limits=motor_limits, disturbances=disturbances, start=start)
     finally:
-        if formulation == "tsid":
+        if contact_model is None:
             controller.close()
-    return ClosedLoopRun(problem.name, formulation, torque_limits, problem, plan, controller, sim_log, time.perf_counter() - t,
-                         rehearsal)
+    return ClosedLoopRun(problem.name, contact_model, problem, plan, controller, sim_log, time.perf_counter() - t, rehearsal)
 
 
 def least_torque_ratio(robot, terms, qdd: np.ndarray, contact_set, points: ContactPoints | None = None) -> float:

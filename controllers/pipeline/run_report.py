@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..planning.contact_model import WCM_ROWS, ContactModel
 from ..simulation.disturbances import disturbances_json
 from .closed_loop import prepare, run_closed_loop
 from .motion_demo import run_page
@@ -31,7 +32,7 @@ RUN_PHASE_DURATION = 3.0
 def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = False, cone: str = "elliptic",
                out_dir=None, progress=None, log=None, phase_duration: float = RUN_PHASE_DURATION,
                reference: str = "rehearsed", disturbances=None, controller: str = "tracking",
-               mpc_formulation: str = "wcm") -> dict:
+               mpc_model: ContactModel = WCM_ROWS) -> dict:
     """Plan and run one scenario; the report `mcwcm run` prints (see the module docstring).
 
     Args:
@@ -47,7 +48,7 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
         reference: ``"rehearsed"`` or ``"direct"`` (`closed_loop.REFERENCES`).
         disturbances: `simulation.disturbances.Disturbances` for the simulated world (None: none).
         controller: ``"tracking"`` or ``"mpc"`` (`closed_loop.CONTROLLERS`).
-        mpc_formulation: The MPC's contacts, ``"wcm"`` or ``"forces"``.
+        mpc_model: The MPC's contacts, `WCMRows` or `ForceVariables` (the report names it ``mpc_formulation``).
 
     Returns:
         ``completed``, ``fell``, ``stopped`` (None or a reason), ``phases`` (``name``,
@@ -64,7 +65,7 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
     say(f"closed loop in {simulator}: {problem.name}, {plan.durations.sum():.1f} s")
     run = run_closed_loop(problem, plan, progress=progress, simulator=simulator, motor_limits=motor_limits,
                           cone=cone if simulator == "mujoco" else "elliptic", reference=reference, log=log,
-                          disturbances=disturbances, controller=controller, mpc_formulation=mpc_formulation)
+                          disturbances=disturbances, controller=controller, mpc_model=mpc_model)
     s = run.log.summary()
     deviation = _plan_deviation(run.log, plan)
     phases = [{"name": p["name"], "tracking_max_mm": 1e3 * p["tracking_error_max_m"],
@@ -87,7 +88,7 @@ def run_report(name: str, simulator: str = "pinocchio", motor_limits: bool = Fal
               "disturbances": None if disturbances is None else disturbances_json(disturbances)}
     mpc = run.controller.mpc
     if mpc is not None:
-        report["mpc_formulation"] = mpc_formulation
+        report["mpc_formulation"] = mpc_model.name
         report["mpc_solve_ms"] = {"median": 1e3 * float(np.median(mpc.solve_s)), "p95": 1e3 * float(np.percentile(mpc.solve_s, 95)),
                                   "replans": len(mpc.solve_s), "failed": len(mpc.failures)}
     if out_dir is not None:

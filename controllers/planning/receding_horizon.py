@@ -11,16 +11,17 @@ such trajectory: undisturbed, the re-plan *is* the plan.
               (the last knot's position and velocity weighted `terminal` times more)
     subject to the contacts at every knot of the window, for the phase that knot is in:
 
-- ``"wcm"``: the phase's WCM, computed once about r_p and shifted to the knot's CoM by eq. 14,
+- `WCMRows`: the phase's WCM, computed once about r_p and shifted to the knot's CoM by eq. 14,
   W_F F + W_M ((c - r_p) × F + L̇) >= 0, F = m (c̈ - g). The moment is bilinear in c and c̈; each
   round linearises it about the last answer, (c - r) × F ≈ (c̄ - r) × F + (c - c̄) × F̄, and the
   rows are **lazy**: a knot imposes the rows of least value at the linearisation point, every row
   is checked exactly (bilinear) at the answer, the violated and nearly violated ones join, and the
   QP is solved again, until no row is violated. A phase whose contacts allow any wrench has no row.
-- ``"forces"`` (the baseline): one α >= 0 per friction-pyramid generator and knot, with
+- `ForceVariables` (the baseline): one α >= 0 per friction-pyramid generator and knot, with
   [Υ; Γ_r] α = [F; (c - r_p) × F + L̇] linearised the same way; rounds until the equalities hold
   at the bilinear answer.
 
+The planner picks its rounds for the contact model once (`_rounds_for`), and compares no names.
 Each round is one proxsuite dense QP (`DenseQP`) of fixed dimensions, warm-started from the last
 re-plan's answer: a WCM window has 3 (N + 1) variables and a few rows per knot, the baseline 3 (N
 + 1) + N_knots × generators variables. The answer's `HorizonPlan` gives the whole-body QP its
@@ -29,6 +30,8 @@ CoM reference until the next re-plan.
 
 from __future__ import annotations
 
+import enum
+import functools
 import time
 from dataclasses import dataclass
 
@@ -42,10 +45,20 @@ from mcwcm.wcm import GRAVITY
 from ..solvers.qp_solver import INFINITY, DenseQP, active_set_solve
 from .com_trajectory import evaluate
 from .contact_constraints import wcm_rows_numeric
+from .contact_model import WCM_ROWS, ContactModel, ForceVariables, WCMRows, check_contact_model, unknown_contact_model
 
-FORMULATIONS = ("wcm", "forces")
-#: The QP solvers a round can use (benchmarks/mpc.py times both on both formulations).
-SOLVERS = ("quadprog", "proxsuite")
+
+class HorizonSolver(enum.Enum):
+    """The QP solver a round uses (benchmarks/mpc.py times both on both contact models).
+
+    Attributes:
+        QUADPROG: An exact dual active set, dense, cold each round (`solvers.active_set_solve`).
+        PROXSUITE: Dense ADMM, warm-started per shape (`solvers.DenseQP`).
+    """
+
+    QUADPROG = "quadprog"
+    PROXSUITE = "proxsuite"
+
 #: A row below this times the robot's weight at the answer (bilinear, exact) is violated. The QP
 #: meets its rows to proxsuite's 1e-6 N; the linearisation's error is second order in the step,
 #: micronewtons once the step is a millimetre: a millionth of the weight is below both's effect.
@@ -71,8 +84,7 @@ class HorizonSettings:
         terminal: The last knot's position and velocity weights are this many times w_c, w_v.
         initial_rows: Rows per knot in a first round (least value at the linearisation point).
         max_rounds: Rounds (linearisation and lazy rows) before the answer is given as it is.
-        solver: ``"quadprog"`` (an exact dual active set, dense, cold each round) or
-            ``"proxsuite"`` (dense ADMM, warm-started per shape): see `SOLVERS`.
+        solver: The rounds' QP solver (`HorizonSolver`).
     """
 
     horizon: float = 1.0
@@ -82,11 +94,12 @@ class HorizonSettings:
     terminal: float = 10.0
     initial_rows: int = 4
     max_rounds: int = 6
-    solver: str = "proxsuite"
+    solver: HorizonSolver = HorizonSolver.PROXSUITE
 
     def __post_init__(self) -> None:
-        if self.solver not in SOLVERS:
-            raise InvalidArgument(f"HorizonSettings.solver must be one of {list(SOLVERS)}, got {self.solver!r}")
+        if not isinstance(self.solver, HorizonSolver):
+            raise InvalidArgument(f"HorizonSettings.solver must be a HorizonSolver ({', '.join(m.name for m in HorizonSolver)}), "
+                                  f"got {self.solver!r}")
         positive_number(self.horizon, "HorizonSettings.horizon", InvalidArgument)
         whole_number(self.max_knots, "HorizonSettings.max_knots", InvalidArgument, 2)
         positive_number(self.replan_every, "HorizonSettings.replan_every", InvalidArgument)
@@ -160,8 +173,8 @@ class RecedingHorizonPlanner:
             phases at a switch knot).
         mass: Robot mass, kg.
         wcms: Per phase, its `WCM` (any point; rows are shifted).
-        contact_sets: Per phase, its `ContactSet` (the ``"forces"`` formulation's generators).
-        formulation: ``"wcm"`` or ``"forces"``.
+        contact_sets: Per phase, its `ContactSet` (`ForceVariables`' generators).
+        contact_model: `WCMRows` or `ForceVariables`.
         settings: `HorizonSettings`.
         angular_momentum_rate: Called with t, returns L̇ at t (the plan's; zero by default).
 
@@ -170,24 +183,45 @@ class RecedingHorizonPlanner:
     """
 
     def __init__(self, target, knot_times, phase_of, switch_phases, mass: float, wcms, contact_sets=None,
-                 formulation: str = "wcm", settings: HorizonSettings | None = None, angular_momentum_rate=None) -> None:
-        if formulation not in FORMULATIONS:
-            raise InvalidArgument(f"formulation must be one of {list(FORMULATIONS)}, got {formulation!r}")
-        if formulation == "forces" and contact_sets is None:
-            raise InvalidArgument("the forces formulation needs the phases' contact_sets")
+                 contact_model: ContactModel = WCM_ROWS, settings: HorizonSettings | None = None,
+                 angular_momentum_rate=None) -> None:
         self.target, self.phase_of, self.switch_phases = target, phase_of, switch_phases
         self.knot_times = np.asarray(knot_times, dtype=float)
         self.mass = positive_number(mass, "mass", InvalidArgument)
         self.weight = self.mass * float(np.linalg.norm(GRAVITY))
-        self.wcms, self.formulation = list(wcms), formulation
+        self.wcms, self.contact_model = list(wcms), contact_model
         self.settings = settings or HorizonSettings()
         self.l_dot = angular_momentum_rate or (lambda t: np.zeros(3))
         self._gravity = np.asarray(GRAVITY, dtype=float)
-        if formulation == "forces":
-            self._generators = [cs.wrench_generators(w.point) for cs, w in zip(contact_sets, self.wcms, strict=True)]
+        self._rounds = self._rounds_for(contact_model, contact_sets)
         self._qps: dict = {}
         self._last: HorizonPlan | None = None
         self.history: list[HorizonPlan] = []
+
+    # -- the contact model's rounds ------------------------------------------------------------
+
+    @functools.singledispatchmethod
+    def _rounds_for(self, model, contact_sets):
+        """The rounds of a re-plan for this contact model, with what they need made once.
+
+        The rounds are called as (H, g, Mc, Ma, free_c, phases, l_dot, lin_c, lin_a) and return
+        (z, solved, status, rounds, rows, violation).
+
+        Raises:
+            InvalidArgument: `model` is no contact model, or `ForceVariables` without `contact_sets`.
+        """
+        raise unknown_contact_model(model)
+
+    @_rounds_for.register(WCMRows)
+    def _wcm_rows_rounds(self, model: WCMRows, contact_sets):
+        return self._solve_wcm
+
+    @_rounds_for.register(ForceVariables)
+    def _force_variables_rounds(self, model: ForceVariables, contact_sets):
+        if contact_sets is None:
+            raise InvalidArgument("the forces formulation needs the phases' contact_sets")
+        self._generators = [cs.wrench_generators(w.point) for cs, w in zip(contact_sets, self.wcms, strict=True)]
+        return self._solve_forces
 
     # -- the window ----------------------------------------------------------------------------
 
@@ -232,8 +266,7 @@ class RecedingHorizonPlanner:
             lin_c, lin_a = np.array([g[0] for g in guess]), np.array([g[2] for g in guess])
         else:
             lin_c, lin_a = targets[:, :3], targets[:, 6:]
-        solve = self._solve_wcm if self.formulation == "wcm" else self._solve_forces
-        z, solved, status, rounds, rows, violation = solve(H, g, Mc, Ma, free_c, phases, l_dot, lin_c, lin_a)
+        z, solved, status, rounds, rows, violation = self._rounds(H, g, Mc, Ma, free_c, phases, l_dot, lin_c, lin_a)
         C = (free_c + Mc @ z).reshape(N + 1, 3)
         V = (free_v + Mv @ z).reshape(N + 1, 3)
         A = (Ma @ z).reshape(N + 1, 3)
@@ -386,7 +419,7 @@ class RecedingHorizonPlanner:
         n_eq = 0 if A is None else A.shape[0]
         n_in = 0 if C is None else C.shape[0]
         box = lo_box is not None
-        if self.settings.solver == "quadprog":
+        if self.settings.solver is HorizonSolver.QUADPROG:
             exact = active_set_solve(H, g, np.zeros((0, n)) if A is None else A, np.zeros(0) if b is None else b,
                                      np.zeros((0, n)) if C is None else C, np.zeros(0) if low is None else low,
                                      np.full(n_in, INFINITY), lo_box, hi_box)
@@ -434,9 +467,31 @@ def plan_phases(plan):
     return plan.phase_at, switch_phases
 
 
-def mpc_for(plan, mass: float, wcms, contact_sets=None, formulation: str = "wcm", settings: HorizonSettings | None = None,
-            target=None) -> RecedingHorizonPlanner:
+def mpc_for(plan, mass: float, wcms, contact_sets=None, contact_model: ContactModel = WCM_ROWS,
+            settings: HorizonSettings | None = None, target=None) -> RecedingHorizonPlanner:
     """The MPC re-planning `plan` (its knots, phases and L̇), tracking `target` (default: the plan)."""
     phase_of, switch = plan_phases(plan)
-    return RecedingHorizonPlanner(target or plan_target(plan), plan.times, phase_of, switch, mass, wcms, contact_sets, formulation,
-                                  settings, angular_momentum_rate=lambda t: plan.sample(t)[3])
+    return RecedingHorizonPlanner(target or plan_target(plan), plan.times, phase_of, switch, mass, wcms, contact_sets,
+                                  contact_model, settings, angular_momentum_rate=lambda t: plan.sample(t)[3])
+
+
+@dataclass(frozen=True)
+class MPCOptions:
+    """A controller's MPC: the receding-horizon planner that re-plans its CoM (`mpc_for`).
+
+    Attributes:
+        contact_model: The MPC's contacts (`WCMRows` or `ForceVariables`; its own, not
+            necessarily the controller's).
+        settings: Its `HorizonSettings`.
+
+    Raises:
+        InvalidArgument: `contact_model` is no contact model, or `settings` no `HorizonSettings`.
+    """
+
+    contact_model: ContactModel = WCM_ROWS
+    settings: HorizonSettings = HorizonSettings()
+
+    def __post_init__(self) -> None:
+        check_contact_model(self.contact_model, "MPCOptions.contact_model")
+        if not isinstance(self.settings, HorizonSettings):
+            raise InvalidArgument(f"MPCOptions.settings must be a HorizonSettings, got {self.settings!r}")
