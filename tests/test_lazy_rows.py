@@ -106,7 +106,7 @@ def test_knot_boxes_bound_the_com_and_empty_ones_are_named():
 
 
 @pytest.mark.slow  # IPOPT
-@pytest.mark.parametrize("rows", ["lazy", "all"])
+@pytest.mark.parametrize("rows", list(RowMode), ids=lambda m: m.value)
 def test_cuts_hold_at_every_knot_of_their_phase_and_bad_ones_are_named(rows):
     """A half-space y >= 0.06 m on phase 1 (the left foot only): the free plan crosses into that
     phase at y = 0.05, so the cut binds, holds at each of the phase's knots (the switch knot
