@@ -19,19 +19,18 @@ Usage: python benchmarks/wbc.py [--runs R] [--json PATH] [--no-limits]
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import platform
 
 import numpy as np
 
-import dataclasses
-
 from mcwcm.benchmark import machine
 from mcwcm.controllers.peers import tsid_python
-from mcwcm.controllers.pipeline import Experiment, ReferenceMode, TSIDPeer, Tracking
+from mcwcm.controllers.pipeline import Experiment, ReferenceMode, Tracking, TSIDPeer
 from mcwcm.controllers.pipeline.closed_loop import torque_answer
 from mcwcm.controllers.pipeline.scenario_plan import PHASE_DURATION
-from mcwcm.controllers.planning.contact_model import FORCE_VARIABLES, contact_model
+from mcwcm.controllers.planning.contact_model import FORCE_VARIABLES, ForceVariables
 from mcwcm.controllers.simulation.welded import TICK_PARTS
 from mcwcm.robots.scenarios import scenario
 
@@ -89,7 +88,7 @@ def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
         out["com_path_difference_tsid_mm"] = float(1e3 * np.abs(motions["wcm"].log.com - motions["tsid"].log.com).max())
     out["torques_wcm"] = torque_answer(motions["wcm"])
     if limits:
-        limited = dataclasses.replace(base, controller=Tracking(contact_model("forces", torque_limits=True))).run(prepared).run
+        limited = dataclasses.replace(base, controller=Tracking(ForceVariables(torque_limits=True))).run(prepared).run
         s = limited.log.summary()
         out["forces_torque_limits"] = {
             "stopped": s["stopped"], "steps": s["steps"], "qp_failures": s["qp_failures"],

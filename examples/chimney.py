@@ -12,8 +12,8 @@ import sys
 
 from _run import arguments, finish
 
-from mcwcm.robots.scenarios import scenario
 from mcwcm.robots.report import run_scenario
+from mcwcm.robots.scenarios import scenario
 
 if __name__ == "__main__":
     args = arguments(__doc__.splitlines()[0])

@@ -12,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-
 from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import UnreachableStance
 from mcwcm.wcm import WCM
@@ -21,6 +20,7 @@ from .placement import Placement
 from .robot import Robot
 from .scene import Scene
 from .stance import Stance, solve_stance
+
 
 @dataclass(frozen=True)
 class Phase:

@@ -31,7 +31,6 @@ where it was made): to move a foot, give a phase without it in between, in which
 from __future__ import annotations
 
 from dataclasses import dataclass
-
 from pathlib import Path
 
 import numpy as np

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
-from mcwcm.robots.scenarios import scenario
 import mcwcm
 from mcwcm.ground_truth import BOUNDARY_BAND, ON_FACET_TOL, compare_with_lp, sample_wrenches  # noqa: F401 (used by tests)
 from mcwcm.linalg import rotation_from_z
+from mcwcm.robots.scenarios import scenario
 
 FAMILIES = ("vertical", "around", "parallel", "mixed", "surfaces", "duplicates")
 

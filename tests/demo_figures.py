@@ -62,11 +62,10 @@ def demo_json(out_dir: str) -> dict:
 
 if __name__ == "__main__":
     import tempfile
+    from pathlib import Path
 
-    if len(sys.argv) == 3:  # from a demo JSON already printed
-        demo = json.loads(open(sys.argv[2]).read())
-    else:
-        demo = demo_json(tempfile.mkdtemp())
+    # from a demo JSON already printed, or from a run of the demo
+    demo = json.loads(Path(sys.argv[2]).read_text()) if len(sys.argv) == 3 else demo_json(tempfile.mkdtemp())
     stored = {"numerics_key": numerics_key(), "figures": figures(demo)}
     with open(sys.argv[1], "w") as f:
         json.dump(stored, f, indent=0, sort_keys=True)

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from conftest import compare_with_lp, positively_spans, sample_wrenches
 
-from mcwcm.robots.scenarios import scenario
 from mcwcm.friction_threshold import with_mu
 from mcwcm.robots import chimney, load_talos
 from mcwcm.robots.report import run_scenario
+from mcwcm.robots.scenarios import scenario
 
 pytestmark = pytest.mark.slow  # Pinocchio (Talos stances by IK)
 

@@ -14,7 +14,6 @@ import math
 from pathlib import Path
 
 import pytest
-
 from demo_figures import demo_json, figures, numerics_key
 
 STORED = Path(__file__).parent / "data" / "demo_figures.json"

@@ -18,14 +18,14 @@ from mcwcm.controllers.pipeline import (
     Push,
     ReferenceMode,
     Sensing,
-    TSIDPeer,
     Tracking,
+    TSIDPeer,
     Welded,
     load_experiment,
     save_experiment,
 )
 from mcwcm.controllers.pipeline.experiment_file import experiment_from_document
-from mcwcm.controllers.planning.contact_model import FORCE_VARIABLES, contact_model
+from mcwcm.controllers.planning.contact_model import FORCE_VARIABLES, ForceVariables, WCMRows
 from mcwcm.exceptions import ConfigError, InvalidArgument
 from mcwcm.robots.scenarios import scenario
 
@@ -77,9 +77,11 @@ def test_settings_a_part_does_not_have_cannot_be_built():
     with pytest.raises(InvalidArgument, match="motor_limits"):
         Welded(motor_limits="yes")
     with pytest.raises(InvalidArgument, match="horizon_model"):
-        MPC(horizon_model=contact_model("forces", torque_limits=True))
+        MPC(horizon_model=ForceVariables(torque_limits=True))
     with pytest.raises(InvalidArgument, match="contact model"):
         Tracking("wcm")
+    with pytest.raises(InvalidArgument, match="drives the motors"):
+        Tracking(WCMRows(torques=False))
 
 
 def test_an_experiment_pickles_as_it_is(wall_top):
@@ -93,7 +95,7 @@ def test_an_experiment_pickles_as_it_is(wall_top):
 @pytest.mark.parametrize("suffix", [".yaml", ".json"])
 def test_a_file_reads_back_as_the_same_experiment(tmp_path, wall_top, suffix):
     for e in (Experiment(wall_top), _custom(wall_top), Experiment(scenario(SCENARIO_FILE), controller=TSIDPeer()),
-              Experiment(wall_top, controller=Tracking(contact_model("forces", torque_limits=True)), simulator=Welded(True))):
+              Experiment(wall_top, controller=Tracking(ForceVariables(torque_limits=True)), simulator=Welded(True))):
         path = tmp_path / f"experiment{suffix}"
         save_experiment(e, path)
         back = load_experiment(path)

@@ -6,10 +6,10 @@ failed QP ticks."""
 
 import pytest
 
-from mcwcm.robots.scenarios import scenario
 from mcwcm.controllers.pipeline.controller_spec import MPC, Tracking
 from mcwcm.controllers.simulation.disturbances import Disturbances, ModelError
 from mcwcm.controllers.simulation.simulator import MuJoCo, SimulationSpan, Welded
+from mcwcm.robots.scenarios import scenario
 
 pytestmark = pytest.mark.slow
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mcwcm.robots.scenarios import scenario
 from mcwcm.controllers import PlannerOptions, verify_plan
 from mcwcm.controllers.pipeline.scenario_plan import REACH_TOL, plan_report, planning_problem, reachable_plan
+from mcwcm.robots.scenarios import scenario
 
 pytestmark = pytest.mark.slow  # Pinocchio IK at every knot, IPOPT
 

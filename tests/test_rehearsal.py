@@ -13,7 +13,6 @@ import pytest
 
 pin = pytest.importorskip("pinocchio")
 
-from mcwcm.robots.scenarios import scenario
 from mcwcm.controllers.control.motion_reference import MotionReference  # noqa: E402
 from mcwcm.controllers.control.rehearsal import (  # noqa: E402
     KnotPostures,
@@ -26,6 +25,7 @@ from mcwcm.controllers.control.rehearsal import (  # noqa: E402
 from mcwcm.controllers.control.rehearsal.knot_postures import BLEND_START  # noqa: E402
 from mcwcm.controllers.control.rehearsal.scene_clearance import NEIGHBOUR_DEPTH  # noqa: E402
 from mcwcm.controllers.control.rehearsal.swing_path import LAND_START, LIFT, RISE_END  # noqa: E402
+from mcwcm.robots.scenarios import scenario  # noqa: E402
 
 RNG = np.random.default_rng(7)
 

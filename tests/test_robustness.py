@@ -18,9 +18,9 @@ from mcwcm.controllers.pipeline.robustness import (
     survived,
     sweep,
 )
-from mcwcm.robots.scenarios import scenario
 from mcwcm.controllers.simulation.log import SimulationLog
 from mcwcm.exceptions import InvalidArgument
+from mcwcm.robots.scenarios import scenario
 
 
 def test_a_bisection_finds_the_largest_surviving_value():

@@ -12,7 +12,7 @@ from ..simulation.disturbances import Disturbances, ModelError, Push, Sensing
 from ..simulation.mujoco_model import FrictionCone
 from ..simulation.simulator import MuJoCo, Welded
 from .closed_loop import ReferenceMode
-from .controller_spec import MPC, TSIDPeer, Tracking
+from .controller_spec import MPC, Tracking, TSIDPeer
 from .experiment import Experiment, Prepared
 from .experiment_file import load_experiment, save_experiment
 from .experiment_result import ExperimentResult, PhaseOutcome, RunTimings

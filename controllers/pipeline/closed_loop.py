@@ -28,7 +28,7 @@ from ..peers.tsid_controller import TSIDController
 from ..planning.plan import Plan
 from ..simulation.log import SimulationLog
 from ..simulation.simulator import LoopSetup, SimulationSpan, Simulator, Welded
-from .controller_spec import MPC, TSIDPeer, Tracking
+from .controller_spec import MPC, Tracking, TSIDPeer
 from .scenario_plan import PlanningProblem
 
 #: The LP of `torque_answer` runs at every this many control ticks (50 ms).

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 from mcwcm.exceptions import InvalidArgument
 
-from ..planning.contact_model import FORCE_VARIABLES, WCM_ROWS, ContactModel, contact_model
+from ..planning.contact_model import CONTACT_MODELS, FORCE_VARIABLES, WCM_ROWS, ContactModel, ForceVariables, contact_model_named
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,7 @@ class MPC:
     def __post_init__(self) -> None:
         _model(self.contact_model, "controller.contact_model")
         _model(self.horizon_model, "controller.horizon_model")
-        if self.horizon_model.torque_limits:
+        if isinstance(self.horizon_model, ForceVariables) and self.horizon_model.torque_limits:
             raise InvalidArgument("controller.horizon_model: the re-plan has no joint torques to limit")
         if self.settings is not None:
             from ..planning.receding_horizon import HorizonSettings
@@ -80,9 +80,10 @@ class MPC:
     def build(self, robot, reference, contact_sets, settings=None):
         """The `WholeBodyController` along `reference`, fed by its MPC."""
         from ..control.controller import WholeBodyController
+        from ..planning.receding_horizon import MPCOptions
 
         return WholeBodyController(robot, reference, contact_sets, self.contact_model, settings=settings,
-                                   mpc=(self.horizon_model, self.settings))
+                                   mpc=MPCOptions(self.horizon_model, self.settings))
 
 
 @dataclass(frozen=True)
@@ -129,14 +130,16 @@ def by_name(name: str, contact: str = "wcm", horizon: str = "wcm", torque_limits
         if contact != "wcm" or horizon != "wcm" or torque_limits:
             raise InvalidArgument("controller 'tsid' is TSID's own: it takes no contact model, horizon or torque limits")
         return TSIDPeer()
-    model = contact_model(contact, torque_limits=torque_limits)
+    model = contact_model_named(contact, torque_limits=torque_limits)
     if kind is Tracking:
         if horizon != "wcm":
             raise InvalidArgument("the horizon's contacts are the MPC's: use controller 'mpc'")
         return Tracking(model)
-    return MPC(model, contact_model(horizon))
+    return MPC(model, contact_model_named(horizon))
 
 
 def _model(value: object, what: str) -> None:
-    if not isinstance(value, ContactModel):
-        raise InvalidArgument(f"{what} must be a contact model (WCM rows or force variables), got {value!r}")
+    if not isinstance(value, CONTACT_MODELS):
+        raise InvalidArgument(f"{what} must be a contact model (WCMRows() or ForceVariables()), got {value!r}")
+    if not value.torques:
+        raise InvalidArgument(f"{what}: a closed loop drives the motors, so its controller computes torques (torques=True)")

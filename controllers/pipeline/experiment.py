@@ -29,7 +29,7 @@ from mcwcm.robots.scenarios import Scenario
 from ..simulation.disturbances import NO_DISTURBANCES, Disturbances
 from ..simulation.simulator import MuJoCo, SimulationSpan, Simulator, Welded
 from .closed_loop import ReferenceMode
-from .controller_spec import MPC, TSIDPeer, Tracking
+from .controller_spec import MPC, Tracking, TSIDPeer
 from .experiment_result import ExperimentResult
 
 #: Seconds per phase where the scenario gives none: at 1 s and 2 s the arms cannot carry the

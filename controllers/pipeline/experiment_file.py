@@ -113,7 +113,7 @@ def experiment_json(experiment) -> dict:
     c, s = experiment.controller, experiment.simulator
     controller = {"kind": c.name}
     if not isinstance(c, controller_spec.TSIDPeer):
-        controller.update(contact=c.contact_model.name, torque_limits=c.contact_model.torque_limits)
+        controller.update(contact=c.contact_model.name, torque_limits=getattr(c.contact_model, "torque_limits", False))
     if isinstance(c, controller_spec.MPC):
         controller["horizon"] = c.horizon_model.name
         if c.settings is not None:

@@ -159,8 +159,11 @@ class SweepCase:
 
 
 def disturbed(experiment: Experiment, kind: CaseKind, value: float, push: tuple | None = None) -> Experiment:
-    """The experiment with the case's one disturbance: a push (`push` = (time, direction, duration)),
-    a mass scale, or noise σ_q (σ_v = 10 σ_q, seeded)."""
+    """The experiment with the case's one disturbance.
+
+    A push (`push` = (time, direction, duration), `value` newtons), a mass scale, or noise σ_q
+    (σ_v = 10 σ_q, seeded).
+    """
     pushes, model, sensing = (), ModelError(), Sensing()
     if kind is CaseKind.PUSH:
         t, direction, duration = push
@@ -176,8 +179,11 @@ _PREPARED: dict = {}
 
 
 def _prepared(experiment: Experiment) -> Prepared:
-    """The experiment's motion prepared once per worker process (what `Experiment.prepare` makes
-    depends on the scenario, the robot, the reference, the phases' seconds and the knots only)."""
+    """The experiment's motion, prepared once per worker process.
+
+    What `Experiment.prepare` makes depends on the scenario, the robot, the reference, the
+    phases' seconds and the knots only.
+    """
     e = experiment
     key = (e.scenario.source, e.robot, e.reference, e.phase_duration, e.knots)
     if key not in _PREPARED:

@@ -37,8 +37,8 @@ from .disturbances import StateFeed, perturb_mujoco
 from .log import DT, FRAME_EVERY, SimulationLog
 from .mujoco_model import TIMESTEP, build_model, link_of
 from .progress import steps_with_progress
-from .surface_cones import cone_margins, surface_cones
 from .simulator import LoopSetup, SimulationSpan
+from .surface_cones import cone_margins, surface_cones
 from .welded import SLIP_TOL, stop_reason
 
 #: The CoM this far from its reference (metres) is a fall: the robot is no longer on the motion.
