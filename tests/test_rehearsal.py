@@ -25,6 +25,7 @@ from mcwcm.controllers.control.rehearsal import (  # noqa: E402
 from mcwcm.controllers.control.rehearsal.knot_postures import BLEND_START  # noqa: E402
 from mcwcm.controllers.control.rehearsal.scene_clearance import NEIGHBOUR_DEPTH  # noqa: E402
 from mcwcm.controllers.control.rehearsal.swing_path import LAND_START, LIFT, RISE_END  # noqa: E402
+from mcwcm.robots.scenarios import scenario  # noqa: E402
 
 RNG = np.random.default_rng(7)
 
@@ -91,7 +92,7 @@ def wall_top():
     """The wall top at 3 s phases, its knot stances and its rehearsal."""
     from mcwcm.controllers.pipeline.closed_loop import prepare
 
-    problem, plan = prepare("wall-top", duration=3.0)
+    problem, plan = prepare(scenario("wall-top"), duration=3.0)
     stances = [r.stance for r in problem.results]
     knots = knot_stances(problem.robot, problem.scene, [r.phase for r in problem.results], stances, plan)
     postures = KnotPostures(plan, knots)

@@ -15,11 +15,13 @@ import numpy as np
 from mcwcm.phases import ContactPhase
 from mcwcm.robots.robot import Robot
 from mcwcm.robots.scenario import PhaseResult, contacts_json
+from mcwcm.robots.scenarios import Scenario
 from mcwcm.robots.scene import Scene
 from mcwcm.robots.stance import Stance
 from mcwcm.wcm import WCM
 
 from ..planning.com_planner import CoMPlanner, PlannerOptions
+from ..planning.contact_model import WCM_ROWS, ContactModel
 from ..planning.plan import Plan
 from ..planning.reachability import KnotReach, com_regions, reach_check, reach_cuts, switch_stances
 from ..planning.verification import PlanCheck, verify_plan
@@ -72,28 +74,29 @@ class PlanningProblem:
         """Per phase, its WCM about the stance's CoM (computed once, with the scenario's report)."""
         return [r.wcm for r in self.results]
 
-    def planner(self, options: PlannerOptions | None = None, formulation: str = "wcm") -> CoMPlanner:
+    def planner(self, options: PlannerOptions | None = None, contact_model: ContactModel = WCM_ROWS) -> CoMPlanner:
         """The planner for this problem; each phase's WCM is computed about its stance's CoM."""
         return CoMPlanner(self.phases, self.mass, self.start, self.goal, references=self.stance_coms,
-                          regions=self.regions, options=options, formulation=formulation)
+                          regions=self.regions, options=options, contact_model=contact_model)
 
 
-def planning_problem(name: str, duration: float = PHASE_DURATION, with_visuals: bool = False) -> PlanningProblem:
+def planning_problem(chosen: Scenario, duration: float = PHASE_DURATION, with_visuals: bool = False,
+                     robot: str = "talos") -> PlanningProblem:
     """Solve the scenario's stances and build its planning problem (see the module docstring).
 
     `duration` is each phase's, seconds, unless the phase gives its own; `with_visuals` loads the
-    robot's visual meshes too (for a replay page).
+    robot's visual meshes too (for a replay page); `robot` names the robot (`robots.robot_names`).
     """
     from mcwcm.robots.report import solve_scenario
 
-    robot, scene, results = solve_scenario(name, runs=0, with_visuals=with_visuals)  # no timings, no cdd
+    robot, scene, results = solve_scenario(chosen, with_visuals, robot)
     phases, stances = [r.phase for r in results], [r.stance for r in results]
     contact_phases = tuple(ContactPhase(duration if p.duration is None else p.duration, r.contact_set, p.name)
                            for p, r in zip(phases, results, strict=True))
     coms = np.array([s.com for s in stances])
     switches = switch_stances(robot, scene, phases, stances)
     regions = com_regions(coms, [None if s is None else s.com for s in switches])
-    return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
+    return PlanningProblem(chosen.name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
 
 
 def reach_checks(problem: PlanningProblem, plan: Plan, knots=None) -> list[KnotReach]:
@@ -184,12 +187,12 @@ def _finite(x: float):
     return None if not np.isfinite(x) else float(x)
 
 
-def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reach: bool = True) -> dict:
+def run_plan(chosen: Scenario, knots: int = 20, plot: str | None = None, log=None, reach: bool = True) -> dict:
     """Plan a scenario, verify it by the LP (and, with `reach`, every knot by IK), optionally plot it.
 
     Returns the plan's JSON report (`plan_report`).
     """
-    problem = planning_problem(name)
+    problem = planning_problem(chosen)
     planner = problem.planner(PlannerOptions(knots_per_phase=knots))
     reached = reachable_plan(problem, planner, log) if reach else None
     plan = planner.solve(log=log) if reached is None else reached.plan
@@ -198,7 +201,7 @@ def run_plan(name: str, knots: int = 20, plot: str | None = None, log=None, reac
     if plot:
         from .plot import plot_plan
 
-        plot_plan(plan, [p.name for p in problem.phases], plot, title=f"{name} CoM plan")
+        plot_plan(plan, [p.name for p in problem.phases], plot, title=f"{chosen.name} CoM plan")
         report["plot"] = plot
     return report
 
