@@ -142,7 +142,7 @@ def _hold(problem, seconds, disturbances, simulator="pinocchio", stance=0):
     from mcwcm.controllers.control.motion_reference import MotionReference
     from mcwcm.controllers.planning.plan import Plan
     from mcwcm.controllers.simulation.mujoco_sim import simulate_mujoco
-    from mcwcm.controllers.simulation.simulator import LoopSetup, SimulationSpan
+    from mcwcm.controllers.simulation.simulator import LoopSetup, MuJoCo, SimulationSpan
     from mcwcm.controllers.simulation.welded import simulate
 
     robot, first = problem.robot, problem.results[stance]
@@ -151,7 +151,7 @@ def _hold(problem, seconds, disturbances, simulator="pinocchio", stance=0):
     controller = WholeBodyController(robot, reference, [first.contact_set])
     loop, span = LoopSetup(robot, controller, reference, [first.contact_set], problem.scene), SimulationSpan(disturbances=disturbances)
     if simulator == "mujoco":
-        return simulate_mujoco(loop, span)
+        return simulate_mujoco(loop, span, None, MuJoCo())
     return simulate(loop, span)
 
 

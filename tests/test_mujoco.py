@@ -92,7 +92,7 @@ def _hold(problem, seconds, friction_scale=1.0, stance=0):
     reference = MotionReference(robot, [first.stance], plan)
     controller = WholeBodyController(robot, reference, [first.contact_set])
     loop = LoopSetup(robot, controller, reference, [first.contact_set], problem.scene)
-    return simulate_mujoco(loop, SimulationSpan(duration=seconds), settings=MuJoCo(friction_scale=friction_scale))
+    return simulate_mujoco(loop, SimulationSpan(duration=seconds), None, MuJoCo(friction_scale=friction_scale))
 
 
 def test_a_static_stance_holds_in_mujoco(wall_top_problem):

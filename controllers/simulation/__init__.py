@@ -2,7 +2,7 @@
 
 `welded.simulate` integrates `pinocchio.constraintDynamics` at 1 kHz with every contact held as a
 rigid constraint, and checks each surface's constraint wrench against its true friction cone at
-every step. May import `mcwcm`, `mcwcm.robots` and the planning and control layers.
+every step. May import `mcwcm`, the solvers, `mcwcm.robots` and the planning, control and peers layers.
 """
 
 from .welded import SimulationLog, simulate

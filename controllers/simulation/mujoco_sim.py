@@ -35,9 +35,9 @@ from mcwcm.robots.stance_problem import ancestors, carried_joints
 from ..control.torques import torque_limits
 from .disturbances import StateFeed, perturb_mujoco
 from .log import DT, FRAME_EVERY, SimulationLog
+from .loop import LoopSetup, SimulationSpan
 from .mujoco_model import TIMESTEP, build_model, link_of
 from .progress import steps_with_progress
-from .simulator import LoopSetup, SimulationSpan
 from .surface_cones import cone_margins, surface_cones
 from .welded import SLIP_TOL, stop_reason
 
@@ -49,7 +49,7 @@ FALL_DISTANCE = 0.10
 FALL_LOAD = 0.1
 
 
-def simulate_mujoco(loop: LoopSetup, span: SimulationSpan | None = None, progress=None, settings=None) -> SimulationLog:
+def simulate_mujoco(loop: LoopSetup, span: SimulationSpan | None, progress, settings) -> SimulationLog:
     """Run the controller in MuJoCo (see the module docstring; `simulator.MuJoCo` runs this).
 
     Args:
@@ -63,16 +63,15 @@ def simulate_mujoco(loop: LoopSetup, span: SimulationSpan | None = None, progres
             delayed view); None: the whole plan from the first stance at rest, undisturbed.
         progress: Called with the fraction done, every 100 steps.
         settings: The `simulator.MuJoCo` value: its friction cone, friction scale and whether
-            the motors are limited to the URDF's efforts (None: its defaults).
+            the motors are limited to the URDF's efforts (`MuJoCo()` for its defaults; given by
+            the caller, since `simulator` imports this module).
 
     Returns:
         The `SimulationLog`; its `slip` is per step, `fell` None or (time, what touched or how far).
     """
     import mujoco
 
-    from .simulator import MuJoCo
-
-    span, settings = span or SimulationSpan(), settings or MuJoCo()
+    span = span or SimulationSpan()
     robot, controller, reference, contact_sets, scene = loop.robot, loop.controller, loop.reference, loop.contact_sets, loop.scene
     wcms, disturbances, start = loop.wcms, span.disturbances, span.start
     if not getattr(controller, "torques", True):

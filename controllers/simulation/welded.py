@@ -25,8 +25,8 @@ from mcwcm.exceptions import InvalidArgument
 from ..control.torques import torque_limits
 from .disturbances import StateFeed, perturbed_robot, push_generalised_force
 from .log import DT, FRAME_EVERY, TICK_PARTS, SimulationLog
+from .loop import MAX_FAILED_TICKS, LoopSetup, SimulationSpan
 from .progress import print_progress, steps_with_progress
-from .simulator import MAX_FAILED_TICKS, LoopSetup, SimulationSpan
 from .surface_cones import cone_margins, surface_cones
 from .welds import CONTACT_KD, CONTACT_KP, ContactWelds
 
