@@ -280,7 +280,8 @@ def _experiment(args):
     if args.simulator == "mujoco":
         settings["cone"] = FrictionCone(args.cone)
     try:
-        return Experiment(scenario(args.name), controller=controller_named(args.controller, horizon=args.mpc_formulation),
+        horizon = args.mpc_formulation if args.controller == "mpc" else None
+        return Experiment(scenario(args.name), controller=controller_named(args.controller, horizon=horizon),
                           simulator=simulator_named(args.simulator, **settings), reference=ReferenceMode(args.reference),
                           disturbances=_disturbances(args), phase_duration=args.phase_duration)
     except InvalidArgument as exc:

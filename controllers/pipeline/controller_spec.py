@@ -111,13 +111,13 @@ class TSIDPeer:
 CONTROLLERS = {"tracking": Tracking, "mpc": MPC, "tsid": TSIDPeer}
 
 
-def by_name(name: str, contact: str = "wcm", horizon: str = "wcm", torque_limits: bool = False):
+def by_name(name: str, contact: str | None = None, horizon: str | None = None, torque_limits: bool = False):
     """The controller a file or the command line names, with its contact models by name.
 
     Args:
         name: ``"tracking"``, ``"mpc"`` or ``"tsid"``.
-        contact: The whole-body QP's contacts, ``"wcm"`` or ``"forces"``.
-        horizon: The MPC's, ``"wcm"`` or ``"forces"`` (MPC only).
+        contact: The whole-body QP's contacts, ``"wcm"`` or ``"forces"`` (None: the WCM's).
+        horizon: The MPC's, ``"wcm"`` or ``"forces"`` (MPC only; None: the WCM's).
         torque_limits: The force variables keep the torques within the effort limits.
 
     Raises:
@@ -127,15 +127,15 @@ def by_name(name: str, contact: str = "wcm", horizon: str = "wcm", torque_limits
     if kind is None:
         raise InvalidArgument(f"controller must be one of {list(CONTROLLERS)}, got {name!r}")
     if kind is TSIDPeer:
-        if contact != "wcm" or horizon != "wcm" or torque_limits:
+        if contact is not None or horizon is not None or torque_limits:
             raise InvalidArgument("controller 'tsid' is TSID's own: it takes no contact model, horizon or torque limits")
         return TSIDPeer()
-    model = contact_model_named(contact, torque_limits=torque_limits)
+    model = WCM_ROWS if contact is None and not torque_limits else contact_model_named(contact or WCM_ROWS.name, torque_limits)
     if kind is Tracking:
-        if horizon != "wcm":
+        if horizon is not None:
             raise InvalidArgument("the horizon's contacts are the MPC's: use controller 'mpc'")
         return Tracking(model)
-    return MPC(model, contact_model_named(horizon))
+    return MPC(model, WCM_ROWS if horizon is None else contact_model_named(horizon))
 
 
 def _model(value: object, what: str) -> None:

@@ -30,7 +30,7 @@ from enum import Enum
 from pathlib import Path
 
 from mcwcm.documents import check_mapping, read_document
-from mcwcm.exceptions import ConfigError, McwcmError
+from mcwcm.exceptions import ConfigError, McwcmError, UnknownName
 from mcwcm.validation import show
 
 from ..simulation import simulator as simulators
@@ -80,7 +80,10 @@ def experiment_from_document(doc: object, base: Path | None = None):
         raise ConfigError(f"scenario must be a scenario's name or file, got {show(source)}")
     if is_scenario_file(source) and base is not None and not Path(source).is_absolute():
         source = str(base / source)
-    chosen = scenario(source)
+    try:
+        chosen = scenario(source)
+    except UnknownName as exc:
+        raise ConfigError(str(exc)) from None
     values = {"scenario": chosen, "controller": _controller(doc.get("controller", "tracking")),
               "simulator": _simulator(doc.get("simulator", "pinocchio")),
               "reference": _enum(ReferenceMode, doc.get("reference", ReferenceMode.REHEARSED.value), "reference"),
@@ -113,7 +116,9 @@ def experiment_json(experiment) -> dict:
     c, s = experiment.controller, experiment.simulator
     controller = {"kind": c.name}
     if not isinstance(c, controller_spec.TSIDPeer):
-        controller.update(contact=c.contact_model.name, torque_limits=getattr(c.contact_model, "torque_limits", False))
+        controller["contact"] = c.contact_model.name
+        if getattr(c.contact_model, "torque_limits", False):
+            controller["torque_limits"] = True
     if isinstance(c, controller_spec.MPC):
         controller["horizon"] = c.horizon_model.name
         if c.settings is not None:
@@ -148,8 +153,7 @@ def _controller(value: object):
     check_mapping(entry, CONTROLLER_KEYS, "controller")
     kind = entry.get("kind", "tracking")
     try:
-        chosen = controller_spec.by_name(kind, entry.get("contact", "wcm"), entry.get("horizon", "wcm"),
-                                         entry.get("torque_limits", False))
+        chosen = controller_spec.by_name(kind, entry.get("contact"), entry.get("horizon"), entry.get("torque_limits", False))
     except McwcmError as exc:
         raise ConfigError(f"controller: {exc}") from None
     settings = entry.get("settings")
