@@ -30,6 +30,7 @@ from ..simulation.disturbances import NO_DISTURBANCES, Disturbances
 from ..simulation.simulator import MuJoCo, SimulationSpan, Simulator, Welded
 from .closed_loop import ReferenceMode
 from .controller_spec import MPC, Tracking, TSIDPeer
+from .experiment_data import experiment_json
 from .experiment_result import ExperimentResult
 
 #: Seconds per phase where the scenario gives none: at 1 s and 2 s the arms cannot carry the
@@ -139,7 +140,5 @@ class Experiment:
         return ExperimentResult.of(self, run)
 
     def to_json(self) -> dict:
-        """The experiment as plain data: what `experiment_file.save_experiment` writes."""
-        from .experiment_file import experiment_json
-
+        """The experiment as plain data: what `experiment_file.save_experiment` writes (`experiment_data`)."""
         return experiment_json(self)

@@ -38,6 +38,7 @@ from ..simulation.disturbances import Disturbances, ModelError, Push, Sensing
 from ..simulation.mujoco_model import FrictionCone
 from . import controller_spec
 from .closed_loop import ReferenceMode
+from .experiment_data import experiment_json
 
 TOP_KEYS = {"scenario", "robot", "controller", "simulator", "reference", "phase_duration", "knots", "disturbances"}
 CONTROLLER_KEYS = {"kind", "contact", "horizon", "torque_limits", "settings"}
@@ -109,36 +110,6 @@ def save_experiment(experiment, path) -> None:
         path.write_text(yaml.safe_dump(data, sort_keys=False))
     else:
         path.write_text(json.dumps(data, indent=1))
-
-
-def experiment_json(experiment) -> dict:
-    """The experiment as plain data, in the file's layout (every field spelled out)."""
-    c, s = experiment.controller, experiment.simulator
-    controller = {"kind": c.name}
-    if not isinstance(c, controller_spec.TSIDPeer):
-        controller["contact"] = c.contact_model.name
-        if getattr(c.contact_model, "torque_limits", False):
-            controller["torque_limits"] = True
-    if isinstance(c, controller_spec.MPC):
-        controller["horizon"] = c.horizon_model.name
-        if c.settings is not None:
-            controller["settings"] = {f.name: _plain(getattr(c.settings, f.name)) for f in fields(c.settings)}
-    simulator = {"kind": s.name, **{f.name: _plain(getattr(s, f.name)) for f in fields(s)}}
-    d = experiment.disturbances
-    return {"scenario": experiment.scenario.source, "robot": experiment.robot, "controller": controller, "simulator": simulator,
-            "reference": experiment.reference.value, "phase_duration": experiment.phase_duration, "knots": experiment.knots,
-            "disturbances": {"pushes": [{"time": p.time, "force": list(p.force), "duration": p.duration, "body": p.body}
-                                        for p in d.pushes],
-                             **{f.name: _plain(getattr(d.model, f.name)) for f in fields(d.model)},
-                             **{f.name: _plain(getattr(d.sensing, f.name)) for f in fields(d.sensing)}}}
-
-
-def _plain(value: object) -> object:
-    if isinstance(value, Enum):
-        return value.value
-    if isinstance(value, tuple):
-        return [_plain(v) for v in value]
-    return value
 
 
 def _enum(kind: type[Enum], value: object, field: str):
