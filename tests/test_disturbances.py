@@ -137,7 +137,7 @@ def test_the_state_feed_delays_and_noises_as_told(talos):
 # ---- whole runs: each kind changes what it says, a zero one nothing ------------------------------
 
 def _hold(problem, seconds, disturbances, simulator="pinocchio", stance=0):
-    """A stance of the wall top held for `seconds` under `disturbances` in either simulator."""
+    """A stance of the wall top held for `seconds` under `disturbances` (None: a span without any) in either simulator."""
     from mcwcm.controllers.control.controller import WholeBodyController
     from mcwcm.controllers.control.motion_reference import MotionReference
     from mcwcm.controllers.planning.plan import Plan
@@ -149,7 +149,8 @@ def _hold(problem, seconds, disturbances, simulator="pinocchio", stance=0):
     plan = Plan.holding(first.stance.com, seconds)
     reference = MotionReference(robot, [first.stance], plan)
     controller = WholeBodyController(robot, reference, [first.contact_set])
-    loop, span = LoopSetup(robot, controller, reference, [first.contact_set], problem.scene), SimulationSpan(disturbances=disturbances)
+    loop = LoopSetup(robot, controller, reference, [first.contact_set], problem.scene)
+    span = SimulationSpan() if disturbances is None else SimulationSpan(disturbances=disturbances)
     if simulator == "mujoco":
         return simulate_mujoco(loop, span, None, MuJoCo())
     return simulate(loop, span)
