@@ -6,7 +6,7 @@ Pinocchio is imported when a robot is loaded, not before.
 
 from .placement import Placement, Target
 from .robot import Robot
-from .scenario import Phase, PhaseResult, analyze_phase, solve_phases
+from .scenario import PhaseResult, ScenarioPhase, analyze_phase, solve_phases
 from .scene import Block, Scene, SceneSurface, chimney_scene, wall_top_scene
 from .stance import Stance, solve_stance
 from .surfaces import RobotSurface
@@ -14,16 +14,15 @@ from .talos import load_talos
 
 __all__ = [
     "Block",
-    "Phase",
     "PhaseResult",
     "Placement",
     "Robot",
     "RobotSurface",
+    "ScenarioPhase",
     "Scene",
     "SceneSurface",
     "Stance",
     "Target",
-    "analyse",
     "analyze_phase",
     "chimney_scene",
     "load_talos",
@@ -31,6 +30,3 @@ __all__ = [
     "solve_stance",
     "wall_top_scene",
 ]
-
-#: The earlier, British spelling, kept so that scripts written against it still run.
-analyse = analyze_phase

@@ -17,7 +17,7 @@ from mcwcm.friction_threshold import friction_threshold
 
 from .placement import Placement
 from .robot import Robot
-from .scenario import Phase, PhaseResult, residual_text
+from .scenario import PhaseResult, ScenarioPhase, residual_text
 from .scenario_value import Scenario
 from .scene import Scene, chimney_scene
 from .stance import Stance, solve_stance
@@ -54,13 +54,13 @@ def _on_right(surface: str, height: float) -> Placement:
     return Placement(surface, "right_wall", (height - WALL_CENTRE, 0.0))
 
 
-def phases() -> list[Phase]:
+def phases() -> list[ScenarioPhase]:
     """The climbing cycle's stances: feet edges (4 contacts), feet and hands (12), hands (8)."""
     feet = [_on_left("left_sole_front", FEET_HEIGHT), _on_right("right_sole_front", FEET_HEIGHT)]
     hands = [_on_left("left_hand", HANDS_HEIGHT), _on_right("right_hand", HANDS_HEIGHT)]
     table = [("1: feet edges only", feet, {}), ("2: feet edges and hands", feet + hands, {}), ("3: hands only", hands, LEGS_TUCKED)]
     return [
-        Phase(name, tuple(placements), {"contacts": n, "lp_ms": PAPER_LP_MS[n], "arbitrary_com_acceleration": True}, posture)
+        ScenarioPhase(name, tuple(placements), {"contacts": n, "lp_ms": PAPER_LP_MS[n], "arbitrary_com_acceleration": True}, posture)
         for (name, placements, posture), n in zip(table, (4, 12, 8), strict=True)
     ]
 
@@ -80,7 +80,7 @@ class SpacingLimit:
     stance: Stance
 
 
-def spacing_limit(robot: Robot, phase: Phase, start: Stance, widest: float = 2.0, tol: float = 0.02,
+def spacing_limit(robot: Robot, phase: ScenarioPhase, start: Stance, widest: float = 2.0, tol: float = 0.02,
                   max_iterations: int = 200) -> SpacingLimit:
     """Bisection on the wall spacing for the widest at which IK still finds `phase`'s stance.
 

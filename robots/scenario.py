@@ -23,8 +23,11 @@ from .stance import Stance, solve_stance
 
 
 @dataclass(frozen=True)
-class Phase:
-    """One contact phase.
+class ScenarioPhase:
+    """One contact phase of a scenario, as its author describes it: where the robot's surfaces go.
+
+    The robot layer's phase type. Once its stance is solved, the planner's phase is a
+    `mcwcm.phases.ContactPhase` (its duration and `ContactSet`, plain data of the core).
 
     Attributes:
         name: Shown in tables.
@@ -70,7 +73,7 @@ class PhaseResult:
     What its steps cost is measured apart (`timing.phase_timings`).
     """
 
-    phase: Phase
+    phase: ScenarioPhase
     stance: Stance
     contact_set: ContactSet
     wcm: WCM
@@ -116,13 +119,13 @@ def ms_text(x: float | None) -> str:
     return "-" if x is None else f"{x:.3f}"
 
 
-def analyze_phase(phase: Phase, stance: Stance, sides: int = 4, mu: float | None = None) -> PhaseResult:
+def analyze_phase(phase: ScenarioPhase, stance: Stance, sides: int = 4, mu: float | None = None) -> PhaseResult:
     """The phase's contact set (m-sided pyramids, μ as the stance's targets give it unless `mu`) and its WCM about the CoM."""
     cs = ContactSet(stance.contacts(sides, mu))
     return PhaseResult(phase, stance, cs, cs.wcm(stance.com))
 
 
-def solve_phases(robot: Robot, scene: Scene, phases: list[Phase], q_start=None, max_iterations: int = 500) -> list[Stance]:
+def solve_phases(robot: Robot, scene: Scene, phases: list[ScenarioPhase], q_start=None, max_iterations: int = 500) -> list[Stance]:
     """The stance of every phase, in order (see the module docstring on carried-over placements)."""
     stances = []
     q = robot.q_reference if q_start is None else q_start

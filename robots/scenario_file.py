@@ -42,7 +42,7 @@ from mcwcm.linalg import skew
 from mcwcm.validation import coordinates, positive_number, real_array, real_number, show
 
 from .placement import Placement
-from .scenario import Phase, ms_text, residual_text
+from .scenario import ScenarioPhase, ms_text, residual_text
 from .scenario_value import Scenario
 from .scene import Block, Scene, SceneSurface
 from .talos import SURFACE_NAMES
@@ -178,7 +178,7 @@ def _blocks(value: object, mu: float) -> tuple[list[Block], list[SceneSurface]]:
     return blocks, surfaces
 
 
-def _phases(value: object, known: list[str]) -> list[Phase]:
+def _phases(value: object, known: list[str]) -> list[ScenarioPhase]:
     phases = []
     for i, entry in enumerate(_items(value, "phases", MAX_PHASES)):
         f = f"phases[{i}]"
@@ -202,7 +202,7 @@ def _phases(value: object, known: list[str]) -> list[Phase]:
         margin = entry.get("limit_margin")
         if margin is not None:
             margin = positive_number(margin, f"{f}.limit_margin", ConfigError, MAX_LIMIT_MARGIN, " rad")
-        phases.append(Phase(_text(entry["name"], f"{f}.name"), placements, {}, posture, target, duration, margin))
+        phases.append(ScenarioPhase(_text(entry["name"], f"{f}.name"), placements, {}, posture, target, duration, margin))
     return phases
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from .scenario import Phase, PhaseResult
+from .scenario import PhaseResult, ScenarioPhase
 from .scene import Scene
 
 
@@ -35,7 +35,7 @@ class Scenario:
     name: str
     summary: str
     scene: Callable[[], Scene]
-    phases: Callable[[], list[Phase]]
+    phases: Callable[[], list[ScenarioPhase]]
     camera_offset: tuple[float, float, float]
     table: Callable[[dict], str]
     phase_extras: Callable[[object, PhaseResult, bool], dict] | None = None

@@ -51,7 +51,7 @@ FADE_RESIDUAL = 1e-3
 #: the deepest a vertex can be and still get no row.
 DEPTH_BAND = 0.05
 #: Joint limits are kept with this margin, radians, so that a stance is strictly inside them. A
-#: phase may ask for more (`Phase.limit_margin`): room for the controller.
+#: phase may ask for more (`ScenarioPhase.limit_margin`): room for the controller.
 LIMIT_MARGIN = 1e-4
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 
 from .placement import Placement
-from .scenario import Phase, ms_text, residual_text
+from .scenario import ScenarioPhase, ms_text, residual_text
 from .scenario_value import Scenario
 from .scene import Scene, wall_top_scene
 
@@ -25,7 +25,7 @@ CAMERA_OFFSET = (-1.2, -3.2, 0.9)
 
 #: Phase 1's CoM in the x-y plane: between the left sole (ground) and the right (incline).
 FEET_ONLY_COM = (0.25, -0.04)
-#: How far inside its joint limits each stance keeps every joint, radians (`Phase.limit_margin`).
+#: How far inside its joint limits each stance keeps every joint, radians (`ScenarioPhase.limit_margin`).
 ROOM = 0.03
 
 #: Table I of the paper: contacts, WCM and shifted-WCM times in ms.
@@ -48,7 +48,7 @@ def scene() -> Scene:
     return wall_top_scene(mu=0.8, wall_x=0.55)
 
 
-def phases() -> list[Phase]:
+def phases() -> list[ScenarioPhase]:
     """The six phases of Table I, with exactly its contacts (8, 12, 10, 10, 12, 12)."""
     right_foot = Placement("right_sole", "incline", (0.0, -0.12), FORWARD)
     right_foot_moved = Placement("right_sole", "incline", (0.0, 0.0), FORWARD)
@@ -63,7 +63,7 @@ def phases() -> list[Phase]:
     ]
     # every stance 0.03 rad inside the joint limits: at 0.1 mrad the second one had the torso and the
     # right shoulder on theirs, and a 5 % mass error in MuJoCo then asked them past (docs/robustness.md)
-    phases = [Phase(name, tuple(placements), paper, limit_margin=ROOM)
+    phases = [ScenarioPhase(name, tuple(placements), paper, limit_margin=ROOM)
               for (name, placements), paper in zip(table, PAPER_TABLE, strict=True)]
     # on its feet alone the robot stands only with its CoM over them (between the two soles)
     phases[0] = dataclasses.replace(phases[0], com_target=FEET_ONLY_COM)

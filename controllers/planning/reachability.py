@@ -86,7 +86,7 @@ class KnotReach:
 def knot_reach(robot, scene, placements, plan, k: int, phase: int, q_start, q_posture, limit_margin: float | None = None) -> KnotReach:
     """Knot k's nearest stance to its CoM on `placements` (`nearest_stance` from `q_start`, pulled to `q_posture`).
 
-    `limit_margin`: the phase's (`Phase.joint_margin`; None: the stance solver's default).
+    `limit_margin`: the phase's (`ScenarioPhase.joint_margin`; None: the stance solver's default).
     """
     from mcwcm.exceptions import UnreachableStance
     from mcwcm.robots.nearest_stance import nearest_stance

@@ -10,7 +10,7 @@ arrival was infeasible with the box and feasible without it, with or without the
 The root of it was the stances: the stance IK kept joints only 0.1 mrad inside their limits, and
 the wall top's second stance had its torso and right shoulder on them, so any model error that
 moved the body asked those joints past their limits to keep the hands where they were. The wall
-top's stances now keep 0.03 rad (`Phase.limit_margin`), and the tasks have integral action
+top's stances now keep 0.03 rad (`ScenarioPhase.limit_margin`), and the tasks have integral action
 (`integral_action`), which keeps the body where the stances put it.
 
 What is left is a momentary conflict (a contact arriving fast, a push): there the box may give a
