@@ -26,7 +26,7 @@ from mcwcm.controllers import CoMPlanner, ForceVariables, PlannerOptions, RowMod
 from mcwcm.controllers.pipeline.scenario_plan import planning_problem
 from mcwcm.robots.scenarios import scenario
 
-FORMULATIONS = (("lazy", WCMRows()), ("all rows", WCMRows(rows=RowMode.ALL)), ("forces", ForceVariables()))
+COMPARED = (("lazy", WCMRows()), ("all rows", WCMRows(rows=RowMode.ALL)), ("forces", ForceVariables()))
 #: The re-plan's start moves this far (metres, along x).
 REPLAN_SHIFT = 0.02
 #: IPOPT linear solvers probed: which of them work here is reported beside the results.
@@ -55,7 +55,7 @@ def _stats(values: list[float]) -> dict:
 def bench_case(label, problem, extra: dict, knots: int, runs: int, linear_solver: str = "mumps") -> dict:
     out = {"case": label, "knots_per_phase": knots, "phases": len(problem.phases)}
     plans = {}
-    for name, contact_model in FORMULATIONS:
+    for name, contact_model in COMPARED:
         if isinstance(contact_model, ForceVariables) and extra.get("robustness_weight"):
             continue  # the robustness objective is the WCM's rows; forces have none to maximise
         options = PlannerOptions(knots_per_phase=knots, linear_solver=linear_solver, **extra)
@@ -85,16 +85,15 @@ def bench_case(label, problem, extra: dict, knots: int, runs: int, linear_solver
                      "constraints": s["constraints"], "cost": plan.cost, "min_margin": float(np.min(plan.margins)),
                      "max_rows_per_knot": max(s["rows_per_knot"]) if "rows_per_knot" in s else None,
                      "lp_check": check.to_json()}
-    lazy = plans["lazy"]
-    for name in plans:
-        if name != "lazy":
-            out[f"lazy_vs_{name.replace(' ', '_')}"] = {
-                "cost_rel_diff": abs(lazy.cost - plans[name].cost) / max(abs(plans[name].cost), 1e-12),
-                "max_com_diff_m": float(np.abs(lazy.com - plans[name].com).max())}
+    first_name, *others = plans  # the first of COMPARED, the lazy rows, is what the others are compared with
+    lazy = plans[first_name]
+    for name in others:
+        out[f"{first_name}_vs_{name.replace(' ', '_')}"] = {
+            "cost_rel_diff": abs(lazy.cost - plans[name].cost) / max(abs(plans[name].cost), 1e-12),
+            "max_com_diff_m": float(np.abs(lazy.com - plans[name].com).max())}
     for key in ("first_s", "built_s", "replan_s"):
-        for name in plans:
-            if name != "lazy":
-                out.setdefault("ratios", {})[f"{name}/lazy {key}"] = out[name][key]["median"] / out["lazy"][key]["median"]
+        for name in others:
+            out.setdefault("ratios", {})[f"{name}/{first_name} {key}"] = out[name][key]["median"] / out[first_name][key]["median"]
     return out
 
 
@@ -132,7 +131,7 @@ def table(results: list[dict]) -> str:
               f"{'rounds':>6} {'rows':>6} {'cost':>12} {'LP check':>13}")
     lines = [header, "-" * len(header)]
     for r in results:
-        for name, _ in FORMULATIONS:
+        for name, _ in COMPARED:
             if name not in r:
                 continue
             x = r[name]

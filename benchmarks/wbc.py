@@ -68,7 +68,7 @@ def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
     out = {"scenario": name, "phases": len(prepared.problem.phases), "duration_s": float(plan.durations.sum())}
     motions = {}
     for label, controller in CONTROLLERS.items():
-        if label == "tsid" and not with_tsid:
+        if isinstance(controller, TSIDPeer) and not with_tsid:
             continue
         experiment = dataclasses.replace(base, controller=controller)
         done = [experiment.run(prepared).run for _ in range(runs)]
@@ -113,7 +113,7 @@ def table(results: list[dict]) -> str:
                      f"p90 {w['tick_without_torques_ms_p90']:.3f}")
         lines.append(f"{'':<9} forces/wcm tick time {r['tick_ratio_forces_over_wcm']:.3f}; wcm/forces RMS tracking "
                      f"{r['tracking_ratio_wcm_over_forces']:.4f}; CoM paths differ by {r['com_path_difference_mm']:.4f} mm")
-        if "tsid" in r:
+        if "tick_ratio_tsid_over_wcm" in r:
             lines.append(f"{'':<9} tsid/wcm tick time {r['tick_ratio_tsid_over_wcm']:.3f} (p90 {r['tick_p90_ratio_tsid_over_wcm']:.3f}); "
                          f"CoM paths differ by {r['com_path_difference_tsid_mm']:.4f} mm")
         else:

@@ -4,6 +4,7 @@ where a model is asked for, and no code under controllers/ chooses a mode by com
 from __future__ import annotations
 
 import ast
+import re
 import pickle
 from pathlib import Path
 
@@ -20,7 +21,8 @@ from mcwcm.controllers.planning.receding_horizon import HorizonSettings, Horizon
 CONTROLLERS = Path(__file__).resolve().parent.parent / "controllers"
 #: The names of the contact models and of the modes that used to be strings: none of them may be
 #: compared against under controllers/ (the CLI and the file readers turn names into values).
-MODE_NAMES = {"wcm", "forces", "tsid", "lazy", "all", "quadprog", "proxsuite"}
+MODE_NAMES = {"wcm", "forces", "tsid", "lazy", "all", "quadprog", "proxsuite", "tracking", "mpc", "pinocchio", "mujoco",
+              "elliptic", "pyramidal", "direct", "rehearsed", "push", "mass", "noise"}
 #: Variables that held such a name.
 MODE_VARIABLES = {"formulation", "mpc_formulation", "rows", "solver"}
 
@@ -92,7 +94,13 @@ def _named(node) -> str | None:
     return None
 
 
-@pytest.mark.parametrize("path", sorted(CONTROLLERS.rglob("*.py")), ids=lambda p: str(p.relative_to(CONTROLLERS)))
+#: Where modes may be read from strings: the command line (the file readers compare none: they look names up).
+READERS = {"mcwcm/cli.py"}
+SOURCES = sorted(p for folder in ("controllers", "robots", "mcwcm", "benchmarks", "examples")
+                 for p in (CONTROLLERS.parent / folder).rglob("*.py") if str(p.relative_to(CONTROLLERS.parent)) not in READERS)
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(CONTROLLERS.parent)))
 def test_no_mode_is_chosen_by_comparing_names(path):
     for node, operands in _compares(path):
         leaves = [e for o in operands for e in (o.elts if isinstance(o, (ast.Tuple, ast.List, ast.Set)) else [o])]
@@ -102,4 +110,4 @@ def test_no_mode_is_chosen_by_comparing_names(path):
         assert not (named and strings), f"{path.name} line {node.lineno} compares {sorted(named)} with a string"
     source = path.read_text(encoding="utf-8")
     for tuple_name in ("FORMULATIONS", "ROW_MODES", "SOLVERS"):
-        assert f"{tuple_name} = (" not in source, f"{path.name} defines {tuple_name}, a tuple of mode names"
+        assert not re.search(rf"^{tuple_name} = \(", source, re.MULTILINE), f"{path.name} defines {tuple_name}, a tuple of mode names"
