@@ -4,8 +4,8 @@ where a model is asked for, and no code under controllers/ chooses a mode by com
 from __future__ import annotations
 
 import ast
-import re
 import pickle
+import re
 from pathlib import Path
 
 import numpy as np
