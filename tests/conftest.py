@@ -202,3 +202,19 @@ def wall_top_run(wall_top_problem):
     from mcwcm.controllers.pipeline.closed_loop import run_closed_loop
 
     return run_closed_loop(*wall_top_problem)
+
+
+# ---- how the suite spreads over two workers (pytest-xdist, `-n 2 --dist loadgroup`) ----------------
+
+#: Files whose tests are independent samples or separate commands, with no fixture worth computing
+#: once: xdist may spread their tests over the workers (the ground truth's 20 batches of 100
+#: random cones take 20 s each). Every other file's tests stay together on one worker, so that
+#: their module fixtures (a scenario's stances, plan and rehearsal: up to two minutes) are
+#: computed once.
+SPREAD_FILES = {"test_wcm_ground_truth.py", "test_wcm_cdd.py", "test_examples.py", "test_cli.py", "test_fuzz_cli.py"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.path.name not in SPREAD_FILES:
+            item.add_marker(pytest.mark.xdist_group(item.path.name))

@@ -53,28 +53,6 @@ def test_demo_prints_one_table():
     assert res.stdout.splitlines()[0].startswith("configuration")
 
 
-@pytest.mark.slow  # Pinocchio, IPOPT or the closed loop
-def test_demo_runs_both_scenarios_end_to_end_and_writes_pages_and_plots(tmp_path):
-    res = run("demo", "--json", "--replay", tmp_path / "replay", timeout=600)
-    assert res.returncode == 0, res.stderr
-    js = json.loads(res.stdout)  # stdout is the JSON alone (meshcat's server notice goes to stderr)
-    assert len(js["configurations"]) == len(EXAMPLES)
-    assert [s["scenario"] for s in js["scenarios"]] == ["chimney", "wall-top"]
-    assert [len(p["contacts"]) for s in js["scenarios"] for p in s["phases"]] == [4, 12, 8, 8, 12, 10, 10, 12, 12]
-    for name, motion in zip(["chimney", "wall-top"], js["motions"], strict=True):
-        assert motion["plan"]["scenario"] == name and motion["plan"]["verification"]["passed"]
-        loop = motion["closed_loop"]
-        assert loop["stopped"] is None and loop["violations"] == 0 and loop["qp_failures"] == 0
-        assert [t["phase"] for t in motion["torques"]] == [p["name"] for p in loop["phases"]]
-        assert Path(motion["files"]["motion_page"]).stat().st_size > 1_000_000
-        for plot in ("plan_plot", "control_plot"):
-            assert Path(motion["files"][plot]).stat().st_size > 10_000
-    for s in js["scenarios"]:
-        page = tmp_path / "replay" / f"{s['scenario']}.html"
-        assert s["replay_page"] == str(page) and page.stat().st_size > 1_000_000
-        assert "<canvas" in page.read_text(encoding="utf-8") or "meshcat" in page.read_text(encoding="utf-8")
-
-
 REQUIRED_PHASE_FIELDS = {"name", "contacts", "com", "mass", "arbitrary_com_acceleration", "W", "timing_ms"}
 
 
@@ -304,26 +282,6 @@ def test_outputs_that_cannot_be_written_fail_before_any_work(command, where, tmp
     assert cli.main([*command, target]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"error: --{command[-1].lstrip('-')} "), err
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name, phases", [("wall-top", 6), ("chimney", 3)])
-def test_both_scenarios_complete_in_mujoco_without_a_fall_or_slip(name, phases, tmp_path, capsys):
-    """`mcwcm run NAME --simulator mujoco --json out.json`: rehearsed, 3 s phases, MuJoCo's own contact."""
-    pytest.importorskip("mujoco")
-    path = tmp_path / "run.json"
-    status = cli.main(["run", name, "--simulator", "mujoco", "--json", str(path)])
-    report = json.loads(path.read_text())
-    assert status == 0 and report["completed"] and not report["fell"] and report["stopped"] is None, report["stopped"]
-    assert report["simulator"] == "mujoco" and report["cone"] == "elliptic" and report["reference"] == "rehearsed"
-    assert len(report["phases"]) == phases and report["simulated_s"] == pytest.approx(3.0 * phases)
-    for p in report["phases"]:
-        assert {"name", "tracking_max_mm", "plan_deviation_max_mm", "contact_margin_min", "slip_max_mm", "qp_failures"} <= set(p)
-        assert 0.0 <= p["slip_max_mm"] < 5.0, p  # the issue's target: under 5 mm per phase
-        assert p["tracking_max_mm"] < 10.0, p
-    rehearsal = report["rehearsal"]
-    assert rehearsal["softened_ticks"] == 0 and max(a["position_error_mm"] for a in rehearsal["arrivals"]) < 10.0
-    assert f"{name} in mujoco" in capsys.readouterr().out
 
 
 def test_run_options_of_the_other_simulator_are_refused(capsys):

@@ -54,10 +54,33 @@ def test_differences_finds_a_changed_number():
 
 
 @pytest.mark.slow
-def test_the_demo_prints_the_stored_figures(tmp_path):
+def test_the_demo_runs_end_to_end_writes_its_pages_and_prints_the_stored_figures(tmp_path):
+    """`mcwcm demo --json --out DIR` (one run of the demo serves both checks: it takes minutes).
+
+    What holds on any machine: every configuration and both scenarios, their phases' contacts,
+    plans that pass the LP check, closed loops with no stop, violation or failed tick, pages and
+    plots written. Then, where the machine's floating point matches the stored figures', every
+    number equals the stored one."""
+    replay = tmp_path / "replay"
+    js = demo_json(str(replay))
+    assert [s["scenario"] for s in js["scenarios"]] == ["chimney", "wall-top"]
+    assert [len(p["contacts"]) for s in js["scenarios"] for p in s["phases"]] == [4, 12, 8, 8, 12, 10, 10, 12, 12]
+    for name, motion in zip(["chimney", "wall-top"], js["motions"], strict=True):
+        assert motion["plan"]["scenario"] == name and motion["plan"]["verification"]["passed"]
+        loop = motion["closed_loop"]
+        assert loop["stopped"] is None and loop["violations"] == 0 and loop["qp_failures"] == 0
+        assert [t["phase"] for t in motion["torques"]] == [p["name"] for p in loop["phases"]]
+        assert Path(motion["files"]["motion_page"]).stat().st_size > 1_000_000
+        for plot in ("plan_plot", "control_plot"):
+            assert Path(motion["files"][plot]).stat().st_size > 10_000
+    for s in js["scenarios"]:
+        page = replay / f"{s['scenario']}.html"
+        assert s["replay_page"] == str(page) and page.stat().st_size > 1_000_000
+        assert "meshcat" in page.read_text(encoding="utf-8")
     stored = json.loads(STORED.read_text())
+    assert len(js["configurations"]) == len(stored["figures"]["configurations"])
     if stored["numerics_key"] != numerics_key():
         pytest.skip("the stored figures were made on a machine whose BLAS rounds differently "
                     f"(key {stored['numerics_key']}, here {numerics_key()}): the stances part within the IK's tolerance")
-    found = differences(figures(demo_json(str(tmp_path))), stored["figures"])
+    found = differences(figures(js), stored["figures"])
     assert not found, f"{len(found)} figures changed, the first: " + "; ".join(found[:10])

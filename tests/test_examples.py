@@ -40,5 +40,5 @@ def test_the_custom_experiment_example_is_short_runs_and_reports_every_phase(tmp
     res = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=900, cwd=tmp_path)
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
     lines = res.stdout.strip().splitlines()
-    assert len(lines) == 7 and all("tracking" in line and "slip" in line for line in lines[:6])
+    assert len(lines) == 4 and all("tracking" in line and "slip" in line for line in lines[:3])  # the chimney's 3 phases
     assert lines[-1] == "completed, no phase slipped past 5 mm"

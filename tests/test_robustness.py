@@ -7,7 +7,7 @@ import pickle
 import numpy as np
 import pytest
 
-from mcwcm.controllers.pipeline import MPC, Experiment, MuJoCo
+from mcwcm.controllers.pipeline import MPC, Experiment, MuJoCo, ReferenceMode
 from mcwcm.controllers.pipeline.robustness import (
     CaseKind,
     SweepCase,
@@ -87,10 +87,13 @@ def test_a_case_carries_its_one_disturbance_and_pickles(chimney):
 def test_a_small_sweep_on_a_local_cluster_of_two_workers_resumes_from_its_lines(tmp_path, chimney):
     """The chimney's first phase, one direction, one halving, for the tracker, on
     `LocalCluster(n_workers=2)`; its last line lost, a second sweep simulates that case only and
-    gives the same summary."""
-    settings = SweepSettings(bisections=1, directions=("+y",), mass_bisections=0, noise_levels=(), phases=(0,))
+    gives the same summary. The motion is the demo's (1 s phases, the plan tracked directly): the
+    smallest that still has a phase to push, start states to ship and a resume to test."""
+    settings = SweepSettings(bisections=1, directions=("+y",), mass_bisections=0, noise_levels=(), phases=(0,),
+                             phase_duration=1.0)
     lines = []
-    summary = sweep([chimney], settings, tmp_path, workers=2, log=lines.append)
+    direct = dataclasses.replace(chimney, reference=ReferenceMode.DIRECT)
+    summary = sweep([direct], settings, tmp_path, workers=2, log=lines.append)
     assert "2 workers" in lines[0]
     path = tmp_path / "robustness.jsonl"
     rows = [json.loads(line) for line in path.read_text().splitlines()]
@@ -106,5 +109,5 @@ def test_a_small_sweep_on_a_local_cluster_of_two_workers_resumes_from_its_lines(
     assert (tmp_path / "robustness.png").stat().st_size > 1000
     assert "phase" in robustness_table(summary)
     path.write_text("\n".join(path.read_text().splitlines()[:-1]) + "\n")  # an interrupted sweep
-    again = sweep([chimney], settings, tmp_path, workers=2, log=lines.append)
+    again = sweep([direct], settings, tmp_path, workers=2, log=lines.append)
     assert again["simulations_run"] == 1 and again["controllers"] == summary["controllers"]

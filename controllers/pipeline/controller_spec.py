@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from mcwcm.exceptions import InvalidArgument
 
 from ..planning.contact_model import CONTACT_MODELS, FORCE_VARIABLES, WCM_ROWS, ContactModel, ForceVariables, contact_model_named
+from ..planning.receding_horizon import HorizonSettings, MPCOptions
 
 
 @dataclass(frozen=True)
@@ -54,23 +55,20 @@ class MPC:
     Attributes:
         contact_model: The whole-body QP's contacts.
         horizon_model: The re-plan's contacts: the WCM's rows (lazy) or force variables (the baseline).
-        settings: The planner's `HorizonSettings` (None: its defaults).
+        settings: The planner's `HorizonSettings`.
     """
 
     contact_model: ContactModel = WCM_ROWS
     horizon_model: ContactModel = WCM_ROWS
-    settings: object = field(default=None)
+    settings: HorizonSettings = field(default_factory=HorizonSettings)
 
     def __post_init__(self) -> None:
         _model(self.contact_model, "controller.contact_model")
         _model(self.horizon_model, "controller.horizon_model")
         if isinstance(self.horizon_model, ForceVariables) and self.horizon_model.torque_limits:
             raise InvalidArgument("controller.horizon_model: the re-plan has no joint torques to limit")
-        if self.settings is not None:
-            from ..planning.receding_horizon import HorizonSettings
-
-            if not isinstance(self.settings, HorizonSettings):
-                raise InvalidArgument(f"controller.settings must be a HorizonSettings or None, got {type(self.settings).__name__}")
+        if not isinstance(self.settings, HorizonSettings):
+            raise InvalidArgument(f"controller.settings must be a HorizonSettings, got {type(self.settings).__name__}")
 
     @property
     def name(self) -> str:
@@ -80,8 +78,6 @@ class MPC:
     def build(self, robot, reference, contact_sets, settings=None):
         """The `WholeBodyController` along `reference`, fed by its MPC."""
         from ..control.controller import WholeBodyController
-        from ..planning.receding_horizon import MPCOptions
-
         return WholeBodyController(robot, reference, contact_sets, self.contact_model, settings=settings,
                                    mpc=MPCOptions(self.horizon_model, self.settings))
 

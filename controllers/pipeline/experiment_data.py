@@ -22,8 +22,7 @@ def experiment_json(experiment) -> dict:
             controller["torque_limits"] = True
     if isinstance(c, controller_spec.MPC):
         controller["horizon"] = c.horizon_model.name
-        if c.settings is not None:
-            controller["settings"] = {f.name: _plain(getattr(c.settings, f.name)) for f in fields(c.settings)}
+        controller["settings"] = {f.name: _plain(getattr(c.settings, f.name)) for f in fields(c.settings)}
     simulator = {"kind": s.name, **{f.name: _plain(getattr(s, f.name)) for f in fields(s)}}
     d = experiment.disturbances
     return {"scenario": experiment.scenario.source, "robot": experiment.robot, "controller": controller, "simulator": simulator,
