@@ -24,16 +24,25 @@ HEAVIER = Disturbances(model=ModelError(mass_scale=1.05))
 
 
 @pytest.fixture(scope="module")
-def prepared(request):
-    """The scenario's `Experiment` (as `mcwcm run` makes it) and its `Prepared` motion, once per module."""
-    experiment = Experiment(scenario(request.param))
-    return experiment, experiment.prepare()
+def prepared():
+    """``prepared(name)``: the scenario's `Experiment` (as `mcwcm run` makes it) and its `Prepared` motion,
+    made once per module whichever test asks first (a parametrised fixture would be made again
+    whenever the order of the tests changes its parameter)."""
+    made = {}
+
+    def get(name: str):
+        if name not in made:
+            experiment = Experiment(scenario(name))
+            made[name] = (experiment, experiment.prepare())
+        return made[name]
+
+    return get
 
 
-@pytest.mark.parametrize("prepared, phases", [("wall-top", 6), ("chimney", 3)], indirect=["prepared"])
-def test_both_scenarios_complete_in_mujoco_without_a_fall_or_slip(prepared, phases):
+@pytest.mark.parametrize("name, phases", [("wall-top", 6), ("chimney", 3)])
+def test_both_scenarios_complete_in_mujoco_without_a_fall_or_slip(prepared, name, phases):
     pytest.importorskip("mujoco")
-    base, motion = prepared
+    base, motion = prepared(name)
     experiment = Experiment(base.scenario, simulator=MuJoCo())
     result = experiment.run(motion)
     report = result.to_json()
@@ -50,15 +59,15 @@ def test_both_scenarios_complete_in_mujoco_without_a_fall_or_slip(prepared, phas
     assert report["experiment"]["simulator"]["kind"] == "mujoco"
 
 
-@pytest.mark.parametrize("prepared, simulator, controller", [
+@pytest.mark.parametrize("name, simulator, controller", [
     ("wall-top", Welded(), Tracking()), ("chimney", Welded(), Tracking()),
     ("wall-top", MuJoCo(), Tracking()), ("chimney", MuJoCo(), Tracking()), ("chimney", MuJoCo(), MPC()),
-], indirect=["prepared"], ids=["wall-top-pinocchio-tracking", "chimney-pinocchio-tracking", "wall-top-mujoco-tracking",
+], ids=["wall-top-pinocchio-tracking", "chimney-pinocchio-tracking", "wall-top-mujoco-tracking",
                                "chimney-mujoco-tracking", "chimney-mujoco-mpc"])
-def test_five_percent_heavier_completes(prepared, simulator, controller):
+def test_five_percent_heavier_completes(prepared, name, simulator, controller):
     if simulator.can_slip:
         pytest.importorskip("mujoco")
-    base, motion = prepared
+    base, motion = prepared(name)
     result = Experiment(base.scenario, controller=controller, simulator=simulator, disturbances=HEAVIER).run(motion)
     run, plan = result.run, motion.plan
     log, s = run.log, run.log.summary()
