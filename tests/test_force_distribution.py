@@ -13,6 +13,7 @@ def _objective(cs, alpha):
     return sum(float(np.sum((U[:, owner == i] @ alpha[owner == i]) ** 2)) for i in range(len(cs)))
 
 
+@pytest.mark.slow  # thousands of LPs or cdd calls: 25 s on one core
 def test_ten_thousand_wcm_feasible_wrenches_are_all_distributed(rng):
     """100 random contact sets (every family) x 100 wrenches the WCM accepts: each distributed
     exactly, with every force in its pyramid (alpha >= 0), and no worse than the NNLS point."""

@@ -1,11 +1,13 @@
 """Pruning implied rows keeps the cone (to the tolerance): checked against the LP."""
 
 import numpy as np
+import pytest
 from conftest import FAMILIES, compare_with_lp, random_contact_set, sample_wrenches
 
 from mcwcm.redundancy import prune
 
 
+@pytest.mark.slow  # thousands of LPs or cdd calls: 25 s on one core
 def test_pruned_rows_are_a_subset_and_agree_with_the_lp(rng):
     for family in FAMILIES:
         for _ in range(3):

@@ -27,6 +27,7 @@ def _full_dimensional_configurations(rng, count):
             yield cs, point, wcm
 
 
+@pytest.mark.slow  # thousands of LPs or cdd calls: 25 s on one core
 def test_row_counts_equal_cdd_on_200_full_dimensional_cones():
     rng = np.random.default_rng(7)
     equal, explained = 0, []
