@@ -23,13 +23,19 @@ def first_phase():
     return robot, [analyze_phase(p, s) for p, s in zip(phases, stances, strict=True)]
 
 
+#: Seconds Chromium may take to render a page and write its screenshot before the test calls it
+#: hung: a stance page of 15 MB of meshes took 99-107 s with the other core running the suite's
+#: other worker, and 180 s was once not enough there. A guard against a hang, not a timing check.
+CHROMIUM_TIMEOUT = 600
+
+
 def _screenshot(page, png, profile, size="800,600"):
     """Chromium's screenshot of the page after 5 s of virtual time (the animation's first phase)."""
     subprocess.run(
         [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}", f"--window-size={size}",
          "--virtual-time-budget=5000", f"--screenshot={png}", page.as_uri()],
-        check=True, capture_output=True, timeout=180,
+        check=True, capture_output=True, timeout=CHROMIUM_TIMEOUT,
     )
     import matplotlib.image
 
