@@ -355,7 +355,6 @@ def _check_sweep(experiments, settings: SweepSettings) -> None:
             raise InvalidArgument(f"experiments[{i}] must be an Experiment, got {type(e).__name__}")
         if not e.disturbances.none:
             raise InvalidArgument(f"experiments[{i}] is disturbed: the sweep adds its own disturbances")
-    first = experiments[0]
     if len({(e.scenario.source, e.simulator) for e in experiments}) > 1:
         raise InvalidArgument("experiments must share one scenario and one simulator (one sweep per pair)")
     names = [e.controller.name for e in experiments]
@@ -364,7 +363,6 @@ def _check_sweep(experiments, settings: SweepSettings) -> None:
     for d in settings.directions:
         if d not in DIRECTIONS:
             raise InvalidArgument(f"direction must be one of {list(DIRECTIONS)}, got {d!r}")
-    del first
 
 
 def _sweep_controller(runner: _Runner, base: Experiment, s: SweepSettings) -> dict:
