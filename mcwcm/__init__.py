@@ -15,6 +15,7 @@ from .exceptions import (
     MissingDependency,
     SolverError,
     UnknownName,
+    UnreachableComTarget,
     UnreachableStance,
 )
 from .feasibility import wrench_feasible_lp, wrench_relative_residual_lp, wrench_residual_lp
@@ -40,6 +41,7 @@ __all__ = [
     "MissingDependency",
     "SolverError",
     "UnknownName",
+    "UnreachableComTarget",
     "UnreachableStance",
     "point_contact",
     "polygon",

@@ -83,3 +83,19 @@ class UnreachableStance(McwcmError, RuntimeError):
         self.position_residual = position_residual
         self.rotation_residual = rotation_residual
         self.penetration = penetration
+
+
+class UnreachableComTarget(UnreachableStance):
+    """The contacts were met, but no configuration on them puts the CoM on its `com_target`.
+
+    Attributes:
+        target: Shape (2,) or (3,): the wanted CoM (x-y, or x-y-z), world frame, metres.
+        closest: Shape (3,): the CoM of the nearest stance found, world frame, metres.
+        distance: |closest - target| over the target's coordinates, metres.
+    """
+
+    def __init__(self, message: str, *, target, closest, distance: float, q=None) -> None:
+        super().__init__(message, position_residual=0.0, rotation_residual=0.0, q=q)
+        self.target = target
+        self.closest = closest
+        self.distance = distance

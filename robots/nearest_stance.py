@@ -18,6 +18,8 @@ from the last one's answer (`controllers.planning.reachability`).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument
@@ -47,7 +49,8 @@ def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_
         robot: The robot.
         scene: The scene (its blocks kept clear of the robot).
         placements: The contacts, as `solve_stance`'s.
-        com_target: Shape (3,): the wanted CoM, world frame, metres.
+        com_target: Shape (3,) or (2,): the wanted CoM, world frame, metres (x-y only: its
+            height is free).
         q_start: Shape (nq,): where the search starts (default: the robot's reference).
         q_posture: Shape (nq,): the posture level 2 pulls towards (default: q_start).
         max_iterations: Iteration budget.
@@ -58,17 +61,17 @@ def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_
         `PENETRATION_TOL`); `robot.com(stance.q)` is where its CoM got to.
 
     Raises:
-        InvalidArgument: `com_target` is not 3 finite coordinates.
+        InvalidArgument: `com_target` is not 2 or 3 finite coordinates.
         UnreachableStance: No stance meeting the contacts was found at all (the descent stalled
             with them open, and `solve_stance` from there could not close them).
     """
     target = np.asarray(com_target, dtype=float).reshape(-1)
-    if target.shape != (3,) or not np.isfinite(target).all():
-        raise InvalidArgument(f"com_target must be 3 finite coordinates, got {com_target!r}")
+    if target.shape not in ((2,), (3,)) or not np.isfinite(target).all():
+        raise InvalidArgument(f"com_target must be 2 or 3 finite coordinates, got {com_target!r}")
     problem, state = stance_problem(robot, scene, placements, q_start, q_posture, target, limit_margin)
 
     def merit(s: Iterate) -> float:
-        return s.merit + REACH_WEIGHT * float(np.linalg.norm(robot.com(s.q) - target))
+        return s.merit + REACH_WEIGHT * float(np.linalg.norm(robot.com(s.q)[: len(target)] - target))
 
     value, radius, iteration = merit(state), MAX_STEP, 0
     while iteration < max_iterations and radius >= MIN_STEP:
@@ -84,5 +87,5 @@ def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_
             break
     if not met(state):  # the descent stalled with the contacts open: close them where the CoM got to
         return solve_stance(robot, scene, placements, q_start=state.q, com_target=robot.com(state.q), q_posture=problem.q_posture,
-                            max_iterations=max_iterations, limit_margin=limit_margin)
+                            max_iterations=max_iterations, limit_margin=limit_margin, com_tolerance=math.inf)
     return _stance(problem, state, iteration)

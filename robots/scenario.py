@@ -138,13 +138,19 @@ def solve_phases(robot: Robot, scene: Scene, phases: list[ScenarioPhase], q_star
                                   limit_margin=phase.joint_margin)
         except UnreachableStance as first:
             if q is robot.q_reference:
-                raise
+                raise _in_phase(first, phase) from None
             try:  # the previous stance can be a poor start (a local minimum): start afresh
                 stance = solve_stance(robot, scene, placements, q_start=robot.q_reference, com_target=phase.com_target,
                                       max_iterations=max_iterations, limit_margin=phase.joint_margin)
             except UnreachableStance:
-                raise first from None
+                raise _in_phase(first, phase) from None
         stances.append(stance)
         q = stance.q
         kept = {(p.surface, p.on, tuple(p.at)): p for p in stance.as_met(placements)}
     return stances
+
+
+def _in_phase(exc: UnreachableStance, phase: ScenarioPhase) -> UnreachableStance:
+    """The error with the phase it happened in named first (the same exception, its message prefixed)."""
+    exc.args = (f"phase {phase.name!r}: {exc}",)
+    return exc

@@ -8,6 +8,11 @@ step, and every robot mesh vertex near the scene kept out of its blocks (`CLEARA
 is accepted only if the contacts are met to `POSITION_TOL` and `ORIENTATION_TOL` and nothing
 penetrates more than `PENETRATION_TOL`; otherwise `UnreachableStance` reports the best residuals
 found.
+
+A CoM target is a goal, not a hint: once the contacts are met, a stance whose CoM is farther than
+`COM_TOL` from its target is carried on by `nearest_stance` (the CoM distance in the merit), and
+if that cannot bring it within `COM_TOL` either, `UnreachableComTarget` names the target and the
+closest CoM found. No stance comes back with its target silently missed.
 """
 
 from __future__ import annotations
@@ -19,7 +24,7 @@ import numpy as np
 
 from mcwcm.contact_set import ContactSet
 from mcwcm.contacts import Contact
-from mcwcm.exceptions import UnreachableStance
+from mcwcm.exceptions import UnreachableComTarget, UnreachableStance
 
 from .placement import Placement, Target
 from .robot import Robot
@@ -39,6 +44,11 @@ MIN_STEP = 1e-9
 #: Below this merit every step is accepted: the contacts are met to a tenth of POSITION_TOL, and
 #: what is left to do is level 2's.
 MERIT_FLOOR = 1e-7
+#: How far a stance's CoM may be from its `com_target`, metres (over the target's coordinates):
+#: a few millimetres, what the controller tracks the CoM to, and a hundredth of a sole's width.
+#: A target the contacts leave in reach is met to micrometres (`nearest_stance`), so this only
+#: decides when a target counts as out of reach.
+COM_TOL = 3e-3
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,6 +108,7 @@ def solve_stance(
     q_posture=None,
     max_iterations: int = 300,
     limit_margin: float = LIMIT_MARGIN,
+    com_tolerance: float = COM_TOL,
 ) -> Stance:
     """Find q with the given surfaces on their placements, within joint limits, off the scene.
 
@@ -107,10 +118,12 @@ def solve_stance(
         placements: At least one; each robot surface at most once.
         q_start: Shape (nq,): where the iterations start (default: the robot's reference).
         com_target: Shape (2,), (3,) or None: a wanted CoM position in the world x-y plane, or in
-            space (level 2).
+            space (level 2), met to `com_tolerance`.
         q_posture: Shape (nq,): the posture pulled towards on level 2 (default: q_start).
         max_iterations: Iteration budget.
         limit_margin: How far inside its limits each joint is kept, radians.
+        com_tolerance: How far from `com_target` the CoM may end, metres (`COM_TOL`; ``math.inf``:
+            the target only pulls, as a planner closing contacts where a CoM already is).
 
     Raises:
         UnknownName: A robot or scene surface does not exist.
@@ -118,16 +131,57 @@ def solve_stance(
         InvalidArgument: A malformed `com_target`.
         InvalidConfiguration: `q_start` or `q_posture` is not a configuration of the robot.
         UnreachableStance: No configuration meeting the tolerances was found.
+        UnreachableComTarget: The contacts were met, but no stance found has its CoM within
+            `com_tolerance` of `com_target` (a subclass of UnreachableStance).
 
     A `limit_margin` above `LIMIT_MARGIN` is a wish: when no stance keeps it, the IK runs again
     with `LIMIT_MARGIN`.
     """
+    def attempt(margin: float) -> Stance:
+        stance = _solve(robot, scene, placements, q_start, com_target, q_posture, max_iterations, margin)
+        posture = (robot.q_reference if q_start is None else q_start) if q_posture is None else q_posture
+        return _on_target(stance, scene, placements, com_target, posture, margin, com_tolerance)
+
     try:
-        return _solve(robot, scene, placements, q_start, com_target, q_posture, max_iterations, limit_margin)
+        return attempt(limit_margin)
     except UnreachableStance:
         if limit_margin <= LIMIT_MARGIN:
             raise
-        return _solve(robot, scene, placements, q_start, com_target, q_posture, max_iterations, LIMIT_MARGIN)
+        return attempt(LIMIT_MARGIN)
+
+
+def com_error(stance: Stance, com_target) -> float:
+    """|CoM - com_target| over the target's coordinates (x-y, or x-y-z), metres."""
+    target = np.asarray(com_target, dtype=float).reshape(-1)
+    return float(np.linalg.norm(stance.com[: len(target)] - target))
+
+
+def _on_target(stance: Stance, scene: Scene, placements, com_target, q_posture, limit_margin: float,
+               com_tolerance: float) -> Stance:
+    """`stance` if its CoM is within `com_tolerance` of `com_target`; else the nearest stance, or the error."""
+    if com_target is None or com_error(stance, com_target) <= com_tolerance:
+        return stance
+    from .nearest_stance import nearest_stance  # it closes open contacts with solve_stance: imported late
+
+    near = nearest_stance(stance.robot, scene, placements, com_target, q_start=stance.q, q_posture=q_posture,
+                          limit_margin=limit_margin)
+    best = min((stance, near), key=lambda s: com_error(s, com_target))
+    distance = com_error(best, com_target)
+    if distance <= com_tolerance:
+        return best
+    target = np.asarray(com_target, dtype=float).reshape(-1)
+    points = np.array([c.position for c in best.contacts()])
+    span = ", ".join(f"{axis} {lo:.3f} to {hi:.3f}" for axis, lo, hi in zip("xyz", points.min(axis=0), points.max(axis=0)))
+    raise UnreachableComTarget(
+        f"com_target {_vector(target)} is out of reach: the closest CoM found is {_vector(best.com[: len(target)])}, "
+        f"{distance * 1e3:.0f} mm away (tolerance {com_tolerance * 1e3:g} mm); it must lie within the legs' and arms' "
+        f"reach over the contacts {[p.surface for p in placements]}, whose corners span {span} m",
+        target=target, closest=best.com, distance=distance, q=best.q,
+    )
+
+
+def _vector(v) -> str:
+    return "(" + ", ".join(f"{x:.3f}" for x in v) + ")"
 
 
 def _solve(robot, scene, placements, q_start, com_target, q_posture, max_iterations: int, limit_margin: float) -> Stance:

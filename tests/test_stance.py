@@ -4,12 +4,13 @@ nearest a CoM (exact where the CoM is reachable, the nearest one where it is not
 import numpy as np
 import pytest
 
-from mcwcm import InvalidArgument, InvalidContact, UnknownName, UnreachableStance
+from mcwcm import InvalidArgument, InvalidContact, UnknownName, UnreachableComTarget, UnreachableStance
 from mcwcm.robots import load_talos
 from mcwcm.robots.nearest_stance import nearest_stance
 from mcwcm.robots.placement import Placement
 from mcwcm.robots.scene import wall_top_scene
-from mcwcm.robots.stance import PENETRATION_TOL, solve_stance
+from mcwcm.robots.scenario import ScenarioPhase, solve_phases
+from mcwcm.robots.stance import COM_TOL, PENETRATION_TOL, solve_stance
 
 pytestmark = pytest.mark.slow  # Pinocchio (IK)
 
@@ -110,11 +111,35 @@ def test_an_unreachable_com_gives_the_nearest_stance_with_the_contacts_met(talos
     error = np.linalg.norm(reached - target)
     assert 0.8 < error < 1.0 - 0.02  # the CoM rose by more than 2 cm, and is still far below
     assert abs(reached[0] - standing.com[0]) < 0.05 and abs(reached[1] - standing.com[1]) < 0.05
-    pulled = solve_stance(talos, scene, standing.as_met(FEET), q_start=standing.q, com_target=target)
-    assert error <= np.linalg.norm(pulled.com - target) + 1e-6
+    with pytest.raises(UnreachableComTarget, match=r"com_target \(.*\) is out of reach: the closest CoM found is") as info:
+        solve_stance(talos, scene, standing.as_met(FEET), q_start=standing.q, com_target=target)
+    assert info.value.distance == pytest.approx(np.linalg.norm(info.value.closest - target))
+    assert info.value.distance <= error + 1e-6  # it carried on with the nearest stance's descent
+    assert info.value.position_residual == 0.0 and info.value.q.shape == (39,)
+
+
+@pytest.mark.parametrize("shift", [(0.04, 0.0), (0.0, 0.05), (-0.03, 0.03)])
+def test_a_com_target_is_met_when_the_contacts_already_are(talos, scene, standing, shift):
+    """The start meets the contacts (a lift-off phase): the target must still be reached, not the
+    previous stance returned at iteration 0 with its CoM where it was."""
+    target = standing.com[:2] + np.array(shift)
+    st = solve_stance(talos, scene, standing.as_met(FEET), q_start=standing.q, com_target=target)
+    assert _met(st)
+    assert np.linalg.norm(st.com[:2] - target) <= COM_TOL
+    assert np.linalg.norm(st.com[:2] - standing.com[:2]) > 0.02  # it moved
+
+
+def test_an_unreachable_com_target_names_the_phase(talos, scene):
+    """In a scenario, the error names the phase, the target and the closest CoM (one line)."""
+    phases = [ScenarioPhase("1: both feet", tuple(FEET)), ScenarioPhase("2: far over the toes", tuple(FEET), com_target=(0.5, 0.0))]
+    with pytest.raises(UnreachableComTarget) as info:
+        solve_phases(talos, scene, phases)
+    text = str(info.value)
+    assert text.startswith("phase '2: far over the toes': com_target (0.500, 0.000) is out of reach") and "\n" not in text
+    assert 0.05 < info.value.distance < 0.5 and info.value.closest[0] < 0.45  # leaning far out, on its toes
 
 
 def test_a_bad_com_target_is_named(talos, scene, standing):
-    for bad in ([0.0, 0.0], [0.0, np.nan, 1.0]):
+    for bad in ([0.0], [0.0, np.nan, 1.0], [0.0, 0.0, 0.0, 0.0]):
         with pytest.raises(InvalidArgument, match="com_target"):
             nearest_stance(talos, scene, FEET, bad)
