@@ -1,7 +1,8 @@
-"""The ``mcwcm`` command: ``analyze``, ``demo``, ``scenario``, ``plan``, ``run``, ``robustness`` and ``bench``.
+"""The ``mcwcm`` command: ``analyze``, ``demo``, ``scenario``, ``plan``, ``check``, ``run``, ``robustness`` and ``bench``.
 
 Bad input prints one line, ``error: <what, naming the field>``, on stderr and exits with status 2;
-no traceback. A solver failure exits with status 3; `mcwcm run` exits with 1 when the run falls or stops.
+no traceback. A solver failure exits with status 3. Status 1: `mcwcm run`'s run fell or stopped, `check` found a
+fault, or a margin of `scenario` or `plan` is on the edge (`mcwcm.margins`).
 """
 
 from __future__ import annotations
@@ -19,9 +20,12 @@ from . import limits
 from .analysis import Analysis, analyze
 from .config import load_configuration
 from .exceptions import ConfigError, InvalidArgument, McwcmError, MissingDependency, SolverError, UnknownName
+from .margins import EDGE_MARGIN
 from .output_paths import writable_file, writable_folder
 from .validation import coordinates, one_line
 
+#: A check failed: a run fell or stopped, a margin is on the edge, `mcwcm check` found a fault.
+EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_SOLVER = 3
 
@@ -89,6 +93,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     s.add_argument("--html", metavar="PATH", help="also write a self-contained replay page (meshcat)")
     s.add_argument("--no-spacing-search", action="store_true", help="chimney: skip the bisection on wall spacing (about 10 s)")
+    s.add_argument("--allow-edge", action="store_true",
+                   help=f"exit 0 even when a stance's static margin is below {EDGE_MARGIN:g} x weight (on the edge of its support)")
     pl = sub.add_parser("plan", help="plan the CoM through one of the paper's scenarios (CasADi + IPOPT)")
     pl.add_argument("name", metavar="NAME|FILE", help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml)")
     pl.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
@@ -96,6 +102,14 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--knots", type=int, default=20, metavar="N", help=f"intervals per phase (default 20, 2 to {MAX_KNOTS})")
     pl.add_argument("--no-reach", action="store_true",
                     help="skip checking every knot by IK for its reach error (about 0.45 s per knot on Talos)")
+    pl.add_argument("--allow-edge", action="store_true",
+                    help=f"exit 0 even when a phase's smallest plan margin is below {EDGE_MARGIN:g} x weight")
+    c = sub.add_parser("check", help="every cheap check of a scenario, phase by phase, without simulating it")
+    c.add_argument("name", metavar="NAME|FILE", help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml)")
+    c.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    c.add_argument("--phase-duration", type=_finite, metavar="S", default=3.0,
+                   help="seconds per contact phase where the scenario gives none, as mcwcm run's (default 3)")
+    c.add_argument("--knots", type=int, default=20, metavar="N", help=f"plan intervals per phase (default 20, 2 to {MAX_KNOTS})")
     r = sub.add_parser("run", help="one closed-loop run of a scenario: plan, then the WCM controller in a simulator")
     r.add_argument("name", metavar="NAME|FILE", nargs="?",
                    help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml); or give --experiment")
@@ -174,6 +188,8 @@ def main(argv: list[str] | None = None) -> int:
             return _plan(args)
         if args.command == "run":
             return _run(args)
+        if args.command == "check":
+            return _check(args)
         if args.command == "robustness":
             return _robustness(args)
         from .benchmark import run_cli
@@ -210,7 +226,7 @@ def _scenario(args) -> int:
         size = replay(report, args.html)
         sys.stderr.write(f"replay page: {args.html} ({size / 1e6:.1f} MB)\n")
     print(json.dumps(report.to_json()) if args.json else table(report))
-    return 0
+    return _edge_status(report.phases, "static_margin", "stance", args.allow_edge)
 
 
 def _plan(args) -> int:
@@ -222,7 +238,34 @@ def _plan(args) -> int:
     report = run_plan(scenario(args.name), args.knots, plot=args.plot, reach=not args.no_reach,
                       log=lambda line: sys.stderr.write(line + "\n"))
     print(json.dumps(report) if args.json else plan_summary(report))
-    return 0
+    return _edge_status(report["phases"], "margin", "plan", args.allow_edge)
+
+
+def _edge_status(phases: list[dict], field: str, what: str, allowed: bool) -> int:
+    """0, or EXIT_FAILED with one line naming the first phase whose margin is below EDGE_MARGIN."""
+    from .robots.report import edge_phases
+
+    edge = edge_phases(phases, field)
+    if not edge or allowed:
+        return 0
+    p = edge[0]
+    sys.stderr.write(f"error: phase {p['name']!r}: the {what}'s margin {p[field]:.3g} x weight is below {EDGE_MARGIN:g} "
+                     f"(on the edge of what its contacts support; see mcwcm.margins); --allow-edge accepts it\n")
+    return EXIT_FAILED
+
+
+def _check(args) -> int:
+    from .controllers.pipeline.scenario_check import check_scenario
+    from .robots.scenarios import scenario
+    from .validation import bounded_number
+
+    if not 2 <= args.knots <= MAX_KNOTS:
+        raise ConfigError(f"--knots must be 2 to {MAX_KNOTS}, got {args.knots}")
+    bounded_number(args.phase_duration, "--phase-duration", ConfigError, 0.2, 20.0, " (seconds)")
+    result = check_scenario(scenario(args.name), phase_duration=args.phase_duration, knots=args.knots,
+                            log=lambda line: sys.stderr.write(line + "\n"))
+    print(json.dumps(result.to_json()) if args.json else result.table())
+    return 0 if result.passed else EXIT_FAILED
 
 
 def _run(args) -> int:
@@ -244,7 +287,7 @@ def _run(args) -> int:
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     print(run_table(report))
-    return 0 if result.completed and not result.fell else 1
+    return 0 if result.completed and not result.fell else EXIT_FAILED
 
 
 #: `mcwcm run`'s flags that only apply when the experiment comes from them, not from a file.

@@ -29,6 +29,8 @@ BASE_NQ = 7
 BASE_NV = 6
 
 _JOINTS_OF_Q = slice(BASE_NQ, None)
+#: Pinocchio's index of the first joint after the free flyer (0 is the universe, 1 the free flyer).
+FIRST_JOINT = 2
 _BASE_OF_V = slice(None, BASE_NV)
 _JOINTS_OF_V = slice(BASE_NV, None)
 
@@ -80,6 +82,11 @@ def joint_position_limits(model) -> tuple[np.ndarray, np.ndarray]:
     Slices of the model's `lowerPositionLimit` and `upperPositionLimit` (the base's 7 dropped).
     """
     return model.lowerPositionLimit[_JOINTS_OF_Q], model.upperPositionLimit[_JOINTS_OF_Q]
+
+
+def joint_names(model) -> list[str]:
+    """The actuated joints' names, in the order of `joint_positions` (every joint after the free flyer has one coordinate)."""
+    return [str(model.names[j]) for j in range(FIRST_JOINT, model.njoints)]
 
 
 def joint_velocity_limits(model) -> np.ndarray:

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mcwcm.margins import EDGE_MARGIN, on_edge
+
 from .robot import Robot
 from .robots import load_robot
 from .scenario import PhaseResult, analyze_phase, solve_phases
@@ -104,8 +106,32 @@ def run_scenario(chosen: Scenario, runs: int = TIMING_RUNS, spacing_search: bool
 
 
 def table(report: ScenarioReport) -> str:
-    """The scenario's own table (the paper's figures beside ours, for the paper's scenarios)."""
-    return report.scenario.table(report.to_json())
+    """The scenario's own table (the paper's figures beside ours, for the paper's scenarios) and its margins' line."""
+    return report.scenario.table(report.to_json()) + "\n" + margin_line(report.phases, "static_margin", "stance")
+
+
+def margin_line(phases: list[dict], field: str, what: str) -> str:
+    """One line on the phases' margins (`mcwcm.margins`): the smallest, or the phases below `EDGE_MARGIN`.
+
+    Args:
+        phases: JSON phase records, each with ``name`` and `field` (a fraction of the weight, or None).
+        field: The margin's key.
+        what: What the margin is of, for the text ("stance", "plan").
+    """
+    edge = edge_phases(phases, field)
+    if edge:
+        listed = "; ".join(f"{p['name']!r} {p[field]:.3g}" for p in edge)
+        return f"{what} margins: {len(edge)} phase(s) ON THE EDGE, below {EDGE_MARGIN:g} x weight: {listed}"
+    known = [p for p in phases if p[field] is not None]
+    if not known:
+        return f"{what} margins: no rows in any phase (every wrench is feasible)"
+    least = min(known, key=lambda p: p[field])
+    return f"{what} margins: smallest {least[field]:.3g} x weight ({least['name']!r}), none below {EDGE_MARGIN:g}"
+
+
+def edge_phases(phases: list[dict], field: str) -> list[dict]:
+    """The phase records whose margin `field` is below `EDGE_MARGIN`."""
+    return [p for p in phases if on_edge(p[field])]
 
 
 def json_ready(report: ScenarioReport) -> dict:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from mcwcm.contact_set import ContactSet
 from mcwcm.exceptions import UnreachableStance
+from mcwcm.margins import json_margin, on_edge, static_margin
 from mcwcm.wcm import WCM
 
 from .placement import Placement
@@ -83,8 +84,13 @@ class PhaseResult:
         """True when the classification needed no LP (all contact normals parallel)."""
         return self.contact_set.force_cone().lp_skipped
 
+    @property
+    def static_margin(self) -> float:
+        """Standing still's WCM margin at the stance's CoM, a fraction of the weight (`mcwcm.margins`; inf: no rows)."""
+        return static_margin(self.wcm, self.stance.robot.mass)
+
     def to_json(self) -> dict:
-        """The phase as plain JSON data (see `mcwcm scenario --json`)."""
+        """The phase as plain JSON data (see `mcwcm scenario --json`); ``static_margin`` is None where W has no rows."""
         cs = self.contact_set
         return {
             "name": self.phase.name,
@@ -97,6 +103,8 @@ class PhaseResult:
             "arbitrary_com_acceleration": cs.allows_arbitrary_com_acceleration(),
             "lp_skipped": self.lp_skipped,
             "rows": self.wcm.k,
+            "static_margin": json_margin(self.static_margin),
+            "on_edge": on_edge(self.static_margin),
             "W": self.wcm.W.tolist(),
             "paper": self.phase.paper,
         }
@@ -127,7 +135,16 @@ def analyze_phase(phase: ScenarioPhase, stance: Stance, sides: int = 4, mu: floa
 
 def solve_phases(robot: Robot, scene: Scene, phases: list[ScenarioPhase], q_start=None, max_iterations: int = 500) -> list[Stance]:
     """The stance of every phase, in order (see the module docstring on carried-over placements)."""
-    stances = []
+    return list(phase_stances(robot, scene, phases, q_start, max_iterations))
+
+
+def phase_stances(robot: Robot, scene: Scene, phases: list[ScenarioPhase], q_start=None, max_iterations: int = 500):
+    """`solve_phases` one phase at a time: yields each stance as it is solved.
+
+    Raises:
+        UnreachableStance: At the first phase with no stance; its message names the phase
+            (`UnreachableComTarget` when only its `com_target` is out of reach).
+    """
     q = robot.q_reference if q_start is None else q_start
     kept: dict[tuple, Placement] = {}
     for phase in phases:
@@ -144,10 +161,9 @@ def solve_phases(robot: Robot, scene: Scene, phases: list[ScenarioPhase], q_star
                                       max_iterations=max_iterations, limit_margin=phase.joint_margin)
             except UnreachableStance:
                 raise _in_phase(first, phase) from None
-        stances.append(stance)
+        yield stance
         q = stance.q
         kept = {(p.surface, p.on, tuple(p.at)): p for p in stance.as_met(placements)}
-    return stances
 
 
 def _in_phase(exc: UnreachableStance, phase: ScenarioPhase) -> UnreachableStance:

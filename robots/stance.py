@@ -171,7 +171,7 @@ def _on_target(stance: Stance, scene: Scene, placements, com_target, q_posture, 
         return best
     target = np.asarray(com_target, dtype=float).reshape(-1)
     points = np.array([c.position for c in best.contacts()])
-    span = ", ".join(f"{axis} {lo:.3f} to {hi:.3f}" for axis, lo, hi in zip("xyz", points.min(axis=0), points.max(axis=0)))
+    span = ", ".join(f"{axis} {lo:.3f} to {hi:.3f}" for axis, lo, hi in zip("xyz", points.min(axis=0), points.max(axis=0), strict=True))
     raise UnreachableComTarget(
         f"com_target {_vector(target)} is out of reach: the closest CoM found is {_vector(best.com[: len(target)])}, "
         f"{distance * 1e3:.0f} mm away (tolerance {com_tolerance * 1e3:g} mm); it must lie within the legs' and arms' "

@@ -8,8 +8,8 @@ from mcwcm import InvalidArgument, InvalidContact, UnknownName, UnreachableComTa
 from mcwcm.robots import load_talos
 from mcwcm.robots.nearest_stance import nearest_stance
 from mcwcm.robots.placement import Placement
-from mcwcm.robots.scene import wall_top_scene
 from mcwcm.robots.scenario import ScenarioPhase, solve_phases
+from mcwcm.robots.scene import wall_top_scene
 from mcwcm.robots.stance import COM_TOL, PENETRATION_TOL, solve_stance
 
 pytestmark = pytest.mark.slow  # Pinocchio (IK)

@@ -12,7 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mcwcm.margins import json_margin, on_edge
 from mcwcm.phases import ContactPhase
+from mcwcm.robots.report import margin_line
 from mcwcm.robots.robot import Robot
 from mcwcm.robots.scenario import PhaseResult, contacts_json
 from mcwcm.robots.scenarios import Scenario
@@ -89,14 +91,18 @@ def planning_problem(chosen: Scenario, duration: float = PHASE_DURATION, with_vi
     """
     from mcwcm.robots.report import solve_scenario
 
-    robot, scene, results = solve_scenario(chosen, with_visuals, robot)
+    return problem_of(chosen.name, *solve_scenario(chosen, with_visuals, robot), duration)
+
+
+def problem_of(name: str, robot: Robot, scene: Scene, results: list[PhaseResult], duration: float = PHASE_DURATION) -> PlanningProblem:
+    """The planning problem of stances already solved and analysed (`planning_problem` without the IK)."""
     phases, stances = [r.phase for r in results], [r.stance for r in results]
     contact_phases = tuple(ContactPhase(duration if p.duration is None else p.duration, r.contact_set, p.name)
                            for p, r in zip(phases, results, strict=True))
     coms = np.array([s.com for s in stances])
     switches = switch_stances(robot, scene, phases, stances)
     regions = com_regions(coms, [None if s is None else s.com for s in switches])
-    return PlanningProblem(chosen.name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
+    return PlanningProblem(name, contact_phases, robot.mass, coms[0], coms[-1], regions, coms, results, switches, scene)
 
 
 def reach_checks(problem: PlanningProblem, plan: Plan, knots=None) -> list[KnotReach]:
@@ -160,14 +166,14 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck, reached:
     """
     knots = [
         {"t": float(t), "phase": int(p), "com": c.tolist(), "com_velocity": v.tolist(), "com_acceleration": a.tolist(),
-         "angular_momentum_rate": ld.tolist(), "margin": _finite(m), "reach_error_m": e}
+         "angular_momentum_rate": ld.tolist(), "margin": json_margin(m), "reach_error_m": e}
         for t, p, c, v, a, ld, m, e in zip(plan.times, plan.phase_of_knot, plan.com, plan.com_velocity, plan.com_acceleration,
                                            plan.angular_momentum_rate, plan.knot_margins,
                                            reached.errors if reached is not None else [None] * len(plan.times), strict=True)
     ]
     phases = [
-        {"name": ph.name, "duration": float(d), "mass": problem.mass, "region": region.tolist(), "margin": _finite(m),
-         "rows": r.wcm.k,
+        {"name": ph.name, "duration": float(d), "mass": problem.mass, "region": region.tolist(), "margin": json_margin(m),
+         "on_edge": on_edge(m), "static_margin": json_margin(r.static_margin), "rows": r.wcm.k,
          "contacts": contacts_json(ph.contact_set)}
         for ph, d, region, m, r in zip(problem.phases, plan.durations, problem.regions, plan.margins, problem.results, strict=True)
     ]
@@ -181,10 +187,6 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck, reached:
     return {"scenario": problem.name, "mass": problem.mass, "cost": plan.cost, "stats": plan.stats,
             "switch_stances_found": [s is not None for s in problem.switches],
             "verification": check.to_json(), "reach": reach_summary or {"checked": False}, "phases": phases, "knots": knots}
-
-
-def _finite(x: float):
-    return None if not np.isfinite(x) else float(x)
 
 
 def run_plan(chosen: Scenario, knots: int = 20, plot: str | None = None, log=None, reach: bool = True) -> dict:
@@ -224,7 +226,9 @@ def plan_summary(report: dict) -> str:
                      f"{sum(r['cuts_per_phase'])} cuts)")
     for p in report["phases"]:
         margin = "any wrench (no rows)" if p["margin"] is None else f"margin {p['margin']:.4f} x weight"
-        lines.append(f"  {p['name']:<58} {p['duration']:.2f} s  {p['rows']:>4} rows  {margin}")
+        edge = "  ON THE EDGE" if p.get("on_edge") else ""
+        lines.append(f"  {p['name']:<58} {p['duration']:.2f} s  {p['rows']:>4} rows  {margin}{edge}")
+    lines.append(margin_line(report["phases"], "margin", "plan"))
     if "plot" in report:
         lines.append(f"plot: {report['plot']}")
     return "\n".join(lines)
