@@ -101,9 +101,17 @@ class PhaseCheck:
         """No check failed."""
         return all(c.passed is not False for c in self.checks.values())
 
+    @property
+    def verdict(self) -> str:
+        """``pass``, ``FAIL``, or ``n/c`` (not checked: an earlier phase's stance failed)."""
+        if not self.passed:
+            return "FAIL"
+        return "n/c" if self.checks["stance"].passed is None else "pass"
+
     def to_json(self) -> dict:
         """``{"name", "passed", "checks": {name: Check.to_json()}}``."""
-        return {"name": self.name, "passed": self.passed, "checks": {k: c.to_json() for k, c in self.checks.items()}}
+        return {"name": self.name, "passed": self.passed, "verdict": self.verdict,
+                "checks": {k: c.to_json() for k, c in self.checks.items()}}
 
 
 @dataclass(frozen=True)
@@ -116,6 +124,7 @@ class ScenarioCheck:
         phase_duration: Seconds per phase the plan used where a phase gives none. knots: Per phase.
         torque_limits: Whether torques over their limits fail a phase (a run with motor limits).
         phases: Per phase, its `PhaseCheck`.
+        problems: Failures of the whole motion rather than of a phase (no plan found), one line each.
     """
 
     scenario: str
@@ -125,16 +134,18 @@ class ScenarioCheck:
     knots: int
     torque_limits: bool
     phases: tuple
+    problems: tuple = ()
 
     @property
     def passed(self) -> bool:
-        """Every phase passed."""
-        return all(p.passed for p in self.phases)
+        """Every phase passed, and nothing failed the whole motion."""
+        return not self.problems and all(p.passed for p in self.phases)
 
     @property
     def failures(self) -> list[str]:
-        """One line per failed check: ``phase '<name>': <why>``."""
-        return [f"phase {p.name!r}: {c.why}" for p in self.phases for c in p.checks.values() if c.passed is False]
+        """One line per failed check (``phase '<name>': <why>``), then the `problems`."""
+        return [f"phase {p.name!r}: {c.why}" for p in self.phases for c in p.checks.values()
+                if c.passed is False and c.why] + list(self.problems)
 
     @property
     def warnings(self) -> list[str]:
@@ -156,10 +167,12 @@ class ScenarioCheck:
                  f"{self.knots} knots)", header, "-" * len(header)]
         for p in self.phases:
             cells = " ".join(f"{_cell(p.checks.get(k)):>11}" for k in CHECKS)
-            lines.append(f"{p.name:<{width}} {cells}  {'pass' if p.passed else 'FAIL'}")
+            lines.append(f"{p.name:<{width}} {cells}  {p.verdict}")
         lines += self.failures + self.warnings
-        passed = sum(p.passed for p in self.phases)
-        lines.append(f"{passed} of {len(self.phases)} phases pass" + ("" if self.passed else "; '!' marks a failed check")
+        verdicts = [p.verdict for p in self.phases]
+        unchecked = f", {verdicts.count('n/c')} not checked" if "n/c" in verdicts else ""
+        lines.append(f"{verdicts.count('pass')} of {len(self.phases)} phases pass{unchecked}"
+                     + ("" if self.passed else "; '!' marks a failed check")
                      + (f"; {len(self.warnings)} warnings ('*')" if self.warnings else ""))
         return "\n".join(lines)
 
@@ -184,8 +197,7 @@ def check_scenario(chosen: Scenario, robot: str = "talos", phase_duration: float
     """
     say = log or (lambda line: None)
     model, scene, phases = load_robot(robot), chosen.scene(), chosen.phases()
-    checks = [dict() for _ in phases]
-    results = []
+    checks, problems, results = [dict() for _ in phases], [], []
     say(f"checking {len(phases)} stances")
     try:
         for phase, stance in zip(phases, phase_stances(model, scene, phases), strict=False):
@@ -195,15 +207,15 @@ def check_scenario(chosen: Scenario, robot: str = "talos", phase_duration: float
         which = "com_target" if isinstance(exc, UnreachableComTarget) else "stance"
         if which == "com_target":
             checks[failed]["stance"] = Check(True, "met")
-        checks[failed][which] = Check(False, "no", str(exc).split(": ", 1)[1], _unreached_data(exc))
+        checks[failed][which] = Check(False, "no", str(exc).removeprefix(f"phase {phases[failed].name!r}: "), _unreached_data(exc))
         for later in range(failed + 1, len(phases)):
             checks[later]["stance"] = Check(None, "n/c", data={"reason": f"phase {failed + 1}'s stance failed"})
     for k, r in enumerate(results):
         checks[k].update(_stance_checks(r, torque_limits))
     if len(results) == len(phases):
-        _plan_checks(chosen.name, model, scene, results, phase_duration, knots, checks, say)
+        _plan_checks(chosen.name, model, scene, results, phase_duration, knots, checks, problems, say)
     return ScenarioCheck(chosen.name, chosen.source, robot, phase_duration, knots, torque_limits,
-                         tuple(PhaseCheck(p.name, c) for p, c in zip(phases, checks, strict=True)))
+                         tuple(PhaseCheck(p.name, c) for p, c in zip(phases, checks, strict=True)), tuple(problems))
 
 
 def _unreached_data(exc: UnreachableStance) -> dict:
@@ -257,8 +269,11 @@ def _static_torque_ratio(r) -> float:
     return least_torque_ratio(robot, terms, np.zeros(robot.model.nv), r.contact_set)
 
 
-def _plan_checks(name, robot, scene, results, phase_duration, knots, checks, say) -> None:
-    """The plan, reach and rehearsal checks, added to `checks` (every stance solved)."""
+def _plan_checks(name, robot, scene, results, phase_duration, knots, checks, problems, say) -> None:
+    """The plan, reach and rehearsal checks, added to `checks` (every stance solved).
+
+    A failure of the whole plan (no plan at all, a knot no stance meets) goes to `problems`.
+    """
     from mcwcm.exceptions import SolverError
 
     from ..control.rehearsal import KnotPostures, knot_stances, rehearse
@@ -271,7 +286,8 @@ def _plan_checks(name, robot, scene, results, phase_duration, knots, checks, say
         plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve()
     except SolverError as exc:
         for c in checks:
-            c["plan"] = Check(False, "none", f"no CoM plan: {exc}")
+            c["plan"] = Check(False, "none")
+        problems.append(f"the plan: {exc}")
         return
     verdict = verify_plan(plan, problem.phases, problem.mass)
     failed = {int(f[1]) for f in verdict.failures}
@@ -287,7 +303,8 @@ def _plan_checks(name, robot, scene, results, phase_duration, knots, checks, say
         reach = knot_stances(robot, scene, [r.phase for r in results], stances, plan)
     except UnreachableStance as exc:
         for c in checks:
-            c["reach"] = Check(False, "no", str(exc))
+            c["reach"] = Check(False, "no")
+        problems.append(f"the knots' stances: {exc}")
         return
     for p, c in enumerate(checks):
         errors = [r.error_m for r in reach if r.phase == p]
