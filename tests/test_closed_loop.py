@@ -9,6 +9,7 @@ from mcwcm.controllers.control.dynamics_terms import dynamics_terms
 from mcwcm.controllers.pipeline.closed_loop import least_torque_ratio, run_closed_loop, torque_answer
 from mcwcm.controllers.pipeline.controller_spec import Tracking
 from mcwcm.controllers.planning.contact_model import ForceVariables
+from mcwcm.controllers.simulation.log import TRACKING_ALARM
 from mcwcm.controllers.simulation.simulator import LoopSetup, SimulationSpan
 from mcwcm.controllers.simulation.welded import DT, SLIP_TOL, simulate
 
@@ -88,7 +89,37 @@ def test_a_diverging_run_stops_and_says_why(chimney_problem):
 
     log = simulate(LoopSetup(robot, Wild(), reference, [r.contact_set for r in problem.results]), SimulationSpan(duration=1.0))
     assert log.stopped is not None and "diverged" in log.stopped[1]
-    assert log.summary()["stopped"]["time"] < 1.0
+    summary = log.summary()
+    assert summary["stopped"]["time"] < 1.0
+    # where it began: the first step whose CoM left its reference by TRACKING_ALARM (none here: the
+    # speed blows up first), never after the stop
+    off = np.flatnonzero(log.tracking_error > TRACKING_ALARM)
+    onset = summary["onset"]
+    assert (onset is None) == (off.size == 0)
+    assert onset is None or (onset["time"] == log.times[off[0]] <= summary["stopped"]["time"])
+
+
+def test_the_onset_is_the_first_step_out_of_the_wcm_or_off_the_reference():
+    """A synthetic log: tracking fine throughout, the commanded wrench leaves the WCM at step 30 of
+    phase 1, the tracking error passes the alarm at step 50; the onset is step 30."""
+    from mcwcm.controllers.simulation.log import MARGIN_ALARM, SimulationLog
+
+    log = SimulationLog(phase_names=["1: a", "2: b"])
+    log.times = np.arange(100) * 1e-3
+    log.phase = np.repeat([0, 1], 50)[:100]
+    log.com = np.zeros((100, 3))
+    log.com_reference = np.zeros((100, 3))
+    log.com_reference[60:, 0] = 2 * TRACKING_ALARM
+    log.wcm_margin = np.full(100, 0.05)
+    log.wcm_margin[80] = -0.5 * MARGIN_ALARM  # within the alarm: not trouble
+    assert log.onset() == {"time": log.times[60], "phase": 1, "phase_name": "2: b",
+                           "reason": f"the CoM was {2e3 * TRACKING_ALARM:.0f} mm from its reference (more than 100 mm)"}
+    log.wcm_margin[30] = -0.02
+    assert log.onset()["time"] == log.times[30] and log.onset()["phase_name"] == "1: a"
+    assert log.onset()["reason"] == "the commanded wrench left the phase's WCM by 0.02 x weight"
+    log.com_reference[:] = 0.0
+    log.wcm_margin[:] = np.inf  # no rows: nothing to leave
+    assert log.onset() is None
 
 
 def test_a_bad_state_is_a_clear_error(chimney_run):

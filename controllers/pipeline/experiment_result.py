@@ -87,6 +87,8 @@ class ExperimentResult:
         rehearsal: None, or the rehearsal's CoM deviation, arrivals and softened ticks.
         timings: `RunTimings`.
         run: The `ClosedLoopRun` (log, controller, plan), for plots and pages.
+        began: None, or where the run first left what its contacts allow (`SimulationLog.onset`:
+            ``{"time", "phase", "phase_name", "reason"}``); a stopped run's `stopped` names it too.
     """
 
     experiment: object
@@ -103,6 +105,7 @@ class ExperimentResult:
     rehearsal: dict | None
     timings: RunTimings
     run: object = field(default=None, repr=False)
+    began: dict | None = None
 
     @classmethod
     def of(cls, experiment, run) -> ExperimentResult:
@@ -121,11 +124,17 @@ class ExperimentResult:
             solve = np.asarray(mpc.solve_s) * 1e3
             mpc_timings = MPCTimings(float(np.median(solve)), float(np.percentile(solve, 95)), len(solve), len(mpc.failures))
         rtf = s["duration_s"] / run.wall_s if run.wall_s > 0 else None
-        return cls(experiment, stopped is None, s["fell"] is not None,
-                   None if stopped is None else f"at {stopped['time']:.3f} s: {stopped['reason']}", phases,
+        onset = s["onset"]
+        why = None
+        if stopped is not None:
+            why = f"at {stopped['time']:.3f} s: {stopped['reason']}"
+            if onset is not None:
+                why = (f"it began in phase {onset['phase_name']!r} at {onset['time']:.3f} s: {onset['reason']}; "
+                       f"then {why}")
+        return cls(experiment, stopped is None, s["fell"] is not None, why, phases,
                    float(plan.durations.sum()), s["duration_s"], tuple(plan.durations.tolist()), s["qp_failures"],
                    s["violations"], s["softened_ticks"], _rehearsal_summary(run.rehearsal),
-                   RunTimings(run.wall_s, s["tick_ms_median"], rtf, mpc_timings), run)
+                   RunTimings(run.wall_s, s["tick_ms_median"], rtf, mpc_timings), run, onset)
 
     @property
     def tracking_max_mm(self) -> float:
@@ -144,7 +153,7 @@ class ExperimentResult:
         out = {"scenario": e.scenario.name, "simulator": e.simulator.name, "controller": e.controller.name,
                "reference": e.reference.value, "motor_limits": e.simulator.motor_limits,
                "cone": getattr(getattr(e.simulator, "cone", None), "value", None),
-               "completed": self.completed, "fell": self.fell, "stopped": self.stopped,
+               "completed": self.completed, "fell": self.fell, "stopped": self.stopped, "began": self.began,
                "phases": [asdict(p) for p in self.phases], "phase_durations_s": list(self.phase_durations_s),
                "planned_s": self.planned_s, "simulated_s": self.simulated_s, "wall_s": self.timings.wall_s,
                "real_time_factor": self.timings.real_time_factor, "tick_ms_median": self.timings.tick_ms_median,

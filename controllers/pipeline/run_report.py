@@ -43,7 +43,10 @@ def run_table(report: dict) -> str:
         slip = "-" if p["slip_max_mm"] is None else f"{p['slip_max_mm']:.2f}"
         lines.append(f"{p['name'][:52]:<52} {p['tracking_max_mm']:>7.1f}mm {p['tracking_rms_mm']:>6.1f} "
                      f"{p['plan_deviation_max_mm']:>6.1f} {contact:>8} {slip:>7} {p['qp_failures']:>7}")
-    state = "completed" if report["completed"] else ("FELL " if report["fell"] else "STOPPED ") + report["stopped"]
+    state = "completed" if report["completed"] else ("FELL " if report["fell"] else "STOPPED ") + (report["stopped"] or "")
+    began = report.get("began")
+    if began is not None and report["completed"]:  # a stopped run names it in `stopped`
+        lines.append(f"trouble began in phase {began['phase_name']!r} at {began['time']:.3f} s: {began['reason']}")
     rtf = report["real_time_factor"]
     lines.append(f"{state}; {report['simulated_s']:.2f} of {report['planned_s']:.2f} s simulated in {report['wall_s']:.1f} s "
                  f"(real-time factor {np.nan if rtf is None else rtf:.2f}), tick {report['tick_ms_median']:.3f} ms median")

@@ -12,6 +12,12 @@ DT = 1e-3
 TICK_PARTS = ("terms", "qp", "forces", "torques")
 #: Every this many steps a frame is kept for the replay (50 Hz).
 FRAME_EVERY = 20
+#: Where trouble begins (`SimulationLog.onset`): the CoM this far from the tracked reference,
+#: metres. MuJoCo calls a CoM 10 cm off the motion a fall; the shipped scenarios stay under 5 cm.
+TRACKING_ALARM = 0.1
+#: ... or the commanded wrench this far outside the phase's WCM, units of the weight: the QP keeps
+#: it inside to its own tolerance (about 1e-8), so a thousandth is a wrench the contacts cannot give.
+MARGIN_ALARM = 1e-3
 
 
 @dataclass
@@ -138,6 +144,27 @@ class SimulationLog:
         """Shape (T,): |c - c*|, metres, c* the motion's reference (`com_reference`)."""
         return np.linalg.norm(self.com - self.com_reference, axis=1)
 
+    def onset(self) -> dict | None:
+        """The first step where the run left what its contacts allow, or None.
+
+        That is the first step whose tracking error passes `TRACKING_ALARM` or whose commanded
+        wrench leaves the WCM by more than `MARGIN_ALARM`: where a failure that shows up later (QP
+        failures, a diverged state, a fall) began. ``{"time", "phase", "phase_name", "reason"}``.
+        """
+        if not len(self.times):
+            return None
+        error, margin = self.tracking_error, self.wcm_margin
+        bad = np.flatnonzero((error > TRACKING_ALARM) | (margin < -MARGIN_ALARM))
+        if not bad.size:
+            return None
+        i = int(bad[0])
+        k = int(self.phase[i])
+        if margin[i] < -MARGIN_ALARM:
+            reason = f"the commanded wrench left the phase's WCM by {-margin[i]:.3g} x weight"
+        else:
+            reason = f"the CoM was {error[i] * 1e3:.0f} mm from its reference (more than {TRACKING_ALARM * 1e3:g} mm)"
+        return {"time": float(self.times[i]), "phase": k, "phase_name": self.phase_names[k], "reason": reason}
+
     def summary(self) -> dict:
         """Per phase and overall: tracking, margins, torques, failures, timing (plain data)."""
         phases = []
@@ -165,7 +192,7 @@ class SimulationLog:
                 "tick_ms_median": float(np.median(self.tick_s) * 1e3),
                 "stopped": None if self.stopped is None else {"time": self.stopped[0], "reason": self.stopped[1]},
                 "simulator": self.simulator, "fell": None if self.fell is None else {"time": self.fell[0], "reason": self.fell[1]},
-                "arrivals": self.arrivals, "phases": phases}
+                "arrivals": self.arrivals, "onset": self.onset(), "phases": phases}
 
 
 def _finite(x) -> float | None:
