@@ -46,7 +46,7 @@ def static_margin(wcm: WCM, mass: float, com=None) -> float:
 
 def on_edge(margin: float | None) -> bool:
     """True when a margin (fraction of the weight; None or inf: no rows) is below `EDGE_MARGIN`."""
-    return margin is not None and math.isfinite(margin) and margin < EDGE_MARGIN
+    return bool(margin is not None and math.isfinite(margin) and margin < EDGE_MARGIN)
 
 
 def json_margin(margin: float) -> float | None:

@@ -5,18 +5,19 @@ every contact surface's frame on its target (position, and orientation up to the
 placement leaves free). Level 2, in the null space of level 1: the CoM over a wanted point
 (optional) and a pull towards a reference posture. Hard, on both levels: joint limits, a bounded
 step, and every robot mesh vertex near the scene kept out of its blocks (`CLEARANCE`). The answer
-is accepted only if the contacts are met to `POSITION_TOL` and `ORIENTATION_TOL` and nothing
+is accepted only if the contacts are met to `stance_problem.POSITION_TOL` and `ORIENTATION_TOL` and nothing
 penetrates more than `PENETRATION_TOL`; otherwise `UnreachableStance` reports the best residuals
 found.
 
 A CoM target is a goal, not a hint: once the contacts are met, a stance whose CoM is farther than
-`COM_TOL` from its target is carried on by `nearest_stance` (the CoM distance in the merit), and
+`COM_TOL` from its target is carried on by `com_approach.approach` (the CoM distance in the merit), and
 if that cannot bring it within `COM_TOL` either, `UnreachableComTarget` names the target and the
 closest CoM found. No stance comes back with its target silently missed.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 from dataclasses import dataclass
 
@@ -26,24 +27,17 @@ from mcwcm.contact_set import ContactSet
 from mcwcm.contacts import Contact
 from mcwcm.exceptions import UnreachableComTarget, UnreachableStance
 
+from .com_approach import approach
 from .placement import Placement, Target
 from .robot import Robot
 from .scene import Scene
-from .stance_problem import LIMIT_MARGIN, PENETRATION_TOL, Iterate, StanceProblem
+from .stance_problem import LIMIT_MARGIN, MAX_STEP, MIN_STEP, Iterate, StanceProblem, met
 
-#: Contact position error accepted, metres: a thousandth of the 1 mm a stance may be off. (The
-#: contact normals are the scene's, exactly, whatever this residual.)
-POSITION_TOL = 1e-6
-#: Contact orientation error accepted, radians (see POSITION_TOL).
-ORIENTATION_TOL = 1e-6
-#: The largest change of any coordinate in one step (metres for the base, radians): the initial
-#: and largest trust radius. A step that raises the merit is retried with a quarter of the radius;
-#: the search stops when the radius falls below MIN_STEP.
-MAX_STEP = 0.3
-MIN_STEP = 1e-9
 #: Below this merit every step is accepted: the contacts are met to a tenth of POSITION_TOL, and
 #: what is left to do is level 2's.
 MERIT_FLOOR = 1e-7
+#: `solve_stance`'s default iteration budget, also the one for closing contacts a CoM descent left open.
+MAX_ITERATIONS = 300
 #: How far a stance's CoM may be from its `com_target`, metres (over the target's coordinates):
 #: a few millimetres, what the controller tracks the CoM to, and a hundredth of a sole's width.
 #: A target the contacts leave in reach is met to micrometres (`nearest_stance`), so this only
@@ -106,7 +100,7 @@ def solve_stance(
     q_start=None,
     com_target=None,
     q_posture=None,
-    max_iterations: int = 300,
+    max_iterations: int = MAX_ITERATIONS,
     limit_margin: float = LIMIT_MARGIN,
     com_tolerance: float = COM_TOL,
 ) -> Stance:
@@ -161,11 +155,17 @@ def _on_target(stance: Stance, scene: Scene, placements, com_target, q_posture, 
     """`stance` if its CoM is within `com_tolerance` of `com_target`; else the nearest stance, or the error."""
     if com_target is None or com_error(stance, com_target) <= com_tolerance:
         return stance
-    from .nearest_stance import nearest_stance  # it closes open contacts with solve_stance: imported late
-
-    near = nearest_stance(stance.robot, scene, placements, com_target, q_start=stance.q, q_posture=q_posture,
-                          limit_margin=limit_margin)
-    best = min((stance, near), key=lambda s: com_error(s, com_target))
+    robot = stance.robot
+    problem, state = stance_problem(robot, scene, placements, stance.q, q_posture, com_target, limit_margin)
+    state, iteration = approach(problem, state, np.asarray(com_target, dtype=float).reshape(-1))
+    candidates = [stance]
+    if met(state):
+        candidates.append(_stance(problem, state, stance.iterations + iteration))
+    else:  # the descent stalled with the contacts open: close them where the CoM got to
+        with contextlib.suppress(UnreachableStance):
+            candidates.append(_solve(robot, scene, placements, state.q, robot.com(state.q), q_posture, MAX_ITERATIONS,
+                                     limit_margin))
+    best = min(candidates, key=lambda s: com_error(s, com_target))
     distance = com_error(best, com_target)
     if distance <= com_tolerance:
         return best
@@ -211,11 +211,6 @@ def stance_problem(robot: Robot, scene: Scene, placements: list[Placement], q_st
     q_post = q.copy() if q_posture is None else robot.configuration(q_posture)
     problem = StanceProblem(robot, scene, placements, q_post, com_target, limit_margin)
     return problem, problem.measure(problem.within_limits(q))
-
-
-def met(s: Iterate) -> bool:
-    """The iterate is a stance: contacts within `POSITION_TOL` and `ORIENTATION_TOL`, no deeper than `PENETRATION_TOL`."""
-    return s.met(POSITION_TOL, ORIENTATION_TOL, PENETRATION_TOL)
 
 
 def _accepted(trial: Iterate, state: Iterate) -> bool:

@@ -21,6 +21,16 @@ from .placement import Placement, Target, resolve
 from .robot import Robot
 from .scene import Scene
 
+#: Contact position error accepted, metres: a thousandth of the 1 mm a stance may be off. (The
+#: contact normals are the scene's, exactly, whatever this residual.)
+POSITION_TOL = 1e-6
+#: Contact orientation error accepted, radians (see POSITION_TOL).
+ORIENTATION_TOL = 1e-6
+#: The largest change of any coordinate in one step (metres for the base, radians): the initial
+#: and largest trust radius. A step that raises the merit is retried with a quarter of the radius;
+#: the search stops when the radius falls below MIN_STEP.
+MAX_STEP = 0.3
+MIN_STEP = 1e-9
 #: Deepest accepted penetration of a robot mesh vertex into a scene block, metres: the soles'
 #: meshes are flat to about 1e-5 m, and 1 mm is below what a physical contact deforms.
 PENETRATION_TOL = 1e-3
@@ -291,3 +301,8 @@ def _clearance_rows(pin, model, data, s: Clearance):
         rows.append(out @ Jj[:3] + np.cross(r, out) @ Jj[3:])
         bounds.append(s.depth[mine] - s.limit[mine] - VIOLATION_SLACK)
     return np.vstack(rows), np.concatenate(bounds)
+
+
+def met(s: Iterate) -> bool:
+    """The iterate is a stance: contacts within `POSITION_TOL` and `ORIENTATION_TOL`, no deeper than `PENETRATION_TOL`."""
+    return s.met(POSITION_TOL, ORIENTATION_TOL, PENETRATION_TOL)

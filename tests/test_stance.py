@@ -10,7 +10,8 @@ from mcwcm.robots.nearest_stance import nearest_stance
 from mcwcm.robots.placement import Placement
 from mcwcm.robots.scenario import ScenarioPhase, solve_phases
 from mcwcm.robots.scene import wall_top_scene
-from mcwcm.robots.stance import COM_TOL, PENETRATION_TOL, solve_stance
+from mcwcm.robots.stance import COM_TOL, solve_stance
+from mcwcm.robots.stance_problem import PENETRATION_TOL
 
 pytestmark = pytest.mark.slow  # Pinocchio (IK)
 
