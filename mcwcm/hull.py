@@ -1,4 +1,9 @@
-"""Facets of the convex hull of a full-dimensional point set, one per facet (Quickhull via Qhull)."""
+"""Facets of the convex hull of a full-dimensional point set, one per facet (Quickhull via Qhull).
+
+* `hull_facets`: the facets of conv(points).
+* `origin_hull`: the facets of conv({0} and some vectors), which give the facets of the cone the
+  vectors span whatever its shape (pointed, containing a line or a half-space, or everything).
+"""
 
 from __future__ import annotations
 
@@ -16,13 +21,16 @@ from .tolerances import FACET_TIGHTNESS_TOL, ROW_MERGE_TOL
 #: Qhull's options, in the order tried. 'Qx' (exact pre-merges, what ConvexHull passes in 5-D and
 #: up) first. Nearly coplanar points, such as the corners of one surface that share a frame, can
 #: make it stop on a duplicated ridge (QH6271, seen on a valid 14-contact configuration found by
-#: fuzzing); then 'Q14' merges the pinched vertices that create the duplicated ridge, and 'Q12'
-#: accepts the wide merge. None of them joggles the input; the answer of a retry is checked.
+#: fuzzing), or stop on a wide merge (QH6347); then 'Q14' merges the pinched vertices that create
+#: the duplicated ridge, and 'Q12' accepts the wide merge. None of them joggles the input; the
+#: answer of a retry is checked.
 _OPTIONS_5D = (b"Qx", b"Qx Q14", b"Qx Q12")
 _OPTIONS_LOW = (b"", b"Q14", b"Q12")
 
-#: Qhull's message for a duplicated ridge, the one failure a retry with other options can mend.
-_DUPRIDGE = "QH6271"
+#: Qhull's messages for the failures a retry with other options can mend: a duplicated ridge
+#: (QH6271), and a wide merge of facets a hair apart (QH6347, seen on the hull of the origin and a
+#: cone pointed by 1e-9, whose 196 facets 'Q14' then finds tight).
+_RETRYABLE = ("QH6271", "QH6347")
 
 
 def hull_facets(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -54,7 +62,7 @@ def hull_facets(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
                 eq = merge_rows(ConvexHull(points, qhull_options=options.decode() or None).equations)
         except QhullError as exc:
             message = str(exc).strip()
-            if _DUPRIDGE in message and attempt < len(ladder) - 1:
+            if any(code in message for code in _RETRYABLE) and attempt < len(ladder) - 1:
                 continue
             first = message.splitlines()[0]
             raise SolverError(f"qhull failed on {n} points in {e}-D: {first}", solver="qhull", status=message) from None
@@ -62,6 +70,28 @@ def hull_facets(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             _check_tight(points, eq, options)
         return eq[:, :e], eq[:, e]
     raise AssertionError("unreachable: the last options either answer or raise")  # pragma: no cover
+
+
+def origin_hull(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The facets of conv({0} and the columns of H) as n . x <= h: unit outward normals n, offsets h.
+
+    Near the origin this hull coincides with cone(H), so its facets through the origin (h = 0, up to
+    rounding) are exactly the facets of cone(H), and there are none when the origin is inside
+    (cone(H) is everything). Nothing is divided by a margin: with unit columns the points stay on
+    the unit sphere and the origin however thin or degenerate the cone is.
+
+    Args:
+        H: Shape (e, N), columns of order one (unit preferred) that linearly span R^e.
+
+    Returns:
+        (n, h): shapes (k, e) and (k,); h >= 0 up to rounding (the origin is one of the points).
+
+    Raises:
+        SolverError: Qhull failed (see `hull_facets`).
+    """
+    e = H.shape[0]
+    a, c = hull_facets(np.vstack([np.zeros((1, e)), H.T]))
+    return a, -c
 
 
 def _check_tight(points: np.ndarray, eq: np.ndarray, options: bytes) -> None:
