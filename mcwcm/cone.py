@@ -19,6 +19,11 @@ Case by case (the paper's section 3 and the cases it leaves open; docs/equations
   generators into those in the lineality space L of C and the others, and gives a y that is
   positive on the others. C = L + (pointed cone in the complement of L), whose hull gives the
   inequality rows; C = R^d gives none.
+* Thin or degenerate cones, where no direction is positive on every generator by a usable margin
+  (every y makes less than WELL_CENTRED_MARGIN with some generator: the cone is pointed by a hair,
+  or it is not pointed at all, e.g. contacts exactly where the duals of their pyramids meet): the
+  facets through the origin of conv({0} and the generators) are the facets of C, and the rank of
+  the rows gives the lineality. Nothing is divided by a margin there, and nothing is perturbed.
 """
 
 from __future__ import annotations
@@ -28,10 +33,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .exceptions import SolverError
-from .hull import hull_facets
-from .linalg import complement_of_direction, positive_null_combination, span_and_complement
+from .hull import hull_facets, origin_hull
+from .linalg import complement_of_direction, positive_combination_depth, span_and_complement
 from .lp import centred_direction, max_support_direction
-from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, RANK_RTOL, WELL_CENTRED_MARGIN
+from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, ORIGIN_FACET_TOL, RANK_RTOL, WELL_CENTRED_MARGIN
 
 
 @dataclass(frozen=True)
@@ -69,7 +74,7 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
     Raises:
         SolverError: a solver failed, or the rows fail the check that every generator satisfies them.
     """
-    d, N = G.shape
+    d = G.shape[0]
     Gs = G / np.sqrt((G * G).sum(axis=0))  # unit generators: the same cone, and order-one numbers for every tolerance
     y_ok = y is not None and float(np.min(y @ Gs)) > 0.0
     if y_ok and _clearly_full_rank(Gs):
@@ -78,29 +83,55 @@ def cone_facets(G: np.ndarray, y: np.ndarray | None = None, frame: np.ndarray | 
         span, complement = span_and_complement(Gs, RANK_RTOL)
     r = d if span is None else span.shape[1]
     if r == d and y_ok:
-        A = _centred_facets(Gs, y, frame)
-        result = ConeFacets(A, np.zeros((0, d)), d, 0, used_lp=False)
+        A, lineality = _centred_facets(Gs, y, frame)
+        result = ConeFacets(A, np.zeros((0, d)), d, lineality, used_lp=False)
     else:
         H = span.T @ Gs  # coordinates in the span, shape (r, N)
         used_lp = False
         if y_ok:
-            yr, inside_lineality = span.T @ y, np.zeros(N, dtype=bool)
-        elif positive_null_combination(H) is not None:  # a strictly positive dependency:
-            yr, inside_lineality = None, np.ones(N, dtype=bool)  # the cone is its whole span
+            Ar, lineality = _centred_facets(H, span.T @ y, None)
+        elif positive_combination_depth(H) > ORIGIN_FACET_TOL:  # a strictly positive dependency, deep enough:
+            Ar, lineality = np.zeros((0, r)), r  # the cone is its whole span
         else:
-            yr, inside_lineality = max_support_direction(H)
+            Ar, lineality = _split_facets(H)
             used_lp = True
-        lin_basis, lin_complement = span_and_complement(H[:, inside_lineality], RANK_RTOL)
-        lineality = lin_basis.shape[1] if inside_lineality.any() else 0
-        if lineality == r:
-            A = np.zeros((0, d))
-        else:
-            Q = lin_complement if lineality else np.eye(r)  # (r, r - l)
-            Hp = Q.T @ H[:, ~inside_lineality]
-            A = _centred_facets(Hp, Q.T @ yr, None) @ Q.T @ span.T  # orthonormal maps: rows stay unit
-        result = ConeFacets(A, complement.T.copy(), r, lineality, used_lp=used_lp)
+        result = ConeFacets(Ar @ span.T, complement.T.copy(), r, lineality, used_lp=used_lp)  # orthonormal: rows stay unit
     _check_generators(result, Gs)
     return result
+
+
+def _split_facets(H: np.ndarray) -> tuple[np.ndarray, int]:
+    """The facets of a full-dimensional cone(H) in R^r and its lineality, with no y known.
+
+    The max-support LP splits the generators into those in the lineality space L (J0) and the
+    others; the rows are those of the pointed rest in L's complement (`_centred_facets`). The LP
+    only proposes J0: its generators must positively span L with a depth above ORIGIN_FACET_TOL
+    (`positive_combination_depth`, from the LP's own dual weights polished onto the null space), or
+    L would hold directions that are not in the cone. When the split is not certified, or HiGHS
+    stops on it (seen on a cone within 1e-10 of the edge of being everything), the rows come from
+    the hull with the origin instead, which needs no LP.
+
+    Returns:
+        (rows, lineality): rows shape (k, r), unit.
+    """
+    r = H.shape[0]
+    try:
+        yr, inside_lineality, weights = max_support_direction(H)
+    except SolverError:
+        return _facets_through_origin(H)
+    lineality, lin_complement = 0, np.eye(r)
+    if inside_lineality.any():
+        lin_basis, lin_complement = span_and_complement(H[:, inside_lineality], RANK_RTOL)
+        J0 = lin_basis.T @ H[:, inside_lineality]  # unit columns in L's own coordinates
+        if positive_combination_depth(J0, weights[inside_lineality]) <= ORIGIN_FACET_TOL:
+            return _facets_through_origin(H)  # the split is not certified (seen: a cone pointed by 1e-10, all in J0)
+        lineality = lin_basis.shape[1]
+    if lineality == r:
+        return np.zeros((0, r)), r
+    Q = lin_complement  # (r, r - l)
+    rows, more_lineality = _centred_facets(Q.T @ H[:, ~inside_lineality], Q.T @ yr, None)
+    # a line the split missed (a cone within rounding of one) adds to the lineality
+    return rows @ Q.T, lineality + more_lineality  # orthonormal: rows stay unit
 
 
 def _clearly_full_rank(Gs: np.ndarray) -> bool:
@@ -114,22 +145,55 @@ def _clearly_full_rank(Gs: np.ndarray) -> bool:
     return bool(eig[0] > CLEAR_RANK_RTOL * eig[-1])
 
 
-def _centred_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> np.ndarray:
-    """`_pointed_facets` with y when y is well centred, else (or when Qhull fails) with the best-centred y.
+def _centred_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> tuple[np.ndarray, int]:
+    """The facets of cone(H) in R^e and its lineality, for a cone believed pointed with y . h_j > 0.
+
+    `_pointed_facets` with y when y is well centred, else (or when Qhull fails) with the
+    best-centred y; when even that one makes less than WELL_CENTRED_MARGIN with some generator, or
+    Qhull fails again, `_facets_through_origin`.
 
     Each generator is scaled by 1 / (y_hat . h): a y nearly orthogonal to some generator spreads the
     projected points over a factor 1 / margin, and Qhull's merging then loses facets of nearly
     coplanar points (seen: margin 2.6e-4, points 440 apart, a duplicated-ridge error; with the
     centred y, margin 0.107 and the exact 619 facets cdd finds). The cone and its facets do not
-    depend on y, only the conditioning does.
+    depend on y, only the conditioning does. A cone whose best margin is a hair (1e-9 and less on
+    contacts just inside the edge of positively spanning R^3) or nothing (a cone with a line, which
+    a given y of rounding size, 1e-17, let through) has no usable y at all.
+
+    Returns:
+        (rows, lineality): rows shape (k, e), unit; lineality 0 unless the cone contains a subspace.
     """
     margin = float(np.min((y / np.linalg.norm(y)) @ H))
     if margin >= WELL_CENTRED_MARGIN:
         try:
-            return _pointed_facets(H, y, frame)
+            return _pointed_facets(H, y, frame), 0
         except SolverError:
             pass
-    return _pointed_facets(H, centred_direction(H), None)
+    centred, centred_margin = centred_direction(H)
+    if centred is not None and centred_margin >= WELL_CENTRED_MARGIN:
+        try:
+            return _pointed_facets(H, centred, None), 0
+        except SolverError:
+            pass
+    return _facets_through_origin(H)
+
+
+def _facets_through_origin(H: np.ndarray) -> tuple[np.ndarray, int]:
+    """The facets of a full-dimensional cone(H) in R^e and its lineality, of any shape, from `origin_hull`.
+
+    A hull facet is a facet of the cone when the origin lies on it (offset within ORIGIN_FACET_TOL);
+    the others cap the hull. The lineality space is where every row vanishes: e minus the rank of
+    the rows (e when there is no row, the cone is R^e).
+
+    Returns:
+        (rows, lineality): rows shape (k, e), unit, A x >= 0.
+    """
+    e = H.shape[0]
+    normals, offsets = origin_hull(H)
+    rows = -normals[offsets <= ORIGIN_FACET_TOL]
+    if not len(rows):
+        return np.zeros((0, e)), e
+    return rows, e - span_and_complement(rows.T, RANK_RTOL)[0].shape[1]
 
 
 def _pointed_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> np.ndarray:

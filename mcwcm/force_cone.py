@@ -11,7 +11,7 @@ The decision is exact and needs no LP solver:
    generator certifies "not arbitrary" and is a valid v.
 3. A strictly positive combination of the unit generators that sums to zero (the all-ones vector
    projected onto their null space) certifies "arbitrary" when the depth it proves,
-   min(alpha) sigma_min / (2 sum(alpha)), exceeds FORCE_SPAN_TOL (see `_positive_combination_depth`).
+   min(alpha) sigma_min / (2 sum(alpha)), exceeds FORCE_SPAN_TOL (see `mcwcm.linalg.positive_combination_depth`).
 4. Otherwise the 3-D convex hull (Qhull) of the unit generators together with the origin decides:
    the origin is deep inside it (inradius > FORCE_SPAN_TOL) exactly when the generators positively
    span R^3; else the hull's facets through the origin are the facets of the force cone, and the
@@ -25,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .exceptions import SolverError
-from .hull import hull_facets
-from .linalg import positive_null_combination
+from .hull import origin_hull
+from .linalg import positive_combination_depth
 from .tolerances import CENTRAL_DIRECTION_MIN_MARGIN, FORCE_SPAN_TOL, PARALLEL_NORMALS_TOL
 
 
@@ -36,9 +36,10 @@ class ForceCone:
 
     Attributes:
         arbitrary: True when the generators positively span R^3 (any CoM acceleration).
-        v: Shape (3,), unit, world frame: a direction with v . u_j > 0 for every generator, or None
-            (when arbitrary, or when the dual cone has no interior: the force cone is a half-space
-            or contains a line).
+        v: Shape (3,), unit, world frame: a direction with v . u_j > FORCE_SPAN_TOL for every unit
+            generator, or None (when arbitrary, or when the dual cone has no interior to that
+            tolerance: the force cone is a half-space or contains a line, or is within rounding of
+            one).
         margin: For arbitrary cones, minus the inradius (< 0) of the hull of the unit generators
             about the origin; otherwise min_j v . u_j / |u_j| (> 0 when v exists, 0 when it does not).
         method: ``"parallel normals"``, ``"central direction"``, ``"positive combination"`` or
@@ -89,41 +90,23 @@ def classify_force_cone(U: np.ndarray, normals: np.ndarray | None = None) -> For
     central_margin = float(np.min((mean / norm) @ Uh)) if norm > 0 else -1.0
     if central_margin >= CENTRAL_DIRECTION_MIN_MARGIN:
         return ForceCone(False, mean / norm, central_margin, "central direction")
-    depth = _positive_combination_depth(Uh)
+    depth = positive_combination_depth(Uh)
     if depth > FORCE_SPAN_TOL:
         return ForceCone(True, None, -depth, "positive combination")
     hull_cone = _classify_by_hull(Uh)
-    if central_margin > hull_cone.margin and not hull_cone.arbitrary:
+    # the central direction only where it beats the hull's v by the hull's own standard: a margin of
+    # rounding size (seen: 1e-17 on a force cone that is a half-space) is not a dual vector
+    if not hull_cone.arbitrary and central_margin > max(hull_cone.margin, FORCE_SPAN_TOL):
         return ForceCone(False, mean / norm, central_margin, "central direction")
     return hull_cone
 
 
-def _positive_combination_depth(Uh: np.ndarray) -> float:
-    """A lower bound of the inradius of conv(unit generators) about the origin, or 0.
-
-    alpha from `positive_null_combination` satisfies Uh alpha = 0, alpha > 0. Then for any unit d,
-    sum_j alpha_j (d . u_j) = 0, so the negative terms balance the positive ones, whose sum is at
-    least min(alpha) |Uh^T d|_1 / 2 >= min(alpha) sigma_min(Uh) / 2; hence some generator has
-    d . u_j <= -min(alpha) sigma_min / (2 sum(alpha)): that is the bound returned.
-
-    Args:
-        Uh: Shape (3, N), unit generators of rank 3.
-    """
-    found = positive_null_combination(Uh)
-    if found is None:
-        return 0.0
-    alpha, sigma_min = found
-    return float(alpha.min()) * sigma_min / (2.0 * float(alpha.sum()))
-
-
 def _classify_by_hull(Uh: np.ndarray) -> ForceCone:
     """The exact decision from the 3-D hull of the unit generators and the origin."""
-    points = np.vstack([np.zeros((1, 3)), Uh.T])
     try:
-        normals, c = hull_facets(points)  # outward unit normals: n . x + c <= 0 inside
+        normals, offsets = origin_hull(Uh)  # outward unit normals: n . x <= offsets inside
     except SolverError as exc:  # the unit generators and the origin are coplanar
         raise SolverError(f"on the force generators: {exc}", solver=exc.solver, status=exc.status) from None
-    offsets = -c  # n . x <= offsets
     inradius = float(np.min(offsets))
     if inradius > FORCE_SPAN_TOL:
         return ForceCone(True, None, -inradius, "hull")

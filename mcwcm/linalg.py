@@ -49,16 +49,18 @@ def span_and_complement(A: np.ndarray, rtol: float = RANK_RTOL) -> tuple[np.ndar
     return U[:, :r], U[:, r:]
 
 
-def positive_null_combination(A: np.ndarray) -> tuple[np.ndarray, float] | None:
-    """A strictly positive alpha with A alpha = 0, if the cheapest candidate is one; else None.
+def positive_null_combination(A: np.ndarray, start: np.ndarray | None = None) -> tuple[np.ndarray, float] | None:
+    """A strictly positive alpha with A alpha = 0, if the candidate is one; else None.
 
-    The candidate is the all-ones vector projected onto the null space of A,
-    alpha = 1 - A^T (A A^T)^-1 A 1 (one eigendecomposition of A A^T, which also gives sigma_min).
-    It counts only when every entry stays above POSITIVE_DEPENDENCY_MIN: with a trivial null space
-    alpha is rounding noise (about 1e-16), which must not pass for a dependency.
+    The candidate is `start` (by default the all-ones vector) projected onto the null space of A,
+    alpha = start - A^T (A A^T)^-1 A start (one eigendecomposition of A A^T, which also gives
+    sigma_min). It counts only when every entry stays above POSITIVE_DEPENDENCY_MIN: with a trivial
+    null space alpha is rounding noise (about 1e-16), which must not pass for a dependency.
 
     Args:
         A: Shape (r, N), columns of order one.
+        start: Shape (N,), entries of order one or more: a near-dependency to polish (such as an
+            LP's dual), or None for the all-ones vector.
 
     Returns:
         (alpha, sigma_min): shape (N,) and the smallest singular value of A; or None (also when
@@ -67,11 +69,32 @@ def positive_null_combination(A: np.ndarray) -> tuple[np.ndarray, float] | None:
     eig, V = np.linalg.eigh(A @ A.T)
     if eig[0] <= CLEAR_RANK_RTOL * eig[-1]:  # not clearly full rank: leave it to the exact methods
         return None
-    ones = np.ones(A.shape[1])
-    alpha = ones - A.T @ (V @ ((V.T @ (A @ ones)) / eig))
+    base = np.ones(A.shape[1]) if start is None else start
+    alpha = base - A.T @ (V @ ((V.T @ (A @ base)) / eig))
     if alpha.min() > POSITIVE_DEPENDENCY_MIN and np.abs(A @ alpha).max() < POSITIVE_DEPENDENCY_MIN * 1e-3:
         return alpha, float(np.sqrt(eig[0]))
     return None
+
+
+def positive_combination_depth(A: np.ndarray, start: np.ndarray | None = None) -> float:
+    """A lower bound of the inradius of conv(columns of A) about the origin, or 0.
+
+    alpha from `positive_null_combination` satisfies A alpha = r (rounding, |r| tiny), alpha > 0.
+    For any unit d, sum_j alpha_j (d . a_j) = d . r, so the negative terms balance the positive ones
+    up to |r|, and both together are at least min(alpha) |A^T d|_1 >= min(alpha) sigma_min(A); hence
+    some column has d . a_j <= -(min(alpha) sigma_min - |r|) / (2 sum(alpha)): the bound returned.
+    It is positive only when the columns positively span their space at least that deep.
+
+    Args:
+        A: Shape (r, N), unit columns (the bound is a distance on their scale).
+        start: Shape (N,), optional: the candidate to polish (`positive_null_combination`).
+    """
+    found = positive_null_combination(A, start)
+    if found is None:
+        return 0.0
+    alpha, sigma_min = found
+    residual = float(np.linalg.norm(A @ alpha))
+    return max(0.0, (float(alpha.min()) * sigma_min - residual) / (2.0 * float(alpha.sum())))
 
 
 def complement_of_direction(y: np.ndarray) -> np.ndarray:

@@ -2,7 +2,7 @@
 
 * `paper_lp`: the paper's eq. 5, kept so that its (v, s) can be compared with the exact decision.
 * `max_support_direction`: splits a cone's generators into its lineality space and the rest.
-* `centred_direction`: the direction best centred in a pointed cone, for a well-conditioned hull.
+* `centred_direction`: the direction best centred in a cone, for a well-conditioned hull.
 * `residual_to_cone`: the ground truth of feasibility, min |G a - w|_1 over a >= 0.
 """
 
@@ -43,51 +43,59 @@ def paper_lp(U: np.ndarray) -> tuple[np.ndarray, float]:
     return res.x[:3], float(res.x[3])
 
 
-def max_support_direction(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def max_support_direction(H: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A y with y . h_j >= 0 for all j and y . h_j > 0 for as many j as possible.
 
     By Goldman-Tucker the generators split into J0, those with a positive combination summing to
     zero (they span the cone's lineality space, and every dual vector is 0 on them), and J+, on
     which one dual vector is positive. The LP maximises sum t_j with H^T y >= t, 0 <= t <= 1: at
-    the optimum t_j = 1 on J+ and 0 on J0.
+    the optimum t_j = 1 on J+ and 0 on J0, and the multipliers of H^T y >= t are that positive
+    combination (the LP's dual), which the caller can check.
 
     Args:
         H: Shape (r, N): generators of a full-dimensional cone in R^r (unit columns preferred).
 
     Returns:
-        (y, in_lineality): y shape (r,) with y . h_j >= 1 on J+ (up to the LP tolerance), and a
-        boolean mask of shape (N,), True on J0.
+        (y, in_lineality, weights): y shape (r,) with y . h_j >= 1 on J+ (up to the LP tolerance),
+        a boolean mask of shape (N,), True on J0, and weights shape (N,), >= 0, at least 1 on J0,
+        with H weights = 0 up to the LP tolerance.
     """
     r, N = H.shape
     c = np.concatenate([np.zeros(r), -np.ones(N)])
     A_ub = np.hstack([-H.T, np.eye(N)])
     bounds = [(None, None)] * r + [(0.0, 1.0)] * N
     res = _solve(c, A_ub=A_ub, b_ub=np.zeros(N), bounds=bounds)
-    return res.x[:r], res.x[r:] < LINEALITY_SUPPORT_THRESHOLD
+    return res.x[:r], res.x[r:] < LINEALITY_SUPPORT_THRESHOLD, -np.asarray(res.ineqlin.marginals, dtype=float)
 
 
-def centred_direction(H: np.ndarray) -> np.ndarray:
-    """The unit y that maximises min_j y . h_j: the direction best centred in a pointed cone.
+def centred_direction(H: np.ndarray) -> tuple[np.ndarray | None, float]:
+    """The unit y that maximises min_j y . h_j: the direction best centred in a cone.
 
     Solved as max t subject to H^T y >= t 1, |y_i| <= 1 (the box keeps the LP bounded; the optimum
-    direction is then normalised).
+    direction is then normalised). A cone that is not pointed has t = 0; so, to HiGHS's tolerance
+    (about 1e-7), does a cone pointed by less than that. Neither is an error: the caller then
+    takes the hull with the origin (`mcwcm.cone`).
 
     Args:
-        H: Shape (e, N), unit columns spanning a pointed, full-dimensional cone.
+        H: Shape (e, N), unit columns spanning a full-dimensional cone.
 
     Returns:
-        Shape (e,), unit norm.
+        (y, margin): y shape (e,), unit norm, and margin = min_j y . h_j; or (None, 0.0) when the
+        LP finds no direction with t > 0.
 
     Raises:
-        SolverError: HiGHS failed, or the cone has no interior direction (t <= 0).
+        SolverError: HiGHS failed.
     """
     e, N = H.shape
     c = np.concatenate([np.zeros(e), [-1.0]])
     A_ub = np.hstack([-H.T, np.ones((N, 1))])
     res = _solve(c, A_ub=A_ub, b_ub=np.zeros(N), bounds=[(-1.0, 1.0)] * e + [(None, None)])
-    if res.x[e] <= 0.0:
-        raise SolverError("the cone has no interior direction: it is not pointed", solver="highs", status="t <= 0")
-    return res.x[:e] / np.linalg.norm(res.x[:e])
+    y = res.x[:e]
+    norm = float(np.linalg.norm(y))
+    if not (res.x[e] > 0.0 and norm > 0.0):
+        return None, 0.0
+    y = y / norm
+    return y, float(np.min(y @ H))
 
 
 def residual_to_cone(G: np.ndarray, w: np.ndarray) -> float:

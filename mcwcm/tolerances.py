@@ -47,8 +47,21 @@ ROW_MERGE_TOL = 1e-8
 
 #: The hull of a pointed cone is taken with a given central direction y only when every unit
 #: generator has y . g >= this; below it the projected points spread over more than 100 times the
-#: unit and the best-centred direction is worth its LP (about 2 ms).
+#: unit and the best-centred direction is worth its LP (about 2 ms). When even the best-centred
+#: direction makes less than this (a cone pointed by a hair, or not pointed), the cone's facets are
+#: taken from the hull of its unit generators with the origin instead (`mcwcm.cone`).
 WELL_CENTRED_MARGIN = 1e-2
+
+#: A facet of the hull of the origin and the unit generators of a cone is a facet of the cone when
+#: the origin lies within this of it; the same bound decides that a cone is its whole span
+#: (`mcwcm.linalg.positive_combination_depth`). Rounding puts the origin at most 2e-14 off the
+#: facets it is on (measured: 34,000 such facets of the touching-duals family and of small random
+#: sets, and those of 120 random sets of 8-24 contacts; the next offset seen was 7e-9, a genuine
+#: cap). It is much
+#: smaller than FORCE_SPAN_TOL on purpose: a cap facet taken for a cone facet makes a row that cuts
+#: the generators by at most this, but cuts unit wrenches that need forces of 1 / depth by O(1),
+#: so the band of cones that get such a row must be as thin as rounding allows.
+ORIGIN_FACET_TOL = 1e-12
 
 #: After Qhull retried with other options, a facet must hold every point and touch at least e of
 #: them within this distance (points are unit-scale projections of unit generators): exact facets

@@ -120,7 +120,8 @@ def test_single_contact_is_never_arbitrary(rng):
 
 
 def test_positive_combination_depth_is_a_lower_bound_of_the_hull_inradius():
-    from mcwcm.force_cone import _classify_by_hull, _positive_combination_depth
+    from mcwcm.force_cone import _classify_by_hull
+    from mcwcm.linalg import positive_combination_depth as _positive_combination_depth
 
     rng = np.random.default_rng(13)
     certified = 0

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import mcwcm
 from mcwcm.lp import centred_direction, max_support_direction, paper_lp, residual_to_cone
 
 
@@ -23,21 +22,24 @@ def test_the_papers_lp_is_zero_for_a_line_plus_one_side_yet_that_is_not_arbitrar
 
 def test_max_support_splits_the_lineality_space_off():
     H = np.array([[1.0, -1.0, 0.0], [0.0, 0.0, 1.0]])  # +-x span a line; +y is one-sided
-    y, in_lineality = max_support_direction(H)
+    y, in_lineality, weights = max_support_direction(H)
     assert in_lineality.tolist() == [True, True, False] and y @ H[:, 2] >= 1 - 1e-7
+    # the dual weights are the certificate: positive on the line's two generators, summing to zero
+    assert weights[:2].min() >= 1 - 1e-7 and np.abs(H @ weights).max() <= 1e-9
 
 
 def test_the_centred_direction_maximises_the_least_margin():
     rng = np.random.default_rng(0)
     H = np.array([0.0, 0.0, 1.0])[:, None] + 0.6 * rng.normal(size=(3, 12)) * np.array([[1], [1], [0]])
     H /= np.linalg.norm(H, axis=0)
-    y = centred_direction(H)
+    y, margin = centred_direction(H)
     best = float((y @ H).min())
+    assert margin == best and best > 0.1
     for _ in range(200):  # no random unit direction does better
         d = rng.normal(size=3)
         assert float((d / np.linalg.norm(d) @ H).min()) <= best + 1e-9
-    with pytest.raises(mcwcm.SolverError, match="not pointed"):
-        centred_direction(np.array([[1.0, -1.0], [0.0, 0.0]]))
+    # a cone with a line has no interior direction: not an error, the caller takes another route
+    assert centred_direction(np.array([[1.0, -1.0, 0.0], [0.0, 0.0, 1.0]])) == (None, 0.0)
 
 
 def test_the_residual_is_zero_inside_and_the_distance_outside():

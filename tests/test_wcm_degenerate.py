@@ -203,7 +203,8 @@ def test_whole_space_by_certificate_and_by_lp_agree(monkeypatch):
     G = _chimney().wrench_generators([0, 0, 0.9])
     by_certificate = cone_facets(G)
     assert not by_certificate.used_lp and by_certificate.lineality == 6 and len(by_certificate.inequalities) == 0
-    monkeypatch.setattr(cone, "positive_null_combination", lambda H: None)
+    certify = cone.positive_combination_depth  # the LP's split is still certified from the LP's weights
+    monkeypatch.setattr(cone, "positive_combination_depth", lambda H, start=None: 0.0 if start is None else certify(H, start))
     by_lp = cone_facets(G)
     assert by_lp.used_lp and by_lp.lineality == 6 and len(by_lp.inequalities) == 0
     # a subspace (two opposite point contacts: 5-D) takes the same two routes to the same answer
