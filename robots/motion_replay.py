@@ -3,41 +3,25 @@
 The page plays the run at its own speed: the robot as simulated (a frame every
 `simulation.FRAME_EVERY` steps), an arrow per surface in contact showing the force on the robot
 (`FORCE_SCALE` metres per newton, from the surface's origin), the simulated CoM path (blue) and
-the planned one (green), and the running phase's name on a card above the scene. meshcat is
-imported lazily, as in `playback`.
+the planned one (green); the bar above the view names the running phase and holds the time
+control (`playback.write_page`). meshcat is imported lazily, as in `playback`.
 """
 
 from __future__ import annotations
 
-import io
-
 import numpy as np
 
-from .playback import (
-    RobotDrawing,
-    _aim_camera,
-    _meshcat,
-    _pose,
-    blank_stage,
-    draw_scene,
-    frame_view,
-    page_viewer,
-    robot_points,
-    write_page,
-)
+from .playback import RobotDrawing, _meshcat, _pose, aim_view, blank_stage, draw_scene, padded, page_viewer, write_page
 
 #: Arrow length per newton of contact force, metres (the robot's weight is 0.9 m).
 FORCE_SCALE = 1e-3
 ARROW_RADIUS = 0.012
-#: The phase card: width and height in metres, and how far above the highest CoM it floats.
-CARD_SIZE = (1.6, 0.2)
-CARD_LIFT = 0.9
 _COLORS = {"force": 0xD62728, "com": 0x1F77B4, "planned": 0x2CA02C}
 #: How many of the motion's frames bound the robot when the camera is framed (every frame would
 #: cost a forward kinematics each; the motion is smooth between them).
 MOTION_SAMPLES = 40
-#: What each drawn thing is, for the page's caption (the card above the robot names the phase).
-MOTION_LEGEND = ("The card above the robot names the phase being played. Red arrows: each contact surface's "
+#: What each drawn thing is, for the page's caption (the bar above the view names the phase).
+MOTION_LEGEND = ("The bar above names the phase being played. Red arrows: each contact surface's "
                  "force (1 mm per N, from the surface's centre); blue line: the simulated CoM path; green line: "
                  "the planned one.")
 
@@ -60,22 +44,6 @@ def _arrow_pose(origin: np.ndarray, force: np.ndarray) -> np.ndarray:
     return T
 
 
-def _card(mg, text: str):
-    """A textured box showing `text` (rendered by matplotlib)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig = plt.figure(figsize=(8, 1))
-    fig.text(0.5, 0.5, text, ha="center", va="center", fontsize=20)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=64, facecolor="white")
-    plt.close(fig)
-    texture = mg.ImageTexture(image=mg.PngImage(buf.getvalue()))
-    return mg.Box([CARD_SIZE[0], CARD_SIZE[1], 0.002]), mg.MeshBasicMaterial(map=texture)
-
-
 def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, com_planned, camera_offset, fps: float) -> int:
     """Write the page; returns its size in bytes.
 
@@ -89,8 +57,9 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
         phase_names: The phases' names.
         com: Shape (T, 3): the simulated CoM path.
         com_planned: Shape (T, 3): the planned one.
-        camera_offset: Shape (3,): the direction the eye looks from; the distance frames the robot,
-            its contacts and both CoM paths over the whole motion.
+        camera_offset: Shape (3,): the direction the eye looks from (a scenario's `camera`), or
+            None: one from which no block hides the robot (`playback.aim_view`). The distance
+            frames the robot, its contacts and both CoM paths over the whole motion.
         fps: Frames per second of the motion (the page plays it in real time).
     """
     from meshcat.animation import Animation
@@ -106,33 +75,34 @@ def motion_page(path, scene, robot, frames, phase_of_frame, phase_names, com, co
                                                  mg.LineBasicMaterial(color=_COLORS["planned"], linewidth=2)))
         points = [np.asarray(com), np.asarray(com_planned)] + [np.array(list(o for o, _ in forces.values())).reshape(-1, 3)
                                                               for _, forces in frames]
+        sampled = [q for q, _ in frames[:: max(1, len(frames) // MOTION_SAMPLES)]]
+        sights = np.zeros((0, 3))
         if robot is not None:
-            points.append(robot_points(robot, [q for q, _ in frames[:: max(1, len(frames) // MOTION_SAMPLES)]]))
-        centre, offset = frame_view(np.vstack(points), camera_offset)
-        _aim_camera(vis, centre, offset)
-        # the cards face the camera (in the horizontal plane), above the motion: their +z face
-        # (the one whose texture reads left to right) towards the eye, x to the screen's right
-        view = -np.array([offset[0], offset[1], 0.0]) / np.linalg.norm(offset[:2])
-        up = np.array([0.0, 0.0, 1.0])
-        card_pose = _pose(np.column_stack([np.cross(view, up), up, -view]), centre + np.array([0.0, 0.0, CARD_LIFT]))
-        for k, name in enumerate(phase_names):
-            vis["phase"][str(k)].set_object(*_card(mg, name))
-            vis["phase"][str(k)].set_transform(card_pose)
+            sights = np.vstack([robot.frame_origins(q) for q in sampled])
+            points.append(padded(sights))
+        aim_view(vis, scene, np.vstack(points), sights, camera_offset)
         surfaces = sorted({s for _, forces in frames for s in forces})
         for s in surfaces:
             vis["forces"][s].set_object(mg.Cylinder(1.0, ARROW_RADIUS), mg.MeshLambertMaterial(color=_COLORS["force"]))
         drawing = None if robot is None else RobotDrawing(vis, robot)
         anim = Animation(default_framerate=fps)
-        for i, ((q, forces), k) in enumerate(zip(frames, phase_of_frame, strict=True)):
+        for i, ((q, forces), _) in enumerate(zip(frames, phase_of_frame, strict=True)):  # strict: a phase per frame
             with anim.at_frame(vis, i) as f:
                 if drawing is not None:
                     drawing.display(q, target=f)
-                for j in range(len(phase_names)):
-                    f["phase"][str(j)].set_property("visible", "boolean", bool(j == k))
                 for s in surfaces:
                     f["forces"][s].set_property("visible", "boolean", s in forces)
                     if s in forces:
                         f["forces"][s].set_transform(_arrow_pose(*forces[s]))
         if drawing is not None:
             drawing.display(frames[0][0])
-        return write_page(vis, anim, path, caption=MOTION_LEGEND)
+        return write_page(vis, anim, path, caption=MOTION_LEGEND, phases=motion_schedule(phase_of_frame, phase_names, fps))
+
+
+def motion_schedule(phase_of_frame, phase_names, fps: float) -> list[tuple[float, str]]:
+    """The motion page's phase card: ``[(start_s, text), ...]``, an entry where the phase changes."""
+    out, n = [], len(phase_names)
+    for i, k in enumerate(phase_of_frame):
+        if i == 0 or k != phase_of_frame[i - 1]:
+            out.append((i / fps, f"{phase_names[k]} (phase {k + 1} of {n})"))
+    return out

@@ -4,8 +4,11 @@ Per phase: the robot in its stance, the contacts with their friction pyramids, t
 CoM accelerations the phase allows at L̇ = 0.
 
 `replay_page(...)` writes a self-contained HTML page whose animation steps through the phases
-(each held `HOLD_S` seconds, then blended into the next); `live(...)` shows the same in a meshcat
-viewer (its own server on 127.0.0.1) and steps through the phases in place. meshcat is imported
+(each held `HOLD_S` seconds, then blended into the next): a bar above the 3-D view names the phase
+and holds the time control, a caption under it says what is drawn (`write_page`), and the camera
+looks from a direction no block of the scene hides the robot from (`aim_view`, `view`).
+`live(...)` shows the same in a meshcat viewer (its own server on 127.0.0.1, whose URL it logs)
+and steps through the phases in place. meshcat is imported
 here, lazily: `import mcwcm` and `import mcwcm.robots` do not need it.
 
 Frames: world frame, metres. The acceleration set is drawn with its origin at the CoM, scaled by
@@ -15,6 +18,8 @@ Frames: world frame, metres. The acceleration set is drawn with its origin at th
 from __future__ import annotations
 
 import contextlib
+import io
+import json
 
 import numpy as np
 
@@ -23,6 +28,7 @@ from mcwcm.exceptions import MissingDependency
 
 from .scenario import PhaseResult
 from .scene import Scene
+from .view import CAMERA_FOV_DEG, FRAME_FILL, clear_direction, frame_view  # noqa: F401  (CAMERA_FOV_DEG, FRAME_FILL: kept here for scripts)
 
 #: Seconds each phase is held in the page's animation, then seconds of blend into the next.
 HOLD_S = 2.0
@@ -35,16 +41,13 @@ ACCEL_BOUND = 15.0
 PYRAMID_LENGTH = 0.08
 #: The page's uniform background (RGB in [0, 1]).
 BACKGROUND = (1.0, 1.0, 1.0)
+#: The line between the 3-D view and the bar above it, and the caption below (RGB in [0, 1]).
+BAR_BORDER = (0.78, 0.78, 0.78)
 
-#: The direction the camera looks from, world frame (only its direction counts: the distance is
-#: chosen so that the robot and its contacts fill the view, see `frame_view`).
+#: The direction the camera looks from, world frame, when no block is in the way (only its
+#: direction counts: the distance is chosen so that the robot and its contacts fill the view, see
+#: `frame_view`; `view.clear_direction` turns away from it when a block would hide the robot).
 CAMERA_OFFSET = np.array([-1.2, -3.2, 0.9])
-
-#: meshcat's camera: three.js's perspective camera with a 75 degree vertical field of view (the
-#: page is wider than tall at 1280 x 800, so the height is what limits the view).
-CAMERA_FOV_DEG = 75.0
-#: The framed points' bounding sphere fills this share of the view's height (the box inside it leaves a margin).
-FRAME_FILL = 1.0
 #: The robot's meshes reach this far beyond its frames' origins (a forearm, a head), metres.
 LINK_PADDING = 0.15
 
@@ -136,11 +139,14 @@ class RobotDrawing:
 
 
 def _viewer():
-    """A meshcat viewer on its own server; meshcat's "open the visualizer" line goes to stderr."""
-    import sys
+    """A meshcat viewer on its own server, without meshcat's "You can open the visualizer" lines.
 
+    meshcat prints its URL for every viewer it starts; the pages' viewers serve nothing once the
+    page is written, so the line would only point at a server about to stop. `live`, whose viewer
+    does serve, logs its URL itself.
+    """
     meshcat, _, _ = _meshcat()
-    with contextlib.redirect_stdout(sys.stderr):
+    with contextlib.redirect_stdout(io.StringIO()):
         return meshcat.Visualizer()
 
 
@@ -163,23 +169,94 @@ def page_viewer():
         _close(vis)
 
 
-def write_page(vis, anim, path, caption: str | None = None) -> int:
+def write_page(vis, anim, path, caption: str | None = None, phases=None) -> int:
     """Play `anim` in the viewer, write its self-contained page to `path`; the size in bytes.
 
-    A caption, if given, is shown over the bottom of the page (plain text, escaped).
+    The page is a bar, the 3-D view, and the caption: the bar above the view holds the phase
+    card (the name of the phase being played) and the time control (play/pause, a slider through
+    the animation, the time); the caption, if given, is under the view (plain text, escaped).
+    Neither is over the view, so neither can hide the robot.
+
+    Args:
+        vis: The viewer, its scene drawn.
+        anim: The meshcat `Animation`.
+        path: Where to write the page.
+        caption: The text under the view, or None.
+        phases: ``[(start_s, text), ...]``, in time order: the card shows the last entry started
+            (None: no card).
     """
+    import html as markup
+
     vis.set_animation(anim, play=True, repetitions=1000)
     html = vis.static_html()
+    schedule = [[float(t), str(text)] for t, text in (phases or [])]
+    first = markup.escape(schedule[0][1]) if schedule else ""
+    border = "rgb({:.0f}, {:.0f}, {:.0f})".format(*(255 * np.array(BAR_BORDER)))
+    parts = [_PAGE_STYLE.replace("BORDER", border), _BAR.format(card=first)]
     if caption:
-        import html as markup
-
-        box = ('<div id="mcwcm-caption" style="position:fixed;left:8px;right:8px;bottom:8px;padding:6px 10px;'
-               'background:rgba(255,255,255,0.85);font:13px sans-serif;color:#222;pointer-events:none">'
-               f"{markup.escape(caption)}</div>")
-        html = html.replace("</body>", box + "</body>", 1) if "</body>" in html else html + box
+        parts.append(f'<div id="mcwcm-caption">{markup.escape(caption)}</div>')
+    parts.append(_PAGE_SCRIPT.replace("SCHEDULE", json.dumps(schedule).replace("</", "<\\/")))
+    html = html.replace("</body>", "".join(parts) + "</body>", 1) if "</body>" in html else html + "".join(parts)
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(html)
     return len(html.encode("utf-8"))
+
+
+#: The page's layout: the bar, then meshcat's pane (its canvas sized to the pane, not the window),
+#: then the caption. meshcat's "Open Controls" sits fixed at the top right, over the bar's end.
+_PAGE_STYLE = """<style>
+html, body { height: 100%; margin: 0; }
+body { display: flex; flex-direction: column; font: 13px sans-serif; color: #222; background: #fff; }
+#meshcat-pane { flex: 1 1 auto; min-height: 0; width: 100vw; height: auto !important; overflow: hidden; }
+#mcwcm-bar { order: -1; flex: none; display: flex; flex-wrap: wrap; align-items: center; gap: 4px 12px;
+             padding: 5px 262px 5px 8px; background: #f3f3f3; border-bottom: 1px solid BORDER; }
+#mcwcm-phase { font-weight: bold; }
+#mcwcm-controls { display: flex; align-items: center; gap: 8px; flex: 1 1 320px; }
+#mcwcm-time { flex: 1 1 auto; max-width: 520px; }
+#mcwcm-clock { font-variant-numeric: tabular-nums; white-space: nowrap; }
+#mcwcm-caption { order: 1; flex: none; padding: 5px 10px; background: #f3f3f3; border-top: 1px solid BORDER; }
+</style>"""
+_BAR = ('<div id="mcwcm-bar"><span id="mcwcm-phase">{card}</span><span id="mcwcm-controls">'
+        '<button id="mcwcm-play" type="button">pause</button>'
+        '<input id="mcwcm-time" type="range" min="0" max="0" step="0.01" value="0" aria-label="time">'
+        '<span id="mcwcm-clock"></span></span></div>')
+#: Drives the card and the time control from meshcat's animator (`viewer.animator`: its actions'
+#: time, `play`, `pause`, `seek`); the animation keeps playing on its own.
+_PAGE_SCRIPT = """<script>
+(function () {
+  var schedule = SCHEDULE;
+  var pane = document.getElementById("meshcat-pane");
+  if (viewer.set_3d_pane_size) {  // meshcat 0.3 sizes the canvas to the window's height: to the pane's here
+    var resize = viewer.set_3d_pane_size.bind(viewer);
+    viewer.set_3d_pane_size = function (w, h) {
+      resize(w === undefined ? pane.clientWidth : w, h === undefined ? pane.clientHeight : h);
+    };
+    viewer.set_3d_pane_size();
+  }
+  var animator = viewer.animator, slider = document.getElementById("mcwcm-time"),
+      button = document.getElementById("mcwcm-play"), clock = document.getElementById("mcwcm-clock"),
+      card = document.getElementById("mcwcm-phase"), held = false;
+  function now() {
+    return animator.actions.reduce(function (m, a) { return Math.max(m, a.time); }, 0);
+  }
+  function update() {
+    var t = now(), text = "";
+    // the last entry started (1e-9 s: a phase's start reached through a frame count's rounding)
+    for (var i = 0; i < schedule.length && schedule[i][0] <= t + 1e-9; i++) { text = schedule[i][1]; }
+    slider.max = animator.duration;
+    if (!held) { slider.value = t; }
+    clock.textContent = t.toFixed(1) + " / " + animator.duration.toFixed(1) + " s";
+    if (card.textContent !== text) { card.textContent = text; }
+    button.textContent = animator.playing ? "pause" : "play";
+  }
+  button.onclick = function () { if (animator.playing) { animator.pause(); } else { animator.play(); } update(); };
+  slider.oninput = function () { animator.seek(parseFloat(slider.value)); update(); };
+  slider.onpointerdown = function () { held = true; };
+  window.addEventListener("pointerup", function () { held = false; });
+  function show() { update(); requestAnimationFrame(show); }
+  show();
+})();
+</script>"""
 
 
 def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot, camera_offset=None) -> RobotDrawing | None:
@@ -192,10 +269,36 @@ def _setup(vis, scene: Scene | None, results: list[PhaseResult], robot, camera_o
     corners = ACCEL_SCALE * ACCEL_BOUND * np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
     points = [c.position for r in results for c in r.contact_set] + [r.stance.com + k for r in results for k in corners]
     stance_robot = results[0].stance.robot if robot is None else robot
-    points = np.vstack([np.array(points), robot_points(stance_robot, [r.stance.q for r in results])])
-    target, offset = frame_view(points, CAMERA_OFFSET if camera_offset is None else camera_offset)
-    _aim_camera(vis, target, offset)
+    sights = np.vstack([stance_robot.frame_origins(r.stance.q) for r in results])
+    aim_view(vis, scene, np.vstack([np.array(points), padded(sights)]), sights, camera_offset)
     return None if robot is None else RobotDrawing(vis, robot)
+
+
+def aim_view(vis, scene: Scene | None, framed, sights, camera_offset=None) -> np.ndarray:
+    """Aim the page's camera to frame `framed`; returns the direction it looks from (unit, Shape (3,)).
+
+    Args:
+        vis: The viewer.
+        scene: The scene drawn (its blocks may stand in the way), or None.
+        framed: Shape (k, 3), world frame: what the view frames (`frame_view`).
+        sights: Shape (n, 3), world frame: the robot's frames' origins, which no block may hide.
+        camera_offset: Shape (3,): look from this direction whatever is in the way (a scenario's
+            `camera`); None: the direction `view.clear_direction` finds, CAMERA_OFFSET when no
+            block hides the robot from it.
+    """
+    if camera_offset is None:
+        direction = clear_direction(() if scene is None else scene.blocks, sights, framed, CAMERA_OFFSET)
+    else:
+        direction = np.asarray(camera_offset, dtype=float) / np.linalg.norm(camera_offset)
+    target, offset = frame_view(framed, direction)
+    _aim_camera(vis, target, offset)
+    return direction
+
+
+def padded(points, padding: float = LINK_PADDING) -> np.ndarray:
+    """The points and each repeated at +-padding along the world axes: Shape (7 n, 3), the originals first."""
+    P = np.asarray(points, dtype=float)
+    return np.vstack([P] + [P + padding * s * e for e in np.eye(3) for s in (-1.0, 1.0)])
 
 
 def robot_points(robot, qs, padding: float = LINK_PADDING) -> np.ndarray:
@@ -204,26 +307,18 @@ def robot_points(robot, qs, padding: float = LINK_PADDING) -> np.ndarray:
     Each origin is repeated at +-padding along the world axes, so that the meshes around a frame
     (a forearm, a head) are inside the points' bounding box.
     """
-    P = np.vstack([robot.frame_origins(q) for q in qs])
-    return np.vstack([P] + [P + padding * s * e for e in np.eye(3) for s in (-1.0, 1.0)])
+    return padded(np.vstack([robot.frame_origins(q) for q in qs]), padding)
 
 
-def frame_view(points, direction) -> tuple[np.ndarray, np.ndarray]:
-    """(target, offset): where the camera looks and its eye relative to that, to frame `points`.
-
-    The target is the centre of the points' bounding box; the eye looks from `direction` at the
-    distance where the box's bounding sphere fills FRAME_FILL of the view's height.
-
-    Args:
-        points: Shape (n, 3), world frame, metres.
-        direction: Shape (3,): where the eye is, seen from the target (any length).
-    """
-    P = np.asarray(points, dtype=float)
-    lo, hi = P.min(axis=0), P.max(axis=0)
-    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.1)
-    d = np.asarray(direction, dtype=float)
-    distance = radius / (FRAME_FILL * np.sin(np.radians(CAMERA_FOV_DEG) / 2.0))
-    return 0.5 * (lo + hi), distance * d / np.linalg.norm(d)
+def stance_schedule(results: list[PhaseResult]) -> list[tuple[float, str]]:
+    """The stance page's phase card: ``[(start_s, text), ...]``, each phase held, then its blend."""
+    period, n = HOLD_S + BLEND_S, len(results)
+    out = []
+    for i, r in enumerate(results):
+        out.append((period * i, f"{r.phase.name} (phase {i + 1} of {n})"))
+        if i + 1 < n:
+            out.append((period * i + HOLD_S, f"phase {i + 1} to {i + 2} of {n}"))
+    return out
 
 
 def stance_caption(results: list[PhaseResult]) -> str:
@@ -257,8 +352,9 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
         scene: The scene, or None to leave its blocks out.
         results: The phases, solved and analysed.
         robot: The robot to draw (its visual meshes), or None for the scene and markers only.
-        camera_offset: Shape (3,): the direction the eye looks from (default CAMERA_OFFSET); the
-            distance frames the robot and its contacts in every phase.
+        camera_offset: Shape (3,): the direction the eye looks from (a scenario's `camera`); None:
+            one from which no block of the scene hides the robot (`aim_view`). The distance
+            frames the robot and its contacts in every phase.
     """
     from meshcat.animation import Animation
 
@@ -278,7 +374,7 @@ def replay_page(path, scene: Scene | None, results: list[PhaseResult], robot=Non
             drawing.display(results[0].stance.q)
         for j in range(1, len(results)):
             vis["phases"][str(j)].set_property("visible", False)
-        return write_page(vis, anim, path, caption=stance_caption(results))
+        return write_page(vis, anim, path, caption=stance_caption(results), phases=stance_schedule(results))
 
 
 def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: float = HOLD_S, cycles: int | None = 1,
@@ -291,7 +387,7 @@ def live(scene: Scene, results: list[PhaseResult], robot, seconds_per_phase: flo
         robot: The robot (its visual meshes are drawn if it has them).
         seconds_per_phase: How long each phase is shown.
         cycles: How many times to step through the phases; None: until interrupted (Ctrl-C).
-        camera_offset: Shape (3,): the eye relative to the phases' mean CoM.
+        camera_offset: Shape (3,): the direction the eye looks from, or None (as `replay_page`).
         log: Where the viewer's URL and the phase names go.
 
     Returns:

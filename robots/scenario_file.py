@@ -8,7 +8,8 @@ unknown scene surface or robot surface lists the names that exist. Format::
     name: box-step                       # how reports and output files name it
     summary: stepping up onto a box      # optional, one line
     mu: 0.8                              # friction of every surface (a surface may give its own)
-    camera: [-1.2, -3.2, 0.9]            # optional: the direction replay pages look from
+    camera: [-1.2, -3.2, 0.9]            # optional: the direction replay pages look from (default:
+                                         # one from which no block hides the robot)
     blocks:
       - name: ground
         center: [0, 0, -0.1]             # world frame, metres
@@ -55,7 +56,8 @@ MAX_LIMIT_MARGIN = 0.2
 CONTACT_KEYS = {"surface", "on", "at", "heading", "mu"}
 FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
 
-#: The direction replay pages look from when a file gives none (as `playback.CAMERA_OFFSET`).
+#: The direction replay pages prefer when a file gives no `camera` (as `playback.CAMERA_OFFSET`):
+#: they look from it unless a block would hide the robot (`view.clear_direction`).
 DEFAULT_CAMERA = (-1.2, -3.2, 0.9)
 #: The most phases and blocks a file may have: a scenario is a handful of each.
 MAX_PHASES = 32
@@ -98,7 +100,9 @@ def _scenario(doc: object, source: str) -> Scenario:
     _keys(doc, TOP_KEYS, "the top level", required={"name", "blocks", "phases"})
     name = _text(doc["name"], "name")
     mu = positive_number(doc.get("mu", 0.8), "mu", ConfigError)
-    camera = tuple(real_array(doc.get("camera", DEFAULT_CAMERA), (3,), "camera", ConfigError).tolist())
+    camera = None if "camera" not in doc else tuple(real_array(doc["camera"], (3,), "camera", ConfigError).tolist())
+    if camera is not None and not any(camera):
+        raise ConfigError(f"camera must be a non-zero direction, got {show(list(camera))}")
     blocks, surfaces = _blocks(doc["blocks"], mu)
     scene = Scene(name, blocks, surfaces)
     known = sorted(s.name for s in surfaces)

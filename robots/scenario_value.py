@@ -23,7 +23,8 @@ class Scenario:
         scene: Builds the scene (blocks and their contact surfaces).
         phases: Builds the contact phases, in order (placements, CoM targets, postures).
         camera_offset: Shape (3,), world frame: the direction replay pages look from (the distance
-            frames the robot, see `playback.frame_view`).
+            frames the robot, see `playback.frame_view`); None: a direction from which no block
+            of the scene hides the robot (`view.clear_direction`).
         table: Formats the scenario's report (`report.run_scenario`) as text.
         phase_extras: ``(robot, result, spacing_search) -> dict`` of analysis added to each phase's
             record, or None.
@@ -36,7 +37,7 @@ class Scenario:
     summary: str
     scene: Callable[[], Scene]
     phases: Callable[[], list[ScenarioPhase]]
-    camera_offset: tuple[float, float, float]
+    camera_offset: tuple[float, float, float] | None
     table: Callable[[dict], str]
     phase_extras: Callable[[object, PhaseResult, bool], dict] | None = None
     report_fields: dict = field(default_factory=dict)

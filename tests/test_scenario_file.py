@@ -67,6 +67,7 @@ def _with(path: str, value):
         (_with("phases.0.colour", "red"), "phases[0] has an unknown key 'colour'"),
         (_with("phases", []), "phases must be a non-empty list"),
         (_with("camera", [1, 2]), "camera must have shape (3,)"),
+        (_with("camera", [0, 0, 0]), "camera must be a non-zero direction, got [0.0, 0.0, 0.0]"),
         ({"blocks": [], "phases": []}, "the top level needs 'name'"),
     ],
 )
@@ -74,6 +75,12 @@ def test_bad_scenario_files_name_the_field(doc, message):
     with pytest.raises(mcwcm.ConfigError) as err:
         scenario_from_document(doc)
     assert message in str(err.value) and "\n" not in str(err.value), str(err.value)
+
+
+def test_a_file_without_a_camera_leaves_the_pages_to_choose_one():
+    """No `camera` key: None, which the replay pages read as "a direction no block hides the robot from"."""
+    assert scenario_from_document(GOOD).camera_offset is None
+    assert scenario_from_document(_with("camera", [0, 1, 2])).camera_offset == (0.0, 1.0, 2.0)
 
 
 def test_a_bad_scenario_file_through_the_cli_is_one_line_and_status_2(tmp_path):
