@@ -295,12 +295,22 @@ def test_run_refuses_a_phase_duration_out_of_range(capsys):
 
 
 @pytest.mark.slow
-def test_run_of_a_scenario_file_names_its_files_after_the_scenario(tmp_path):
-    """`mcwcm run FILE.yaml --out DIR` once crashed: it named the files after the file's path."""
+def test_run_of_a_scenario_file_names_its_files_after_the_scenario(tmp_path, capfd):
+    """`mcwcm run FILE.yaml --out DIR` once crashed: it named the files after the file's path. Its
+    table names the controller and shows the torque ratios; no meshcat URL is printed (the page's
+    server stops once the page is written)."""
     path = Path(__file__).resolve().parents[1] / "examples" / "scenarios" / "wall_top.yaml"
     status = cli.main(["run", str(path), "--reference", "direct", "--phase-duration", "1", "--out", str(tmp_path),
                        "--json", str(tmp_path / "run.json"), "--save-experiment", str(tmp_path / "experiment.yaml")])
     report = json.loads((tmp_path / "run.json").read_text())
+    out, err = capfd.readouterr()
+    assert "visualizer" not in out + err and "127.0.0.1" not in out + err
+    table = out[out.index("wall-top-file in pinocchio"):].splitlines()
+    assert table[0] == "wall-top-file in pinocchio: tracking controller (wcm contacts), direct reference, motors not limited"
+    for p, row in zip(report["phases"], table[3:], strict=False):
+        assert row.startswith(p["name"][:52]) and row.endswith(f"{p['torque_ratio_max']:.2f}{'!' if p['torque_ratio_max'] > 1 else ' '} "
+                                                              f"{p['torque_joint']}"), row
+    assert any(line.startswith("torques: ") for line in table)
     files = report["files"]
     assert status in (0, 1) and sorted(Path(f).name for f in files.values()) == sorted(p.name for p in tmp_path.glob("*-pinocchio-*"))
     assert all(Path(f).exists() and Path(f).parent == tmp_path for f in files.values())

@@ -63,10 +63,37 @@ def _mark_phases(axes, durations, phase_names) -> None:
         axes[0].annotate(name.split(":")[0], ((s + e) / 2, 1.02), xycoords=("data", "axes fraction"), ha="center", fontsize=8)
 
 
+#: The WCM-margin panel's note when no phase has a row: the margin of any wrench is +inf there.
+NO_ROWS_NOTE = ("no WCM rows in any phase: the contacts allow any wrench (any CoM acceleration and any moment),\n"
+                "so every commanded wrench is inside and its margin is +inf (not drawn)")
+
+
+def _note_margins(ax, runs) -> None:
+    """Say on the WCM-margin panel why it is empty where it is: phases whose WCM has no rows.
+
+    A WCM with no rows (k = 0) is the whole wrench space: the logged margin is +inf, which the
+    panel cannot draw. With no row in any phase the panel says so in the middle; otherwise each
+    row-less phase is labelled "any wrench" over its span.
+    """
+    first = runs[0]
+    rows = [w.k for w in first.problem.wcms]
+    if not any(rows):
+        ax.text(0.5, 0.7, NO_ROWS_NOTE, transform=ax.transAxes, ha="center", va="center", fontsize=8,
+                bbox={"facecolor": "white", "edgecolor": "0.7"})
+        return
+    ends = np.cumsum(first.plan.durations)
+    starts = ends - np.asarray(first.plan.durations)
+    for s, e, k in zip(starts, ends, rows, strict=True):
+        if k == 0:
+            ax.text((s + e) / 2, 0.5, "any wrench:\nno WCM rows", transform=ax.get_xaxis_transform(), ha="center",
+                    va="center", fontsize=8, color="0.3")
+
+
 def plot_runs(runs, path, title: str = "") -> None:
     """Closed-loop runs of one scenario on one page: CoM tracking, margins, torque ratios, slip.
 
-    The slip panel is drawn when a run has slip (MuJoCo; a welded contact cannot slip).
+    The slip panel is drawn when a run has slip (MuJoCo; a welded contact cannot slip). The time
+    axis spans the whole plan; the WCM-margin panel says where no WCM row applies (`_note_margins`).
 
     Args:
         runs: `closed_loop.ClosedLoopRun` objects of the same plan (each drawn in its colour).
@@ -102,6 +129,8 @@ def plot_runs(runs, path, title: str = "") -> None:
     axes[0].legend(loc="upper right", fontsize=8)
     first = runs[0]
     _mark_phases(axes, first.plan.durations, first.log.phase_names)
+    _note_margins(axes[1], runs)
+    axes[-1].set_xlim(0.0, float(np.sum(first.plan.durations)))  # the whole plan, where a run stopped early too
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
