@@ -24,7 +24,7 @@ from mcwcm.controllers.control.rehearsal import (  # noqa: E402
 )
 from mcwcm.controllers.control.rehearsal.knot_postures import BLEND_START  # noqa: E402
 from mcwcm.controllers.control.rehearsal.scene_clearance import NEIGHBOUR_DEPTH  # noqa: E402
-from mcwcm.controllers.control.rehearsal.swing_path import LAND_START, LIFT, RISE_END  # noqa: E402
+from mcwcm.controllers.control.rehearsal.swing_path import LAND_END, LAND_START, LIFT, RISE_END, way_out  # noqa: E402
 from mcwcm.robots.scenarios import scenario  # noqa: E402
 
 RNG = np.random.default_rng(7)
@@ -46,10 +46,10 @@ def test_a_swing_path_starts_and_lands_at_rest_through_its_via_points(seed):
     rng = np.random.default_rng(seed)
     path = _path(rng, leaving=seed % 2 == 0)
     p0, p1, p2, p3 = path.via
-    for s, point in ((0.0, p0), (RISE_END, p1), (LAND_START, p2), (1.0, p3)):
+    for s, point in ((0.0, p0), (RISE_END, p1), (LAND_START, p2), (LAND_END, p3), (1.0, p3)):
         pose = path.at(s)
         np.testing.assert_allclose(pose.position, point, atol=1e-12)
-        np.testing.assert_allclose(pose.velocity[:3], 0.0, atol=1e-12)  # at rest at every via point
+        np.testing.assert_allclose(pose.velocity[:3], 0.0, atol=1e-12)  # at rest at every via point, and held on p3
     np.testing.assert_allclose(path.at(0.0).rotation, path.start_rotation, atol=1e-12)
     np.testing.assert_allclose(path.at(LAND_START).rotation, path.target_rotation, atol=1e-9)
     np.testing.assert_allclose(path.at(1.0).velocity, 0.0, atol=1e-12)
@@ -85,6 +85,45 @@ def test_a_path_already_far_out_does_not_rise_and_one_leaving_a_surface_lifts_of
     np.testing.assert_allclose(low.via[1], [0.0, 0.0, 0.12])  # lifted LIFT off the surface it leaves, and so above LIFT
     side = SwingPath.between((np.eye(3), np.zeros(3)), target, [0.0, 0.0, 1.0], 3.0, leaving=[-1.0, 0.0, 0.0])
     np.testing.assert_allclose(side.via[1], [-LIFT, 0.0, LIFT])  # off the wall it leaves, then up to LIFT above the floor
+
+
+def _rail():
+    """The top of a rail 8 cm wide (y from -0.51 to -0.43), 1 m up, tilted a little about x."""
+    from mcwcm.robots.scene import Block, SceneSurface
+
+    c, s = np.cos(0.1), np.sin(0.1)
+    block = Block("rail", np.array([0.3, -0.47, 0.97]), np.array([[1, 0, 0], [0, c, -s], [0, s, c]]), np.array([1.6, 0.08, 0.06]))
+    return SceneSurface("rail.top", block, "+z", 0.8)
+
+
+@pytest.mark.parametrize("y", [-0.40, -0.47, -0.53, -0.30, -0.20, -0.75])
+def test_a_hand_under_its_target_leaves_the_footprint_before_it_rises(y):
+    """A hand hanging below a narrow rail (within `reach` of its top's rectangle, behind its plane)
+    moves out in the plane, by the shorter way, to `reach` beyond the rectangle, then rises: no
+    point of the leave-and-rise legs is under the top; beyond `reach` the path is the plain one."""
+    face, reach = _rail(), 0.16
+    t, b, n = face.rotation.T
+    start = (np.eye(3), np.array([0.1, y, 0.73]))
+    target = (np.eye(3), face.point(-0.15, 0.0))
+    path = SwingPath.between(start, target, n, 3.0, face=face, reach=reach)
+    d = start[1] - face.center
+    under = abs(b @ d) < 0.04 + reach and abs(t @ d) < 0.8 + reach
+    assert len(path.via) == (5 if under else 4)
+    if not under:
+        assert way_out(face, start[1], reach) is None
+        return
+    out = path.via[1]
+    np.testing.assert_allclose(n @ (out - face.center), n @ d, atol=1e-12)  # in the face's plane
+    assert abs(abs(b @ (out - face.center)) - (0.04 + reach)) < 1e-12  # the shorter way: across the rail
+    assert np.sign(b @ (out - face.center)) == np.sign(b @ d)
+    for s in np.linspace(0.5 * RISE_END, RISE_END, 41):  # from there on, never under the top
+        e = path.at(s).position - face.center
+        assert abs(b @ e) >= 0.04 + reach - 1e-9 or n @ e >= 0.0
+    for s, point in ((0.0, path.via[0]), (0.5 * RISE_END, out), (RISE_END, path.via[2]), (LAND_END, path.via[4])):
+        np.testing.assert_allclose(path.at(s).position, point, atol=1e-12)
+        np.testing.assert_allclose(path.at(s).velocity[:3], 0.0, atol=1e-12)
+    assert n @ (path.via[2] - target[1]) >= LIFT - 1e-12
+    assert way_out(face, face.center + 0.01 * n, reach) is None  # above the plane: nothing to leave
 
 
 @pytest.fixture(scope="module")

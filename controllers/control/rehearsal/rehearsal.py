@@ -35,6 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from mcwcm.exceptions import SolverError
+from mcwcm.robots.mesh_vertices import mesh_vertices
+from mcwcm.robots.stance_problem import carried_joints
 
 from ...solvers import INFINITY, Problem, active_set_solve
 from ..acceleration_problem import cost_and_constraints
@@ -166,7 +168,7 @@ def rehearse(robot, scene, stances, plan, postures: KnotPostures, settings: Rehe
                 arrivals += _arrivals(pin, robot, q, phase, paths)
             phase = k
             targets = {s: robot.frame_placement(stances[k].q, s) for s in guide.contacts[k]}
-            paths = _swing_paths(pin, robot, guide, stances, k, q, float(plan.durations[k]))
+            paths = _swing_paths(pin, robot, guide, stances, k, q, float(plan.durations[k]), cfg.clearance)
             clearance.set_phase(sorted({carriers[s] for s in guide.contacts[k]}), sorted({carriers[s] for s in paths}))
         s_phase = (t - starts[k]) / (starts[k + 1] - starts[k])
         landing = s_phase > LAND_START
@@ -210,14 +212,30 @@ def _reference(plan, postures: KnotPostures, paths: dict, contacts, targets: dic
                      targets)
 
 
-def _swing_paths(pin, robot, guide, stances, k: int, q: np.ndarray, duration: float) -> dict:
-    """Phase k's `SwingPath` per swinging surface, from where it is at q."""
+def _swing_paths(pin, robot, guide, stances, k: int, q: np.ndarray, duration: float, clearance: float) -> dict:
+    """Phase k's `SwingPath` per swinging surface, from where it is at q (`clearance`: metres the links keep out)."""
     paths = {}
     for s in guide.swing_surfaces(k):
         left = guide.normals[k - 1].get(s) if k > 0 else None
-        paths[s] = SwingPath.between(_placement(pin, robot, q, s), robot.frame_placement(stances[k + 1].q, s),
-                                     guide.normals[k + 1][s], duration, left)
+        face = next(t.scene_surface for t in stances[k + 1].targets if t.surface.name == s)
+        start = _placement(pin, robot, q, s)
+        reach = _reach(robot, s, start[1], face.normal) + clearance  # on the kinematics `_placement` left at q
+        paths[s] = SwingPath.between(start, robot.frame_placement(stances[k + 1].q, s), guide.normals[k + 1][s], duration,
+                                     left, face=face, reach=reach)
     return paths
+
+
+def _reach(robot, surface: str, origin: np.ndarray, normal: np.ndarray) -> float:
+    """How far the link carrying `surface` (and what it carries) extends from `origin` across `normal`, metres.
+
+    Its mesh vertices where the robot's data last put them (`_placement` updated the kinematics).
+    """
+    model = robot.model
+    joint = int(model.frames[robot.frame_id(surface)].parentJoint)
+    points, owner = mesh_vertices(robot).world(robot.data)
+    mine = points[np.isin(owner, sorted({joint} | carried_joints(model, [joint])))] - origin
+    across = mine - np.outer(mine @ normal, normal)
+    return float(np.linalg.norm(across, axis=1).max(initial=0.0))
 
 
 def _placement(pin, robot, q: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray]:

@@ -13,8 +13,16 @@ frame:
 
 and the target p3 itself. Each leg is a straight minimum-jerk segment, at rest at both ends:
 p0 -> p1 (leave and rise) on phase fraction [0, RISE_END], p1 -> p2 (across) on [RISE_END,
-LAND_START], p2 -> p3 (land, along the target's normal) on [LAND_START, 1]. The orientation turns from
-the start's to the target's on [0, LAND_START] (R0 Exp(σ log(R0ᵀ R3))), so that it lands square.
+LAND_START], p2 -> p3 (land, along the target's normal) on [LAND_START, LAND_END], then p3 held to
+the phase's end, so that the limb's tracking lag has settled when the contact is made. The
+orientation turns from the start's to the target's on [0, LAND_START] (R0 Exp(σ log(R0ᵀ R3))), so
+that it lands square.
+
+A surface that starts *under* its target's face (behind its plane, and nearer its rectangle than
+the swinging link's own reach in that plane: a hand hanging below the narrow rail it is to grip)
+cannot rise straight: the link would rise into the block. Its path first moves it out of the
+face's footprint by that reach, in the face's plane, the shorter way out (the via point p0'), and
+rises from there: p0 -> p0' on [0, RISE_END / 2], p0' -> p1 on [RISE_END / 2, RISE_END].
 """
 
 from __future__ import annotations
@@ -31,9 +39,16 @@ LIFT = 0.10
 #: Phase fraction by which the surface has left and risen (p1). The first half of the phase:
 #: the CoM plan moves the body towards the next stance meanwhile, so the reach across comes late.
 RISE_END = 0.5
-#: Phase fraction at which it is above its target (p2) and starts to land: 15 % of the phase, 0.45 s
-#: for the 0.1 m at 3 s phases.
-LAND_START = 0.85
+#: Phase fraction at which it is above its target (p2) and starts to land: 0.45 s for the 0.1 m at
+#: 3 s phases.
+LAND_START = 0.8
+#: Phase fraction by which it is on its target, held there to the end: the last 0.15 s of a 3 s
+#: phase, about one and a half time constants of the swing task's PD (Kp 100, Kd 20). Landing at
+#: the phase's end itself, a hand slowed by its forearm's clearance rows arrived 15 mm short.
+LAND_END = 0.95
+#: The phase fractions of the via points, without and with the way out from under the target.
+FRACTIONS = (0.0, RISE_END, LAND_START, LAND_END)
+FRACTIONS_FROM_UNDER = (0.0, 0.5 * RISE_END, RISE_END, LAND_START, LAND_END)
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,9 +56,11 @@ class SwingPath:
     """One surface's path through a phase (see the module docstring).
 
     Attributes:
-        start_rotation: Shape (3, 3), R0. via: Shape (4, 3): p0 ... p3 (p3 the target).
+        start_rotation: Shape (3, 3), R0. via: Shape (4, 3): p0 ... p3 (p3 the target), or
+            Shape (5, 3) with p0' after p0 when it starts under its target.
         target_rotation: Shape (3, 3), R3. normal: Shape (3,): the target's outward unit normal.
         duration: The phase's seconds.
+        fractions: The phase fraction at each via point (`FRACTIONS` or `FRACTIONS_FROM_UNDER`).
     """
 
     start_rotation: np.ndarray
@@ -51,9 +68,11 @@ class SwingPath:
     target_rotation: np.ndarray
     normal: np.ndarray
     duration: float
+    fractions: tuple = FRACTIONS
 
     @classmethod
-    def between(cls, start, target, normal, duration: float, leaving=None, lift: float = LIFT) -> SwingPath:
+    def between(cls, start, target, normal, duration: float, leaving=None, lift: float = LIFT, face=None,
+                reach: float = 0.0) -> SwingPath:
         """The path from `start` to `target`.
 
         Args:
@@ -63,20 +82,30 @@ class SwingPath:
             duration: Seconds, > 0.
             leaving: Shape (3,) or None: the outward normal of the surface it leaves.
             lift: `LIFT`, metres.
+            face: The target's scene surface (`SceneSurface`: its plane and rectangle), or None:
+                with it, a start under the face first leaves its footprint (module docstring).
+            reach: Metres: how far the swinging link (and what it carries) extends from the
+                surface's origin in the face's plane, clearance included.
         """
         (R0, p0), (R3, p3) = start, target
         n = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
         p1 = np.asarray(p0, dtype=float) if leaving is None else p0 + lift * np.asarray(leaving, dtype=float) / np.linalg.norm(leaving)
+        out = None if face is None else way_out(face, p1, reach)
+        if out is not None:
+            p1 = out
         p1 = p1 + n * max(lift - float(n @ (p1 - p3)), 0.0)
-        return cls(np.asarray(R0), np.array([p0, p1, p3 + lift * n, p3]), np.asarray(R3), n, float(duration))
+        via = [p0, p1, p3 + lift * n, p3] if out is None else [p0, out, p1, p3 + lift * n, p3]
+        return cls(np.asarray(R0), np.array(via), np.asarray(R3), n, float(duration),
+                   FRACTIONS if out is None else FRACTIONS_FROM_UNDER)
 
     def at(self, s: float) -> FrameReference:
         """The pose at phase fraction s (clipped to [0, 1])."""
         import pinocchio as pin
 
-        s = min(max(s, 0.0), 1.0)
-        leg = 0 if s <= RISE_END else (1 if s <= LAND_START else 2)
-        u0, u1 = ((0.0, RISE_END), (RISE_END, LAND_START), (LAND_START, 1.0))[leg]
+        f = self.fractions
+        s = min(max(s, 0.0), f[-1])
+        leg = min(int(np.searchsorted(f, s, side="left")) - 1, len(f) - 2) if s > 0 else 0
+        u0, u1 = f[leg], f[leg + 1]
         a, b = self.via[leg], self.via[leg + 1]
         sig, dsig, ddsig = minimum_jerk((s - u0) / (u1 - u0), (u1 - u0) * self.duration)
         w = pin.log3(self.start_rotation.T @ self.target_rotation)
@@ -84,3 +113,24 @@ class SwingPath:
         axis = self.start_rotation @ w  # the turn's axis in the world frame (fixed: a turn about one axis)
         return FrameReference(self.start_rotation @ pin.exp3(rs * w), a + (b - a) * sig,
                               np.concatenate([(b - a) * dsig, axis * drs]), np.concatenate([(b - a) * ddsig, axis * ddrs]))
+
+
+def way_out(face, point: np.ndarray, reach: float) -> np.ndarray | None:
+    """Where `point` leaves the footprint of `face` the shorter way, in the face's plane; None if it is not under it.
+
+    Under: behind the face's plane and within `reach` of its rectangle (tangent and bitangent
+    coordinates from its centre). The answer is `reach` outside the rectangle's nearer side, at the
+    point's own distance from the plane.
+    """
+    t, b, n = face.rotation.T
+    d = np.asarray(point, dtype=float) - face.center
+    if float(n @ d) >= 0.0:
+        return None
+    half = np.array(face.extent) / 2.0 + reach
+    uv = np.array([t @ d, b @ d])
+    if np.any(np.abs(uv) >= half):
+        return None
+    axis = int(np.argmin(half - np.abs(uv)))
+    moved = uv.copy()
+    moved[axis] = np.copysign(half[axis], uv[axis] if uv[axis] != 0.0 else 1.0)
+    return point + (moved[0] - uv[0]) * t + (moved[1] - uv[1]) * b
