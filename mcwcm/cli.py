@@ -1,8 +1,9 @@
 """The ``mcwcm`` command: ``analyze``, ``demo``, ``scenario``, ``plan``, ``check``, ``run``, ``robustness`` and ``bench``.
 
 Bad input prints one line, ``error: <what, naming the field>``, on stderr and exits with status 2;
-no traceback. A solver failure exits with status 3. Status 1: `mcwcm run`'s run fell or stopped, `check` found a
-fault, or a margin of `scenario` or `plan` is on the edge (`mcwcm.margins`).
+no traceback. A solver failure exits with status 3. Status 1: `mcwcm run`'s run fell, stopped or made
+a contact off its target, `check` found a fault, or a margin of `scenario` or `plan` is on the edge
+(`mcwcm.margins`).
 """
 
 from __future__ import annotations
@@ -287,7 +288,7 @@ def _run(args) -> int:
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))
     print(run_table(report))
-    return 0 if result.completed and not result.fell else EXIT_FAILED
+    return 0 if result.completed and not result.fell and result.landed else EXIT_FAILED
 
 
 #: `mcwcm run`'s flags that only apply when the experiment comes from them, not from a file.

@@ -112,6 +112,9 @@ def test_the_onset_is_the_first_step_out_of_the_wcm_or_off_the_reference():
     log.com_reference[60:, 0] = 2 * TRACKING_ALARM
     log.wcm_margin = np.full(100, 0.05)
     log.wcm_margin[80] = -0.5 * MARGIN_ALARM  # within the alarm: not trouble
+    log.solved = np.ones(100, dtype=bool)
+    log.solved[10] = False
+    log.wcm_margin[10] = -1.0  # a failed tick's fallback command: counted as a QP failure, not here
     assert log.onset() == {"time": log.times[60], "phase": 1, "phase_name": "2: b",
                            "reason": f"the CoM was {2e3 * TRACKING_ALARM:.0f} mm from its reference (more than 100 mm)"}
     log.wcm_margin[30] = -0.02

@@ -13,6 +13,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from ..simulation.log import ARRIVAL_TOL
+
 
 @dataclass(frozen=True)
 class PhaseOutcome:
@@ -89,6 +91,8 @@ class ExperimentResult:
         run: The `ClosedLoopRun` (log, controller, plan), for plots and pages.
         began: None, or where the run first left what its contacts allow (`SimulationLog.onset`:
             ``{"time", "phase", "phase_name", "reason"}``); a stopped run's `stopped` names it too.
+        arrivals: Each contact the run made: ``{"time", "surface", "position_error_mm"}``, how far
+            the surface was from where its stance puts it when the contact was taken.
     """
 
     experiment: object
@@ -106,6 +110,12 @@ class ExperimentResult:
     timings: RunTimings
     run: object = field(default=None, repr=False)
     began: dict | None = None
+    arrivals: tuple = ()
+
+    @property
+    def landed(self) -> bool:
+        """Every contact was made within `ARRIVAL_TOL` of its target."""
+        return all(a["position_error_mm"] <= 1e3 * ARRIVAL_TOL for a in self.arrivals)
 
     @classmethod
     def of(cls, experiment, run) -> ExperimentResult:
@@ -134,7 +144,9 @@ class ExperimentResult:
         return cls(experiment, stopped is None, s["fell"] is not None, why, phases,
                    float(plan.durations.sum()), s["duration_s"], tuple(plan.durations.tolist()), s["qp_failures"],
                    s["violations"], s["softened_ticks"], _rehearsal_summary(run.rehearsal),
-                   RunTimings(run.wall_s, s["tick_ms_median"], rtf, mpc_timings), run, onset)
+                   RunTimings(run.wall_s, s["tick_ms_median"], rtf, mpc_timings), run, onset,
+                   tuple({"time": a["time"], "surface": a["surface"], "position_error_mm": 1e3 * a["position_error"]}
+                         for a in s["arrivals"]))
 
     @property
     def tracking_max_mm(self) -> float:
@@ -154,6 +166,7 @@ class ExperimentResult:
                "reference": e.reference.value, "motor_limits": e.simulator.motor_limits,
                "cone": getattr(getattr(e.simulator, "cone", None), "value", None),
                "completed": self.completed, "fell": self.fell, "stopped": self.stopped, "began": self.began,
+               "arrivals": list(self.arrivals), "landed": self.landed, "arrival_tolerance_mm": 1e3 * ARRIVAL_TOL,
                "phases": [asdict(p) for p in self.phases], "phase_durations_s": list(self.phase_durations_s),
                "planned_s": self.planned_s, "simulated_s": self.simulated_s, "wall_s": self.timings.wall_s,
                "real_time_factor": self.timings.real_time_factor, "tick_ms_median": self.timings.tick_ms_median,

@@ -82,11 +82,25 @@ def run_table(report: dict) -> str:
     lines.append(f"{state}; {report['simulated_s']:.2f} of {report['planned_s']:.2f} s simulated in {report['wall_s']:.1f} s "
                  f"(real-time factor {np.nan if rtf is None else rtf:.2f}), tick {report['tick_ms_median']:.3f} ms median")
     lines.append(torque_line(report))
+    lines.append(arrival_line(report))
     lines.append(f"track: |CoM - reference| ({report['reference']} reference, mm); plan: largest |CoM - plan| (mm); "
                  "contact: worst cone margin of the simulated contact wrenches (x weight); "
                  "slip: largest tangential drift of a contact surface in contact (mm); "
                  "tau/max: largest |τ|/τ_max the controller asked for, and its joint (!: over the motor's limit)")
     return "\n".join(lines)
+
+
+def arrival_line(report: dict) -> str:
+    """One line on the contacts the run made: how many, the farthest from its target, and whether any missed."""
+    arrivals = report.get("arrivals", [])
+    if not arrivals:
+        return "contacts made: none (no surface landed)"
+    worst = max(arrivals, key=lambda a: a["position_error_mm"])
+    line = (f"contacts made: {len(arrivals)}, farthest {worst['position_error_mm']:.1f} mm from its target "
+            f"({worst['surface']} at {worst['time']:.2f} s)")
+    if report.get("landed", True):
+        return line
+    return f"{line}: OFF TARGET, beyond {report['arrival_tolerance_mm']:g} mm (the contact was taken where the surface was)"
 
 
 def torque_line(report: dict) -> str:

@@ -41,12 +41,9 @@ from mcwcm.robots.scenario_value import Scenario
 from mcwcm.robots.stance import COM_TOL, com_error
 from mcwcm.robots.stance_problem import PENETRATION_TOL, VIOLATION_SLACK, ancestors, carried_joints
 
+from ..simulation.log import ARRIVAL_TOL
 from .scenario_plan import REACH_TOL, problem_of
 
-#: A swing lands when its surface ends its phase this close to its target, metres: the closed loop
-#: takes the contact where the surface is, and a centimetre moves a sole's support edge by less
-#: than the CoM travel `EDGE_MARGIN` keeps (about 1.3 cm). The shipped scenarios land within 7 mm.
-ARRIVAL_TOL = 0.01
 #: Beyond this, metres, the rehearsed CoM's distance from the plan's is a warning: the posture the
 #: rehearsal gives the controller then differs from the plan's CoM by more than its tracking error
 #: (the shipped scenarios run to the end with up to 5 cm, so it does not fail a phase).

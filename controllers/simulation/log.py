@@ -17,7 +17,12 @@ FRAME_EVERY = 20
 TRACKING_ALARM = 0.1
 #: ... or the commanded wrench this far outside the phase's WCM, units of the weight: the QP keeps
 #: it inside to its own tolerance (about 1e-8), so a thousandth is a wrench the contacts cannot give.
+#: Only ticks whose QP solved count: a failed tick's fallback command is counted as a QP failure.
 MARGIN_ALARM = 1e-3
+#: A contact is made on its target when its surface arrives this close to where the stance puts it,
+#: metres: the closed loop takes the contact where the surface is, and a centimetre moves a sole's
+#: support edge by less than the CoM travel the edge margin keeps (about 1.3 cm; `mcwcm.margins`).
+ARRIVAL_TOL = 0.01
 
 
 @dataclass
@@ -148,12 +153,12 @@ class SimulationLog:
         """The first step where the run left what its contacts allow, or None.
 
         That is the first step whose tracking error passes `TRACKING_ALARM` or whose commanded
-        wrench leaves the WCM by more than `MARGIN_ALARM`: where a failure that shows up later (QP
+        wrench (the QP's own answer) leaves the WCM by more than `MARGIN_ALARM`: where a failure that shows up later (QP
         failures, a diverged state, a fall) began. ``{"time", "phase", "phase_name", "reason"}``.
         """
         if not len(self.times):
             return None
-        error, margin = self.tracking_error, self.wcm_margin
+        error, margin = self.tracking_error, np.where(self.solved, self.wcm_margin, np.inf)
         bad = np.flatnonzero((error > TRACKING_ALARM) | (margin < -MARGIN_ALARM))
         if not bad.size:
             return None
