@@ -180,6 +180,13 @@ class Scene:
             depth[idx[deeper]], out[idx[deeper]] = d[deeper], o[deeper]
         return depth, out
 
+    def block_at(self, point) -> str | None:
+        """The name of the block `point` (Shape (3,), world frame) lies deepest in, or None if it is in none."""
+        p = np.asarray(point, dtype=float).reshape(1, 3)
+        depths = [float(b.depth(p)[0][0]) for b in self.blocks]
+        k = int(np.argmax(depths)) if depths else -1
+        return self.blocks[k].name if k >= 0 and depths[k] > 0.0 else None
+
     def depth(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The deepest penetration of each point into any block, and the way out.
 

@@ -31,7 +31,7 @@ from .com_approach import approach
 from .placement import Placement, Target
 from .robot import Robot
 from .scene import Scene
-from .stance_problem import LIMIT_MARGIN, MAX_STEP, MIN_STEP, Iterate, StanceProblem, met
+from .stance_problem import LIMIT_MARGIN, MAX_STEP, MIN_STEP, PENETRATION_TOL, Iterate, StanceProblem, met
 
 #: Below this merit every step is accepted: the contacts are met to a tenth of POSITION_TOL, and
 #: what is left to do is level 2's.
@@ -226,9 +226,30 @@ def _unreachable(problem: StanceProblem, best: Iterate, placements, max_iteratio
     """The error for a stance not found, with the best residuals and its q."""
     names = [p.surface for p in placements]
     pos_res, rot_res, penetration = best.position_residual, best.rotation_residual, max(best.penetration, 0.0)
+    c = best.clearance
+    where = ""
+    if penetration >= PENETRATION_TOL:
+        where = f" ({penetration_site(problem.robot, problem.scene, c.points, c.owner, c.depth)})"
     return UnreachableStance(
         f"no stance puts {names} on {[p.on for p in placements]} in scene {problem.scene.name!r}: after {max_iterations} "
         f"iterations the best has contact errors {pos_res * 1e3:.3g} mm / {rot_res * 1e3:.3g} mrad and penetration "
-        f"{penetration * 1e3:.3g} mm",
+        f"{penetration * 1e3:.3g} mm{where}",
         position_residual=pos_res, rotation_residual=rot_res, penetration=penetration, q=best.q,
     )
+
+
+def penetration_site(robot: Robot, scene: Scene, points: np.ndarray, owner: np.ndarray, excess: np.ndarray) -> str:
+    """Where the worst of `points` is: ``"<joint>'s link, 12.3 mm into block 'rail' at (x, y, z)"``.
+
+    Args:
+        robot: The robot (its joints' names).
+        scene: The scene (its blocks' names).
+        points: Shape (p, 3), world frame: mesh vertices.
+        owner: Shape (p,): the joint of each.
+        excess: Shape (p,), metres: how far each is past what it may (its depth, or its depth
+            beyond its allowance); the largest is named.
+    """
+    k = int(np.argmax(excess))
+    block = scene.block_at(points[k])
+    inside = f"into block {block!r}" if block is not None else "deeper than allowed"
+    return f"{robot.model.names[int(owner[k])]}'s link, {excess[k] * 1e3:.1f} mm {inside} at {_vector(points[k])}"

@@ -4,7 +4,8 @@ What a closed-loop run would stumble on later is decided here, in seconds, and n
 
 - **stance**: IK meets the phase's contacts (`solve_stance`'s tolerances, no penetration).
 - **CoM target**: the stance's CoM within `stance.COM_TOL` of the phase's `com_target`.
-- **joints**: the stance's smallest distance to a joint limit keeps the margin the phase asks.
+- **joints**: the stance's smallest distance to a joint limit keeps the margin the phase asks
+  (less than `JOINT_ROOM` is a warning).
 - **static margin**: standing still on the stance is feasible with `margins.EDGE_MARGIN` to spare.
 - **plan**: the CoM plan the run would track (the experiment's phase duration and knots) is
   feasible by the LP at every sample of the phase, with a margin of at least `EDGE_MARGIN`.
@@ -38,7 +39,7 @@ from mcwcm.robots.mesh_vertices import mesh_vertices
 from mcwcm.robots.robots import load_robot
 from mcwcm.robots.scenario import analyze_phase, phase_stances
 from mcwcm.robots.scenario_value import Scenario
-from mcwcm.robots.stance import COM_TOL, com_error
+from mcwcm.robots.stance import COM_TOL, com_error, penetration_site
 from mcwcm.robots.stance_problem import PENETRATION_TOL, VIOLATION_SLACK, ancestors, carried_joints
 
 from ..simulation.log import ARRIVAL_TOL
@@ -51,6 +52,9 @@ REHEARSAL_COM_TOL = 0.02
 #: The rehearsal's penetration is measured every this many of its ticks (of 1 ms): a link moves
 #: well under a millimetre in 10 ms.
 SAMPLE_EVERY = 10
+#: Less room than this between a stance's joint and its limit, radians (0.6°), is a warning: the
+#: controller's feedback moves joints by more than that, and the limit then bounds its answers.
+JOINT_ROOM = 0.01
 #: The least torque ratio the torque check accepts: every joint within its limit.
 TORQUE_RATIO_MAX = 1.0
 
@@ -170,7 +174,7 @@ class ScenarioCheck:
         unchecked = f", {verdicts.count('n/c')} not checked" if "n/c" in verdicts else ""
         lines.append(f"{verdicts.count('pass')} of {len(self.phases)} phases pass{unchecked}"
                      + ("" if self.passed else "; '!' marks a failed check")
-                     + (f"; {len(self.warnings)} warnings ('*')" if self.warnings else ""))
+                     + (f"; {len(self.warnings)} warning{'s' if len(self.warnings) > 1 else ''} ('*')" if self.warnings else ""))
         return "\n".join(lines)
 
 
@@ -240,7 +244,11 @@ def _stance_checks(r, torque_limits: bool) -> dict:
     name = joint_names(st.robot.model)[j]
     asked = phase.joint_margin
     kept = float(room[j]) >= asked * (1 - 1e-6)  # the IK clips to the margin exactly; 1e-6 is its rounding
-    out["joints"] = Check(kept, f"{room[j]:.4f}", f"{name} is {room[j]:.4g} rad from its limit, the phase asks {asked:g}",
+    tight = float(room[j]) < JOINT_ROOM
+    why = (f"{name} is {room[j]:.4g} rad from its limit, the phase asks {asked:g}" if not kept
+           else f"{name} is {room[j]:.4g} rad from its limit: little room for the controller (limit_margin asks more)"
+           if tight else "")
+    out["joints"] = Check(False if not kept else (None if tight else True), f"{room[j]:.4f}", why,
                           {"least_room_rad": float(room[j]), "joint": name, "asked_rad": asked})
     m = r.static_margin
     out["static_margin"] = Check(not on_edge(m), "any" if not np.isfinite(m) else f"{m:.3f}",
@@ -332,6 +340,7 @@ def _rehearsal_checks(robot, scene, results, plan, rehearsal) -> list[Check]:
     vertices = mesh_vertices(robot)
     ends = np.cumsum(plan.durations)
     beyond = np.full(len(results), -np.inf)
+    sites = [""] * len(results)
     allowed = []
     for p in range(len(results)):
         carriers, near = _contact_joints(robot, results, p)
@@ -342,16 +351,22 @@ def _rehearsal_checks(robot, scene, results, plan, rehearsal) -> list[Check]:
         pin.forwardKinematics(model, data, rehearsal.q[i])
         points, _ = vertices.world(data)
         depth, _ = scene.depth_within(points, PENETRATION_TOL)
-        beyond[p] = max(beyond[p], float(np.max(depth - allowed[p])))
+        excess = depth - allowed[p]
+        if float(excess.max()) > beyond[p]:
+            beyond[p] = float(excess.max())
+            sites[p] = f"{penetration_site(robot, scene, points, vertices.owner, excess)}, t = {rehearsal.times[i]:.2f} s"
     out = []
     for p in range(len(results)):
-        arrival = max((a["position_error_m"] for a in rehearsal.arrivals if a["phase"] == p), default=0.0)
+        landings = [a for a in rehearsal.arrivals if a["phase"] == p]
+        worst = max(landings, key=lambda a: a["position_error_m"], default=None)
+        arrival = 0.0 if worst is None else worst["position_error_m"]
         deviation = float(rehearsal.com_deviation_m[p])
         why, warn = [], []
         if beyond[p] > VIOLATION_SLACK:
-            why.append(f"a link goes {beyond[p] * 1e3:.1f} mm deeper into the scene than allowed")
+            why.append(f"a link goes into the scene: {sites[p]}")
         if arrival > ARRIVAL_TOL:
-            why.append(f"a swing lands {arrival * 1e3:.1f} mm from its target (tolerance {ARRIVAL_TOL * 1e3:g} mm)")
+            why.append(f"{worst['surface']} lands {arrival * 1e3:.1f} mm from its target at the phase's end "
+                       f"(tolerance {ARRIVAL_TOL * 1e3:g} mm)")
         if deviation > REHEARSAL_COM_TOL:
             warn.append(f"the rehearsed CoM leaves the plan by {deviation * 1e3:.0f} mm (more than {REHEARSAL_COM_TOL * 1e3:g} mm)")
         passed = False if why else (None if warn else True)
