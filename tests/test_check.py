@@ -21,7 +21,7 @@ DATA = Path(__file__).resolve().parent / "data" / "scenarios"
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "scenarios"
 
 
-@pytest.mark.parametrize("name", ["wall-top", "chimney", str(EXAMPLES / "lean_on_table.yaml")])
+@pytest.mark.parametrize("name", ["wall-top", "chimney", str(EXAMPLES / "lean_on_table.yaml"), str(EXAMPLES / "step_up_rail.yaml")])
 def test_every_shipped_scenario_passes(name):
     result = check_scenario(scenario(name))
     assert result.passed, result.failures
