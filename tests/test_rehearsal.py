@@ -24,7 +24,14 @@ from mcwcm.controllers.control.rehearsal import (  # noqa: E402
 )
 from mcwcm.controllers.control.rehearsal.knot_postures import BLEND_START  # noqa: E402
 from mcwcm.controllers.control.rehearsal.scene_clearance import NEIGHBOUR_DEPTH  # noqa: E402
-from mcwcm.controllers.control.rehearsal.swing_path import LAND_END, LAND_START, LIFT, RISE_END, way_out  # noqa: E402
+from mcwcm.controllers.control.rehearsal.swing_path import (  # noqa: E402
+    LAND_START,
+    LIFT,
+    RISE_END,
+    UNDER_LAND_END,
+    UNDER_LAND_START,
+    way_out,
+)
 from mcwcm.robots.scenarios import scenario  # noqa: E402
 
 RNG = np.random.default_rng(7)
@@ -46,10 +53,10 @@ def test_a_swing_path_starts_and_lands_at_rest_through_its_via_points(seed):
     rng = np.random.default_rng(seed)
     path = _path(rng, leaving=seed % 2 == 0)
     p0, p1, p2, p3 = path.via
-    for s, point in ((0.0, p0), (RISE_END, p1), (LAND_START, p2), (LAND_END, p3), (1.0, p3)):
+    for s, point in ((0.0, p0), (RISE_END, p1), (LAND_START, p2), (1.0, p3)):
         pose = path.at(s)
         np.testing.assert_allclose(pose.position, point, atol=1e-12)
-        np.testing.assert_allclose(pose.velocity[:3], 0.0, atol=1e-12)  # at rest at every via point, and held on p3
+        np.testing.assert_allclose(pose.velocity[:3], 0.0, atol=1e-12)  # at rest at every via point
     np.testing.assert_allclose(path.at(0.0).rotation, path.start_rotation, atol=1e-12)
     np.testing.assert_allclose(path.at(LAND_START).rotation, path.target_rotation, atol=1e-9)
     np.testing.assert_allclose(path.at(1.0).velocity, 0.0, atol=1e-12)
@@ -119,7 +126,8 @@ def test_a_hand_under_its_target_leaves_the_footprint_before_it_rises(y):
     for s in np.linspace(0.5 * RISE_END, RISE_END, 41):  # from there on, never under the top
         e = path.at(s).position - face.center
         assert abs(b @ e) >= 0.04 + reach - 1e-9 or n @ e >= 0.0
-    for s, point in ((0.0, path.via[0]), (0.5 * RISE_END, out), (RISE_END, path.via[2]), (LAND_END, path.via[4])):
+    for s, point in ((0.0, path.via[0]), (0.5 * RISE_END, out), (RISE_END, path.via[2]), (UNDER_LAND_START, path.via[3]),
+                     (UNDER_LAND_END, path.via[4]), (1.0, path.via[4])):  # on the target early, and held there
         np.testing.assert_allclose(path.at(s).position, point, atol=1e-12)
         np.testing.assert_allclose(path.at(s).velocity[:3], 0.0, atol=1e-12)
     assert n @ (path.via[2] - target[1]) >= LIFT - 1e-12

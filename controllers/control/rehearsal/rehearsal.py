@@ -46,7 +46,7 @@ from ..motion_reference import FrameReference, MotionReference, Reference
 from ..tasks import TaskSettings
 from .knot_postures import KnotPostures
 from .scene_clearance import SceneClearance
-from .swing_path import LAND_START, SwingPath
+from .swing_path import SwingPath
 
 #: Weight of the contact rows where they must leave the constraints for the cost (a tick whose
 #: contacts and joint bounds contradict each other): far above every task.
@@ -171,7 +171,7 @@ def rehearse(robot, scene, stances, plan, postures: KnotPostures, settings: Rehe
             paths = _swing_paths(pin, robot, guide, stances, k, q, float(plan.durations[k]), cfg.clearance)
             clearance.set_phase(sorted({carriers[s] for s in guide.contacts[k]}), sorted({carriers[s] for s in paths}))
         s_phase = (t - starts[k]) / (starts[k + 1] - starts[k])
-        landing = s_phase > LAND_START
+        landing = any(s_phase > p.landing_start for p in paths.values())
         ref = _reference(plan, postures, paths, guide.contacts[k], targets, k, t, s_phase)
         terms = dynamics_terms(robot, q, v, list(ref.contacts) + list(paths))  # leaves data at (q, v, q̈ = 0), Jacobians
         H, g, A_eq, b_eq, lower, upper = cost_and_constraints(landing_tasks if landing else tasks, cfg.regularization, limits,

@@ -13,16 +13,18 @@ frame:
 
 and the target p3 itself. Each leg is a straight minimum-jerk segment, at rest at both ends:
 p0 -> p1 (leave and rise) on phase fraction [0, RISE_END], p1 -> p2 (across) on [RISE_END,
-LAND_START], p2 -> p3 (land, along the target's normal) on [LAND_START, LAND_END], then p3 held to
-the phase's end, so that the limb's tracking lag has settled when the contact is made. The
-orientation turns from the start's to the target's on [0, LAND_START] (R0 Exp(σ log(R0ᵀ R3))), so
-that it lands square.
+LAND_START], p2 -> p3 (land, along the target's normal) on [LAND_START, 1]. The orientation turns
+from the start's to the target's by the landing's start (R0 Exp(σ log(R0ᵀ R3))), so that it lands square.
 
 A surface that starts *under* its target's face (behind its plane, and nearer its rectangle than
 the swinging link's own reach in that plane: a hand hanging below the narrow rail it is to grip)
 cannot rise straight: the link would rise into the block. Its path first moves it out of the
 face's footprint by that reach, in the face's plane, the shorter way out (the via point p0'), and
-rises from there: p0 -> p0' on [0, RISE_END / 2], p0' -> p1 on [RISE_END / 2, RISE_END].
+rises from there: p0 -> p0' on [0, RISE_END / 2], p0' -> p1 on [RISE_END / 2, RISE_END]. It then
+lands next to the top's edge with its forearm along it, and the forearm's clearance rows slow the
+last centimetres: its landing starts earlier (`UNDER_LAND_START`) and ends at `UNDER_LAND_END`,
+its target held from there to the phase's end, so that the lag has settled when the contact is
+made (a hand below a rail 8 cm wide arrived 15 mm short landing on [LAND_START, 1], 6.5 mm so).
 """
 
 from __future__ import annotations
@@ -39,16 +41,18 @@ LIFT = 0.10
 #: Phase fraction by which the surface has left and risen (p1). The first half of the phase:
 #: the CoM plan moves the body towards the next stance meanwhile, so the reach across comes late.
 RISE_END = 0.5
-#: Phase fraction at which it is above its target (p2) and starts to land: 0.45 s for the 0.1 m at
-#: 3 s phases.
-LAND_START = 0.8
-#: Phase fraction by which it is on its target, held there to the end: the last 0.15 s of a 3 s
-#: phase, about one and a half time constants of the swing task's PD (Kp 100, Kd 20). Landing at
-#: the phase's end itself, a hand slowed by its forearm's clearance rows arrived 15 mm short.
-LAND_END = 0.95
+#: Phase fraction at which it is above its target (p2) and starts to land: 15 % of the phase, 0.45 s
+#: for the 0.1 m at 3 s phases.
+LAND_START = 0.85
+#: From under its target: the landing starts here, and is on the target by `UNDER_LAND_END`, held
+#: to the end: the last 0.15 s of a 3 s phase, about one and a half time constants of the swing
+#: task's PD (Kp 100, Kd 20). (Earlier landings for every swing were tried: the wall top's 5 %
+#: heavier run in MuJoCo then stopped in its last phase.)
+UNDER_LAND_START = 0.8
+UNDER_LAND_END = 0.95
 #: The phase fractions of the via points, without and with the way out from under the target.
-FRACTIONS = (0.0, RISE_END, LAND_START, LAND_END)
-FRACTIONS_FROM_UNDER = (0.0, 0.5 * RISE_END, RISE_END, LAND_START, LAND_END)
+FRACTIONS = (0.0, RISE_END, LAND_START, 1.0)
+FRACTIONS_FROM_UNDER = (0.0, 0.5 * RISE_END, RISE_END, UNDER_LAND_START, UNDER_LAND_END)
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,6 +102,11 @@ class SwingPath:
         return cls(np.asarray(R0), np.array(via), np.asarray(R3), n, float(duration),
                    FRACTIONS if out is None else FRACTIONS_FROM_UNDER)
 
+    @property
+    def landing_start(self) -> float:
+        """The phase fraction at which it starts to land (`LAND_START`, or `UNDER_LAND_START`)."""
+        return self.fractions[-2]
+
     def at(self, s: float) -> FrameReference:
         """The pose at phase fraction s (clipped to [0, 1])."""
         import pinocchio as pin
@@ -109,7 +118,7 @@ class SwingPath:
         a, b = self.via[leg], self.via[leg + 1]
         sig, dsig, ddsig = minimum_jerk((s - u0) / (u1 - u0), (u1 - u0) * self.duration)
         w = pin.log3(self.start_rotation.T @ self.target_rotation)
-        rs, drs, ddrs = minimum_jerk(s / LAND_START, LAND_START * self.duration)
+        rs, drs, ddrs = minimum_jerk(s / self.landing_start, self.landing_start * self.duration)
         axis = self.start_rotation @ w  # the turn's axis in the world frame (fixed: a turn about one axis)
         return FrameReference(self.start_rotation @ pin.exp3(rs * w), a + (b - a) * sig,
                               np.concatenate([(b - a) * dsig, axis * drs]), np.concatenate([(b - a) * ddsig, axis * ddrs]))
