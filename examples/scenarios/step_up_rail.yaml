@@ -1,3 +1,5 @@
+# Written from docs/scenarios.md alone by a user who had not read the code (its third try; what
+# failed before: docs/scenarios.md, "Scenes nobody tuned"). tests/test_new_scenes.py runs it.
 # Step up onto a 15 cm platform while holding a side rail with the right hand.
 # Ground; a platform in front (top at z = 0.15, front edge at x = 0.22); a rail on the right
 # (top at z = 1.0 m, at y = -0.47 m, 8 cm wide).

@@ -1,3 +1,5 @@
+# Written from docs/scenarios.md alone by a user who had not read the code (its third try; what
+# failed before: docs/scenarios.md, "Scenes nobody tuned"). tests/test_new_scenes.py runs it.
 # Crouch under a low beam, left hand on a table in front.
 # Ground; a table in front (top at z = 0.55 m, from x = 0.40 to 1.10 m); a beam across the
 # robot's way in front of its head (x = 0.20 to 0.36 m, underside at z = 1.20 m).

@@ -1,3 +1,5 @@
+# Written from docs/scenarios.md alone by a user who had not read the code (its third try; what
+# failed before: docs/scenarios.md, "Scenes nobody tuned"). tests/test_new_scenes.py runs it.
 # Step one foot across a 22 cm gap, right hand on a wall.
 # Two ground blocks, top at z = 0: the near one ends at x = 0.12, the far one starts at x = 0.34.
 # A wall on the right, its face at y = -0.55.
