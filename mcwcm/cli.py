@@ -103,6 +103,8 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--knots", type=int, default=20, metavar="N", help=f"intervals per phase (default 20, 2 to {MAX_KNOTS})")
     pl.add_argument("--no-reach", action="store_true",
                     help="skip checking every knot by IK for its reach error (about 0.45 s per knot on Talos)")
+    pl.add_argument("--phase-duration", type=_finite, metavar="S", default=1.0,
+                    help="seconds per contact phase where the scenario gives none (default 1; mcwcm run and check use 3)")
     pl.add_argument("--allow-edge", action="store_true",
                     help=f"exit 0 even when a phase's smallest plan margin is below {EDGE_MARGIN:g} x weight")
     c = sub.add_parser("check", help="every cheap check of a scenario, phase by phase, without simulating it")
@@ -236,8 +238,9 @@ def _plan(args) -> int:
 
     if not 2 <= args.knots <= MAX_KNOTS:
         raise ConfigError(f"--knots must be 2 to {MAX_KNOTS}, got {args.knots}")
+    duration = _phase_duration(args.phase_duration)
     report = run_plan(scenario(args.name), args.knots, plot=args.plot, reach=not args.no_reach,
-                      log=lambda line: sys.stderr.write(line + "\n"))
+                      log=lambda line: sys.stderr.write(line + "\n"), duration=duration)
     print(json.dumps(report) if args.json else plan_summary(report))
     return _edge_status(report["phases"], "margin", "plan", args.allow_edge)
 
@@ -258,15 +261,20 @@ def _edge_status(phases: list[dict], field: str, what: str, allowed: bool) -> in
 def _check(args) -> int:
     from .controllers.pipeline.scenario_check import check_scenario
     from .robots.scenarios import scenario
-    from .validation import bounded_number
 
     if not 2 <= args.knots <= MAX_KNOTS:
         raise ConfigError(f"--knots must be 2 to {MAX_KNOTS}, got {args.knots}")
-    bounded_number(args.phase_duration, "--phase-duration", ConfigError, 0.2, 20.0, " (seconds)")
-    result = check_scenario(scenario(args.name), phase_duration=args.phase_duration, knots=args.knots,
+    result = check_scenario(scenario(args.name), phase_duration=_phase_duration(args.phase_duration), knots=args.knots,
                             log=lambda line: sys.stderr.write(line + "\n"))
     print(json.dumps(result.to_json()) if args.json else result.table())
     return 0 if result.passed else EXIT_FAILED
+
+
+def _phase_duration(seconds: float) -> float:
+    """--phase-duration checked: 0.2 to 20 s, as an experiment's `phase_duration`."""
+    from .validation import bounded_number
+
+    return bounded_number(seconds, "--phase-duration", ConfigError, 0.2, 20.0, " (seconds)")
 
 
 def _run(args) -> int:

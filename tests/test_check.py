@@ -55,6 +55,8 @@ def test_an_edge_margin_fails_naming_the_phase(capsys):
     assert cli.main(["plan", path, "--no-reach", "--knots", "6"]) == cli.EXIT_FAILED
     out, err = capsys.readouterr()
     assert "ON THE EDGE" in out and err.startswith("error: phase '2: over the toes': the plan's margin")
+    assert cli.main(["plan", path, "--no-reach", "--knots", "4", "--phase-duration", "2", "--json", "--allow-edge"]) == 0
+    assert [p["duration"] for p in json.loads(capsys.readouterr().out)["phases"]] == [2.0, 2.0]
 
 
 def test_an_unreachable_com_target_fails_naming_the_phase(capsys):
@@ -76,5 +78,7 @@ def test_check_refuses_bad_input_in_one_line(capsys):
     assert cli.main(["check", str(DATA / "on_the_edge.yaml"), "--knots", "1"]) == cli.EXIT_BAD_INPUT
     assert capsys.readouterr().err == f"error: --knots must be 2 to {cli.MAX_KNOTS}, got 1\n"
     assert cli.main(["check", str(DATA / "on_the_edge.yaml"), "--phase-duration", "100"]) == cli.EXIT_BAD_INPUT
+    assert capsys.readouterr().err.startswith("error: --phase-duration must lie within [0.2, 20]")
+    assert cli.main(["plan", str(DATA / "on_the_edge.yaml"), "--phase-duration", "0.1"]) == cli.EXIT_BAD_INPUT
     assert capsys.readouterr().err.startswith("error: --phase-duration must lie within [0.2, 20]")
     assert cli.main(["check", "no_such_file.yaml"]) == cli.EXIT_BAD_INPUT

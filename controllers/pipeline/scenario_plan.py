@@ -189,12 +189,14 @@ def plan_report(problem: PlanningProblem, plan: Plan, check: PlanCheck, reached:
             "verification": check.to_json(), "reach": reach_summary or {"checked": False}, "phases": phases, "knots": knots}
 
 
-def run_plan(chosen: Scenario, knots: int = 20, plot: str | None = None, log=None, reach: bool = True) -> dict:
+def run_plan(chosen: Scenario, knots: int = 20, plot: str | None = None, log=None, reach: bool = True,
+             duration: float = PHASE_DURATION) -> dict:
     """Plan a scenario, verify it by the LP (and, with `reach`, every knot by IK), optionally plot it.
 
-    Returns the plan's JSON report (`plan_report`).
+    `duration` is each phase's seconds where the scenario gives none. Returns the plan's JSON
+    report (`plan_report`).
     """
-    problem = planning_problem(chosen)
+    problem = planning_problem(chosen, duration)
     planner = problem.planner(PlannerOptions(knots_per_phase=knots))
     reached = reachable_plan(problem, planner, log) if reach else None
     plan = planner.solve(log=log) if reached is None else reached.plan
