@@ -113,6 +113,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--phase-duration", type=_finite, metavar="S", default=3.0,
                    help="seconds per contact phase where the scenario gives none, as mcwcm run's (default 3)")
     c.add_argument("--knots", type=int, default=20, metavar="N", help=f"plan intervals per phase (default 20, 2 to {MAX_KNOTS})")
+    c.add_argument("--torque-limits", action="store_true",
+                   help="a stance no force split can hold within the motors' limits fails (default: a warning), "
+                        "as for mcwcm run --torque-limits")
     r = sub.add_parser("run", help="one closed-loop run of a scenario: plan, then the WCM controller in a simulator")
     r.add_argument("name", metavar="NAME|FILE", nargs="?",
                    help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml); or give --experiment")
@@ -265,7 +268,7 @@ def _check(args) -> int:
     if not 2 <= args.knots <= MAX_KNOTS:
         raise ConfigError(f"--knots must be 2 to {MAX_KNOTS}, got {args.knots}")
     result = check_scenario(scenario(args.name), phase_duration=_phase_duration(args.phase_duration), knots=args.knots,
-                            log=lambda line: sys.stderr.write(line + "\n"))
+                            torque_limits=args.torque_limits, log=lambda line: sys.stderr.write(line + "\n"))
     print(json.dumps(result.to_json()) if args.json else result.table())
     return 0 if result.passed else EXIT_FAILED
 

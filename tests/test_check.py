@@ -74,6 +74,16 @@ def test_an_unreachable_com_target_fails_naming_the_phase(capsys):
     assert err.count("\n") == 1 and err.startswith("error: phase '2: far past the toes': com_target (1.500, 0.000) is out of reach")
 
 
+def test_torques_over_the_limits_fail_only_when_the_run_limits_the_motors(capsys):
+    """The wall top's stances 3 and 4 need 7-9 times a joint's limit with the best split (Talos)."""
+    assert cli.main(["check", "wall-top", "--json", "--torque-limits"]) == cli.EXIT_FAILED
+    report = json.loads(capsys.readouterr().out)
+    torque = [p["checks"]["torque"] for p in report["phases"]]
+    assert report["torque_limits"] and [t["passed"] for t in torque][2:4] == [False, False]
+    assert all(t["least_ratio_max"] > 1.0 for t in torque[2:4])
+    assert any(f.startswith("phase '3: right foot inclined, left foot vertical") and "torque limit" in f for f in report["failures"])
+
+
 def test_check_refuses_bad_input_in_one_line(capsys):
     assert cli.main(["check", str(DATA / "on_the_edge.yaml"), "--knots", "1"]) == cli.EXIT_BAD_INPUT
     assert capsys.readouterr().err == f"error: --knots must be 2 to {cli.MAX_KNOTS}, got 1\n"
