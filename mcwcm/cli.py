@@ -274,10 +274,11 @@ def _check(args) -> int:
 
 
 def _phase_duration(seconds: float) -> float:
-    """--phase-duration checked: 0.2 to 20 s, as an experiment's `phase_duration`."""
+    """--phase-duration checked against an experiment's `PHASE_DURATION_RANGE`."""
+    from .controllers.pipeline.experiment import PHASE_DURATION_RANGE
     from .validation import bounded_number
 
-    return bounded_number(seconds, "--phase-duration", ConfigError, 0.2, 20.0, " (seconds)")
+    return bounded_number(seconds, "--phase-duration", ConfigError, *PHASE_DURATION_RANGE, " (seconds)")
 
 
 def _run(args) -> int:

@@ -160,8 +160,7 @@ class StanceProblem:
         # the joints that carry a contact surface (their pose is the contact task's); the ones they
         # carry (a gripper's fingers) and the NEIGHBOUR_LINKS before them (wrist, forearm) may touch
         self.contact_carriers = sorted({int(model.frames[f].parentJoint) for f in self.frames})
-        self.contact_joints = sorted(set(self.contact_carriers) | carried_joints(model, self.contact_carriers)
-                                     | ancestors(model, self.contact_carriers))
+        self.contact_joints = sorted(neighbourhood(model, self.contact_carriers))
         self.vertices: MeshVertices = mesh_vertices(robot)
         owner = self.vertices.owner  # each vertex's limit and whether it is checked never change
         self._limit = np.where(np.isin(owner, self.contact_joints), PUSH_DEPTH, -CLEARANCE)
@@ -217,6 +216,11 @@ class StanceProblem:
         joint_rows(step_upper)[:] = np.minimum(joint_rows(step_upper), self.upper - joint_positions(s.q))
         return prioritised_step(s.J, s.e, damping, np.vstack(secondary_J), np.concatenate(secondary_e), C, d,
                                 step_lower, step_upper)
+
+
+def neighbourhood(model, joints) -> set[int]:
+    """`joints`, what they carry and the `NEIGHBOUR_LINKS` before them: the links at and next to a contact."""
+    return {int(j) for j in joints} | carried_joints(model, joints) | ancestors(model, joints)
 
 
 def carried_joints(model, joints) -> set[int]:

@@ -96,12 +96,30 @@ def prepare(scenario: Scenario, knots: int = 20, log=None, with_visuals: bool = 
     `duration`: each phase's seconds, where the scenario does not give its own (None: the
     default, `scenario_plan.PHASE_DURATION`); `robot`: the robot's name.
     """
-    from ..planning.com_planner import PlannerOptions
     from .scenario_plan import PHASE_DURATION, planning_problem
 
     problem = planning_problem(scenario, PHASE_DURATION if duration is None else duration, with_visuals, robot)
-    plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
-    return problem, plan
+    return problem, solve_plan(problem, knots, log)
+
+
+def solve_plan(problem, knots: int = 20, log=None):
+    """The `PlanningProblem`'s CoM `Plan`, `knots` intervals per phase (raises SolverError if IPOPT finds none)."""
+    from ..planning.com_planner import PlannerOptions
+
+    return problem.planner(PlannerOptions(knots_per_phase=knots)).solve(log=log)
+
+
+def rehearse_plan(problem, plan):
+    """The knots' IK stances (`knot_stances`, as `KnotReach`es) and the `Rehearsal` they pose.
+
+    Raises:
+        UnreachableStance: No stance meets a knot's contacts.
+    """
+    from ..control.rehearsal import KnotPostures, knot_stances, rehearse
+
+    robot, stances = problem.robot, [r.stance for r in problem.results]
+    knots = knot_stances(robot, problem.scene, [r.phase for r in problem.results], stances, plan)
+    return knots, rehearse(robot, problem.scene, stances, plan, KnotPostures(plan, knots))
 
 
 def rehearsed_reference(problem, plan, log=None):
@@ -110,14 +128,12 @@ def rehearsed_reference(problem, plan, log=None):
     IK stances at every knot give the posture (`knot_stances`, 3-20 s on Talos), and the rehearsal
     runs the motion on a kinematic robot that keeps out of the scene (about 1 s per simulated 2 s).
     """
-    from ..control.rehearsal import KnotPostures, RehearsedReference, knot_stances, rehearse
+    from ..control.rehearsal import RehearsedReference
 
     say = log or (lambda line: None)
-    robot, stances = problem.robot, [r.stance for r in problem.results]
     say(f"rehearsing: IK stances at the plan's {len(plan.times)} knots, then the motion kept out of the scene")
-    knots = knot_stances(robot, problem.scene, [r.phase for r in problem.results], stances, plan)
-    rehearsal = rehearse(robot, problem.scene, stances, plan, KnotPostures(plan, knots))
-    return RehearsedReference(robot, stances, plan, rehearsal), rehearsal
+    _, rehearsal = rehearse_plan(problem, plan)
+    return RehearsedReference(problem.robot, [r.stance for r in problem.results], plan, rehearsal), rehearsal
 
 
 def run_closed_loop(problem, plan, controller: Tracking | MPC | TSIDPeer = DEFAULT_CONTROLLER,

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mcwcm.exceptions import UnreachableComTarget, UnreachableStance
+from mcwcm.exceptions import SolverError, UnreachableComTarget, UnreachableStance
 from mcwcm.margins import EDGE_MARGIN, json_margin, on_edge
 from mcwcm.robots.configuration import joint_names, joint_position_limits, joint_positions
 from mcwcm.robots.mesh_vertices import mesh_vertices
@@ -40,7 +40,7 @@ from mcwcm.robots.robots import load_robot
 from mcwcm.robots.scenario import analyze_phase, phase_stances
 from mcwcm.robots.scenario_value import Scenario
 from mcwcm.robots.stance import COM_TOL, com_error, penetration_site
-from mcwcm.robots.stance_problem import PENETRATION_TOL, VIOLATION_SLACK, ancestors, carried_joints
+from mcwcm.robots.stance_problem import PENETRATION_TOL, VIOLATION_SLACK, neighbourhood
 
 from ..simulation.log import ARRIVAL_TOL
 from .scenario_plan import REACH_TOL, problem_of
@@ -279,16 +279,13 @@ def _plan_checks(name, robot, scene, results, phase_duration, knots, checks, pro
 
     A failure of the whole plan (no plan at all, a knot no stance meets) goes to `problems`.
     """
-    from mcwcm.exceptions import SolverError
-
-    from ..control.rehearsal import KnotPostures, knot_stances, rehearse
-    from ..planning.com_planner import PlannerOptions
     from ..planning.verification import verify_plan
+    from .closed_loop import rehearse_plan, solve_plan
 
     problem = problem_of(name, robot, scene, results, phase_duration)
     say("planning the CoM")
     try:
-        plan = problem.planner(PlannerOptions(knots_per_phase=knots)).solve()
+        plan = solve_plan(problem, knots)
     except SolverError as exc:
         for c in checks:
             c["plan"] = Check(False, "none")
@@ -303,9 +300,8 @@ def _plan_checks(name, robot, scene, results, phase_duration, knots, checks, pro
                else f"the plan's smallest margin is {m:.3g} x weight, below {EDGE_MARGIN:g} (on the edge)")
         c["plan"] = Check(not bad, "any" if not np.isfinite(m) else f"{m:.3f}", why, {"margin": json_margin(m)})
     say(f"IK stances at the plan's {len(plan.times)} knots, then the rehearsal")
-    stances = [r.stance for r in results]
     try:
-        reach = knot_stances(robot, scene, [r.phase for r in results], stances, plan)
+        reach, rehearsal = rehearse_plan(problem, plan)
     except UnreachableStance as exc:
         for c in checks:
             c["reach"] = Check(False, "no")
@@ -319,7 +315,6 @@ def _plan_checks(name, robot, scene, results, phase_duration, knots, checks, pro
                            "" if within == len(errors) else f"{len(errors) - within} knots are out of IK's reach "
                            f"(worst by {worst * 1e3:.1f} mm, tolerance {REACH_TOL * 1e3:g} mm)",
                            {"knots": len(errors), "within": within, "worst_m": worst})
-    rehearsal = rehearse(robot, scene, stances, plan, KnotPostures(plan, reach))
     for p, found in enumerate(_rehearsal_checks(robot, scene, results, plan, rehearsal)):
         checks[p]["rehearsal"] = found
 
@@ -383,4 +378,4 @@ def _contact_joints(robot, results, p: int) -> tuple[list[int], list[int]]:
     model = robot.model
     surfaces = {t.surface.name for r in results[p:p + 2] for t in r.stance.targets}
     carriers = {int(model.frames[robot.frame_id(s)].parentJoint) for s in surfaces}
-    return sorted(carriers), sorted(carried_joints(model, carriers) | ancestors(model, carriers))
+    return sorted(carriers), sorted(neighbourhood(model, carriers) - carriers)

@@ -48,7 +48,15 @@ from pathlib import Path
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument, MissingDependency
-from mcwcm.robots.configuration import BASE_NQ, BASE_NV, joint_effort_limits, joint_positions, joint_rows, set_joint_positions
+from mcwcm.robots.configuration import (
+    BASE_NQ,
+    BASE_NV,
+    joint_effort_limits,
+    joint_names,
+    joint_positions,
+    joint_rows,
+    set_joint_positions,
+)
 from mcwcm.robots.stance_problem import carried_joints
 
 #: Integration step, seconds: the control period, so that each step is one controller tick.
@@ -228,7 +236,7 @@ def build_model(robot, scene, motor_limits: bool = False, cone: FrictionCone = F
                                 condim=3, friction=[mu, 0.0, 0.0], solref=SOLREF, solimp=SOLIMP,
                                 rgba=[0.6, 0.6, 0.65, 1.0])
     limits = np.asarray(joint_effort_limits(model), dtype=float)
-    names = [model.names[j] for j in range(2, model.njoints)]
+    names = joint_names(model)
     for name, limit in zip(names, limits, strict=True):
         act = spec.add_actuator(name=f"motor:{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.gear = [1.0, 0, 0, 0, 0, 0]

@@ -30,6 +30,7 @@ import numpy as np
 
 from mcwcm.exceptions import InvalidArgument
 from mcwcm.linalg import cross3
+from mcwcm.robots.configuration import joint_names
 from mcwcm.robots.stance_problem import ancestors, carried_joints
 
 from ..control.torques import torque_limits
@@ -94,7 +95,7 @@ def simulate_mujoco(loop: LoopSetup, span: SimulationSpan | None, progress, sett
     steps = round((reference.duration if span.duration is None else span.duration) / DT) - first
     weight, limits = robot.weight, torque_limits(robot)
     log = SimulationLog(phase_names=list(loop.phase_names or map(str, range(len(contact_sets)))),
-                        joint_names=[robot.model.names[j] for j in range(2, robot.model.njoints)], simulator="mujoco")
+                        joint_names=joint_names(robot.model), simulator="mujoco")
     phase, cones, failed, anchors, origins = -1, {}, 0, {}, {}
     force = np.zeros(6)
     for i in steps_with_progress(steps, progress):

@@ -21,6 +21,7 @@ import time
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument
+from mcwcm.robots.configuration import joint_names
 
 from ..control.torques import torque_limits
 from .disturbances import StateFeed, perturbed_robot, push_generalised_force
@@ -78,7 +79,7 @@ def simulate(loop: LoopSetup, span: SimulationSpan | None = None, progress=None,
     steps = round((reference.duration if span.duration is None else span.duration) / DT) - first
     weight, limits = robot.weight, torque_limits(robot)
     log = SimulationLog(phase_names=list(loop.phase_names or map(str, range(len(contact_sets)))),
-                        joint_names=[model.names[j] for j in range(2, model.njoints)])
+                        joint_names=joint_names(model))
     phase, cones, failed = -1, {}, 0
     for i in steps_with_progress(steps, progress):
         t = (first + i) * DT

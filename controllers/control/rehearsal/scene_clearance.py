@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mcwcm.robots.mesh_vertices import mesh_vertices
-from mcwcm.robots.stance_problem import PUSH_DEPTH, ancestors, carried_joints
+from mcwcm.robots.stance_problem import PUSH_DEPTH, neighbourhood
 
 #: How deep the links next to a contact may lie, metres: the stances leave a forearm along the
 #: wall its palm is on up to 0.6 mm into the block, and a row that pushed it out would fight the
@@ -78,7 +78,7 @@ class SceneClearance:
 
     def _near(self, joints) -> set[int]:
         model = self.robot.model
-        return set(joints) | carried_joints(model, joints) | ancestors(model, joints)
+        return neighbourhood(model, joints)
 
     def set_phase(self, contact_joints, swing_joints) -> None:
         """The links carrying this phase's contacts and its swinging surfaces (joint indices)."""
