@@ -11,18 +11,16 @@ from the last one's answer (`controllers.planning.reachability`).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument
 
-from .com_approach import NEAREST_ITERATIONS, approach
+from .com_approach import NEAREST_ITERATIONS
 from .placement import Placement
 from .robot import Robot
 from .scene import Scene
-from .stance import Stance, _stance, solve_stance, stance_problem
-from .stance_problem import LIMIT_MARGIN, met
+from .stance import Stance, approached
+from .stance_problem import LIMIT_MARGIN
 
 
 def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_target, q_start=None, q_posture=None,
@@ -52,10 +50,4 @@ def nearest_stance(robot: Robot, scene: Scene, placements: list[Placement], com_
     target = np.asarray(com_target, dtype=float).reshape(-1)
     if target.shape not in ((2,), (3,)) or not np.isfinite(target).all():
         raise InvalidArgument(f"com_target must be 2 or 3 finite coordinates, got {com_target!r}")
-    problem, state = stance_problem(robot, scene, placements, q_start, q_posture, target, limit_margin)
-
-    state, iteration = approach(problem, state, target, max_iterations)
-    if not met(state):  # the descent stalled with the contacts open: close them where the CoM got to
-        return solve_stance(robot, scene, placements, q_start=state.q, com_target=robot.com(state.q), q_posture=problem.q_posture,
-                            max_iterations=max_iterations, limit_margin=limit_margin, com_tolerance=math.inf)
-    return _stance(problem, state, iteration)
+    return approached(robot, scene, placements, target, q_start, q_posture, max_iterations, limit_margin)

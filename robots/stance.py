@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,7 +28,7 @@ from mcwcm.contact_set import ContactSet
 from mcwcm.contacts import Contact
 from mcwcm.exceptions import UnreachableComTarget, UnreachableStance
 
-from .com_approach import approach
+from .com_approach import NEAREST_ITERATIONS, approach
 from .placement import Placement, Target
 from .robot import Robot
 from .scene import Scene
@@ -36,8 +37,6 @@ from .stance_problem import LIMIT_MARGIN, MAX_STEP, MIN_STEP, PENETRATION_TOL, I
 #: Below this merit every step is accepted: the contacts are met to a tenth of POSITION_TOL, and
 #: what is left to do is level 2's.
 MERIT_FLOOR = 1e-7
-#: `solve_stance`'s default iteration budget, also the one for closing contacts a CoM descent left open.
-MAX_ITERATIONS = 300
 #: How far a stance's CoM may be from its `com_target`, metres (over the target's coordinates):
 #: a few millimetres, what the controller tracks the CoM to, and a hundredth of a sole's width.
 #: A target the contacts leave in reach is met to micrometres (`nearest_stance`), so this only
@@ -100,7 +99,7 @@ def solve_stance(
     q_start=None,
     com_target=None,
     q_posture=None,
-    max_iterations: int = MAX_ITERATIONS,
+    max_iterations: int = 300,
     limit_margin: float = LIMIT_MARGIN,
     com_tolerance: float = COM_TOL,
 ) -> Stance:
@@ -155,16 +154,10 @@ def _on_target(stance: Stance, scene: Scene, placements, com_target, q_posture, 
     """`stance` if its CoM is within `com_tolerance` of `com_target`; else the nearest stance, or the error."""
     if com_target is None or com_error(stance, com_target) <= com_tolerance:
         return stance
-    robot = stance.robot
-    problem, state = stance_problem(robot, scene, placements, stance.q, q_posture, com_target, limit_margin)
-    state, iteration = approach(problem, state, np.asarray(com_target, dtype=float).reshape(-1))
     candidates = [stance]
-    if met(state):
-        candidates.append(_stance(problem, state, stance.iterations + iteration))
-    else:  # the descent stalled with the contacts open: close them where the CoM got to
-        with contextlib.suppress(UnreachableStance):
-            candidates.append(_solve(robot, scene, placements, state.q, robot.com(state.q), q_posture, MAX_ITERATIONS,
-                                     limit_margin))
+    with contextlib.suppress(UnreachableStance):  # the descent stalled, and its contacts could not be closed
+        candidates.append(approached(stance.robot, scene, placements, np.asarray(com_target, dtype=float).reshape(-1),
+                                     stance.q, q_posture, NEAREST_ITERATIONS, limit_margin))
     best = min(candidates, key=lambda s: com_error(s, com_target))
     distance = com_error(best, com_target)
     if distance <= com_tolerance:
@@ -178,6 +171,24 @@ def _on_target(stance: Stance, scene: Scene, placements, com_target, q_posture, 
         f"reach over the contacts {[p.surface for p in placements]}, whose corners span {span} m",
         target=target, closest=best.com, distance=distance, q=best.q,
     )
+
+
+def approached(robot: Robot, scene: Scene, placements, target: np.ndarray, q_start, q_posture, max_iterations: int,
+               limit_margin: float) -> Stance:
+    """The stance `com_approach.approach` reaches from `q_start` towards `target` (Shape (2,) or (3,)).
+
+    Where the descent stalled with the contacts open, they are closed where its CoM got to
+    (`solve_stance` with that CoM as a target that only pulls).
+
+    Raises:
+        UnreachableStance: The contacts could not be closed.
+    """
+    problem, state = stance_problem(robot, scene, placements, q_start, q_posture, target, limit_margin)
+    state, iteration = approach(problem, state, target, max_iterations)
+    if met(state):
+        return _stance(problem, state, iteration)
+    return solve_stance(robot, scene, placements, q_start=state.q, com_target=robot.com(state.q), q_posture=problem.q_posture,
+                        max_iterations=max_iterations, limit_margin=limit_margin, com_tolerance=math.inf)
 
 
 def _vector(v) -> str:
