@@ -38,7 +38,7 @@ class Analysis:
         return self.wcm.margin(WCM.centroidal_wrench(self.mass, np.zeros(3)))
 
     def to_json(self) -> dict:
-        """A JSON-ready dict: the fields `mcwcm analyze --json` documents (README) and more."""
+        """A JSON-ready dict: what `mcwcm analyze --json` prints."""
         fc = self.wcm.force_cone
         out = {
             "arbitrary_com_acceleration": bool(fc.arbitrary),

@@ -4,7 +4,7 @@ A controller whose model is off (the simulated robot 10 % heavier or lighter) co
 feedforward torques for the wrong masses, and a PD task settles where its feedback makes up the
 difference: Kp e = Δ. On the wall top in MuJoCo with the mass × 0.9 that left the CoM 5 mm and
 the joints centiradians off, the hands landed elsewhere than the stance put them and the run fell
-at their arrival. With the integral the same run completes (the README's table).
+at their arrival. With the integral the same run completes (the table in docs/talos.md).
 
 Each tick, with e_c = c* - c (m) and e_q = q* - q (rad), this adds Ki ∫e to the task's
 acceleration target:
