@@ -87,8 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output folder for the replay pages and plots (default: ./replay)")
     d.add_argument("--scenario", default="all", metavar="NAME|FILE",
                    help="which scenario to run end to end: a name, a scenario file (.yaml), or all (default)")
-    d.add_argument("--no-scenarios", action="store_true", help="only the example configurations, not the Talos scenarios")
-    s = sub.add_parser("scenario", help="run one of the paper's scenarios on Talos and print its table")
+    d.add_argument("--no-scenarios", action="store_true", help="only the example configurations, no robot scenario")
+    s = sub.add_parser("scenario", help="solve a scenario's stances (the paper's two on Talos, or a file's) and print its table")
     s.add_argument("name", metavar="NAME|FILE", help="; ".join(f"{n}: {s.summary}" for n, s in scenarios.items())
                    + "; or a scenario file (.yaml)")
     s.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
@@ -107,6 +107,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="seconds per contact phase where the scenario gives none (default 1; mcwcm run and check use 3)")
     pl.add_argument("--allow-edge", action="store_true",
                     help=f"exit 0 even when a phase's smallest plan margin is below {EDGE_MARGIN:g} x weight")
+    ro = sub.add_parser("robots", help="the robots scenarios can name (robot: NAME): joints, mass, height, contact surfaces")
+    ro.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     c = sub.add_parser("check", help="every cheap check of a scenario, phase by phase, without simulating it")
     c.add_argument("name", metavar="NAME|FILE", help=f"the scenario: one of {', '.join(scenarios)}, or a scenario file (.yaml)")
     c.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
@@ -196,6 +198,8 @@ def main(argv: list[str] | None = None) -> int:
             return _run(args)
         if args.command == "check":
             return _check(args)
+        if args.command == "robots":
+            return _robots(args)
         if args.command == "robustness":
             return _robustness(args)
         from .benchmark import run_cli
@@ -271,6 +275,20 @@ def _check(args) -> int:
                             torque_limits=args.torque_limits, log=lambda line: sys.stderr.write(line + "\n"))
     print(json.dumps(result.to_json()) if args.json else result.table())
     return 0 if result.passed else EXIT_FAILED
+
+
+def _robots(args) -> int:
+    from .robots.robots import robot_names, robot_summary
+
+    robots = [robot_summary(name) for name in robot_names()]
+    if args.json:
+        print(json.dumps({"robots": robots}))
+        return 0
+    print(f"{'robot':<8} {'joints':>6} {'mass kg':>8} {'height m':>9}  surfaces")
+    for r in robots:
+        print(f"{r['name']:<8} {r['dof']:>6} {r['mass_kg']:>8.2f} {r['height_m']:>9.3f}  {', '.join(r['surfaces'])}")
+        print(f"{'':<8} {r['summary']}")
+    return 0
 
 
 def _phase_duration(seconds: float) -> float:

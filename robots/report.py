@@ -1,6 +1,6 @@
 """The paper's two scenarios run end to end, as one JSON-ready record and as a table.
 
-`run_scenario(scenario("chimney"))` or `run_scenario(scenario("wall-top"))` loads Talos, solves every phase's stance,
+`run_scenario(scenario("chimney"))` or `run_scenario(scenario("wall-top"))` loads its robot, solves every phase's stance,
 analyses each (classification, WCM, shifted WCM, cdd, timings) and, for the chimney, adds what
 the paper does not give: each stance's friction threshold and the wall spacing where it is lost.
 `table` prints the paper's figures beside ours. `mcwcm scenario NAME [--json]` is this module.
@@ -36,15 +36,15 @@ def scene_json(scene: Scene) -> dict:
     }
 
 
-def solve_scenario(chosen: Scenario, with_visuals: bool = False, robot: str = "talos"):
+def solve_scenario(chosen: Scenario, with_visuals: bool = False, robot: str | None = None):
     """The robot, the scenario's scene, and each phase solved by IK and analysed: (robot, scene, results).
 
     Args:
         chosen: The `Scenario`.
         with_visuals: Load the robot's visual meshes (for a replay page).
-        robot: The robot's name (`robots.robot_names`).
+        robot: The robot's name (`robots.robot_names`); None: the one the scenario is for.
     """
-    model = load_robot(robot, with_visuals=with_visuals)
+    model = load_robot(chosen.robot if robot is None else robot, with_visuals=with_visuals)
     scene, phases = chosen.scene(), chosen.phases()
     stances = solve_phases(model, scene, phases)
     return model, scene, [analyze_phase(p, s) for p, s in zip(phases, stances, strict=True)]

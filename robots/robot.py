@@ -11,6 +11,7 @@ from mcwcm.validation import real_array
 from mcwcm.wcm import weight
 
 from .configuration import BASE_NQ, JointBounds, joint_position_limits, joint_positions
+from .description import ACCELERATION_LIMIT
 from .surfaces import SURFACE_TO_CONTACT, RobotSurface
 
 #: A configuration's free-flyer quaternion must have unit norm to this: Pinocchio normalises
@@ -30,16 +31,19 @@ class Robot:
         model: The `pinocchio.Model` (with the surface frames added).
         collision_model: Its collision `pinocchio.GeometryModel`.
         visual_model: Its visual `pinocchio.GeometryModel`, or None if not loaded.
-        q_reference: Shape (nq,): the reference configuration (Talos: half-sitting).
+        q_reference: Shape (nq,): the reference configuration (from the robot's description).
         urdf: The URDF file the model was built from (with a free-flyer root), or None: what a
             peer in another environment (TSID) builds the same model from.
+        acceleration_limit: The joints' acceleration bound, rad s⁻² (the URDF gives none; the
+            robot's description does).
+        root_link: The link the free flyer carries (Talos: ``base_link``, G1: ``pelvis``).
     """
 
     def __init__(self, name: str, model, collision_model, surfaces: list[RobotSurface], q_reference, visual_model=None,
-                 urdf: str | None = None) -> None:
+                 urdf: str | None = None, acceleration_limit: float = ACCELERATION_LIMIT) -> None:
         import pinocchio as pin
 
-        self.name, self.urdf = name, urdf
+        self.name, self.urdf, self.acceleration_limit = name, urdf, float(acceleration_limit)
         self.model = model
         self.collision_model = collision_model
         self.visual_model = visual_model
@@ -54,6 +58,8 @@ class Robot:
         self.q_reference.flags.writeable = False
         self.mass = float(pin.computeTotalMass(model))
         self.weight = weight(self.mass)  # N: the unit contact margins are stated in
+        root = next(f for f in model.frames if f.type == pin.FrameType.BODY and f.parentJoint == 1)
+        self.root_link = root.name
         self._pin = pin
 
     @property

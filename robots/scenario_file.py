@@ -6,6 +6,7 @@ keys, bounded size), and every mistake is a ConfigError of one line that names t
 unknown scene surface or robot surface lists the names that exist. Format::
 
     name: box-step                       # how reports and output files name it
+    robot: g1                            # optional: the robot (`mcwcm robots`; default talos)
     summary: stepping up onto a box      # optional, one line
     mu: 0.8                              # friction of every surface (a surface may give its own)
     camera: [-1.2, -3.2, 0.9]            # optional: the direction replay pages look from (default:
@@ -43,12 +44,12 @@ from mcwcm.linalg import skew
 from mcwcm.validation import coordinates, positive_number, real_array, real_number, show
 
 from .placement import Placement
+from .robots import DEFAULT_ROBOT, description, robot_names
 from .scenario import ScenarioPhase, ms_text, residual_text
 from .scenario_value import Scenario
 from .scene import Block, Scene, SceneSurface
-from .talos import SURFACE_NAMES
 
-TOP_KEYS = {"name", "summary", "mu", "camera", "blocks", "phases"}
+TOP_KEYS = {"name", "summary", "robot", "mu", "camera", "blocks", "phases"}
 BLOCK_KEYS = {"name", "center", "size", "rotation", "rotate", "surfaces"}
 PHASE_KEYS = {"name", "duration", "com_target", "posture", "contacts", "limit_margin"}
 #: The largest `limit_margin` a phase may ask, radians (about 11°): more leaves most joints no range.
@@ -99,6 +100,9 @@ def scenario_from_document(doc: object, source: str = "<document>") -> Scenario:
 def _scenario(doc: object, source: str) -> Scenario:
     _keys(doc, TOP_KEYS, "the top level", required={"name", "blocks", "phases"})
     name = _text(doc["name"], "name")
+    robot = doc.get("robot", DEFAULT_ROBOT)
+    if robot not in robot_names():
+        raise ConfigError(f"robot must be one of {', '.join(robot_names())}, got {show(robot)}")
     mu = positive_number(doc.get("mu", 0.8), "mu", ConfigError)
     camera = None if "camera" not in doc else tuple(real_array(doc["camera"], (3,), "camera", ConfigError).tolist())
     if camera is not None and not any(camera):
@@ -106,10 +110,10 @@ def _scenario(doc: object, source: str) -> Scenario:
     blocks, surfaces = _blocks(doc["blocks"], mu)
     scene = Scene(name, blocks, surfaces)
     known = sorted(s.name for s in surfaces)
-    phases = _phases(doc["phases"], known)
+    phases = _phases(doc["phases"], known, description(robot).surface_names)
     summary = _text(doc.get("summary", f"a scenario from {Path(source).name}"), "summary")
     return Scenario(name=name, summary=summary, scene=_Given(scene), phases=_Given(tuple(phases)), camera_offset=camera,
-                    table=table, source=source)
+                    table=table, source=source, robot=robot)
 
 
 @dataclass(frozen=True)
@@ -182,12 +186,13 @@ def _blocks(value: object, mu: float) -> tuple[list[Block], list[SceneSurface]]:
     return blocks, surfaces
 
 
-def _phases(value: object, known: list[str]) -> list[ScenarioPhase]:
+def _phases(value: object, known: list[str], robot_surfaces: tuple[str, ...]) -> list[ScenarioPhase]:
     phases = []
     for i, entry in enumerate(_items(value, "phases", MAX_PHASES)):
         f = f"phases[{i}]"
         _keys(entry, PHASE_KEYS, f, required={"name", "contacts"})
-        placements = tuple(_placement(c, f"{f}.contacts[{j}]", known) for j, c in enumerate(_items(entry["contacts"], f"{f}.contacts", 8)))
+        contacts = enumerate(_items(entry["contacts"], f"{f}.contacts", 8))
+        placements = tuple(_placement(c, f"{f}.contacts[{j}]", known, robot_surfaces) for j, c in contacts)
         used = [p.surface for p in placements]
         for s in used:
             if used.count(s) > 1:
@@ -210,11 +215,11 @@ def _phases(value: object, known: list[str]) -> list[ScenarioPhase]:
     return phases
 
 
-def _placement(entry: object, f: str, known: list[str]) -> Placement:
+def _placement(entry: object, f: str, known: list[str], robot_surfaces: tuple[str, ...]) -> Placement:
     _keys(entry, CONTACT_KEYS, f, required={"surface", "on"})
     surface, on = entry["surface"], entry["on"]
-    if surface not in SURFACE_NAMES:
-        raise ConfigError(f"{f}.surface must be one of the robot's surfaces ({', '.join(SURFACE_NAMES)}), got {show(surface)}")
+    if surface not in robot_surfaces:
+        raise ConfigError(f"{f}.surface must be one of the robot's surfaces ({', '.join(robot_surfaces)}), got {show(surface)}")
     if on not in known:
         raise ConfigError(f"{f}.on must be one of the scene's surfaces ({', '.join(known)}), got {show(on)}")
     at = tuple(real_array(entry.get("at", [0.0, 0.0]), (2,), f"{f}.at", ConfigError, MAX_COORDINATE, " m").tolist())

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from .robots import DEFAULT_ROBOT
 from .scenario import PhaseResult, ScenarioPhase
 from .scene import Scene
 
@@ -31,6 +32,7 @@ class Scenario:
         report_fields: Fields added to the report as they are (e.g. the chimney's wall spacing).
         source: What it was made from: a built-in scenario's name, or a scenario file's path
             (what an experiment file names it by; default: `name`).
+        robot: The robot it is for (`robots.robot_names`): its scene is sized for that robot.
     """
 
     name: str
@@ -42,6 +44,7 @@ class Scenario:
     phase_extras: Callable[[object, PhaseResult, bool], dict] | None = None
     report_fields: dict = field(default_factory=dict)
     source: str = ""
+    robot: str = DEFAULT_ROBOT
 
     def __post_init__(self) -> None:
         if not self.source:

@@ -28,7 +28,7 @@ def limits():
     model = SimpleNamespace(lowerPositionLimit=np.concatenate([np.full(7, -1e10), LOWER]),
                             upperPositionLimit=np.concatenate([np.full(7, 1e10), UPPER]),
                             velocityLimit=np.concatenate([np.full(6, 1e10), SPEED]))
-    return JointLimits(SimpleNamespace(model=model))
+    return JointLimits(SimpleNamespace(model=model, acceleration_limit=ACCELERATION_LIMIT))
 
 
 def _state(qj, vj):

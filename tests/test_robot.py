@@ -7,7 +7,7 @@ from conftest import assert_close
 
 from mcwcm import InvalidConfiguration, UnknownName
 from mcwcm.robots import load_talos
-from mcwcm.robots.talos import data_directory
+from mcwcm.robots.model_files import data_directory
 
 pytestmark = pytest.mark.slow  # Pinocchio (Talos)
 

@@ -90,7 +90,7 @@ class ClosedLoopRun:
 
 
 def prepare(scenario: Scenario, knots: int = 20, log=None, with_visuals: bool = False, duration: float | None = None,
-            robot: str = "talos"):
+            robot: str | None = None):
     """The scenario's planning problem and its CoM plan: (problem, plan).
 
     `duration`: each phase's seconds, where the scenario does not give its own (None: the

@@ -66,7 +66,8 @@ class Experiment:
 
     Attributes:
         scenario: The `Scenario` (`mcwcm.robots.scenarios.scenario(name_or_file)` makes one).
-        robot: The robot's name (`mcwcm.robots.robots.robot_names`).
+        robot: The robot's name (`mcwcm.robots.robots.robot_names`); None (the default): the one
+            the scenario is for (a scenario file's ``robot:``), set on construction.
         controller: `Tracking()`, `MPC()` or `TSIDPeer()`, with its contact model and settings.
         simulator: `Welded()` or `MuJoCo()`, with its settings.
         reference: `ReferenceMode.REHEARSED` (the motion rehearsed out of the scene first) or
@@ -77,7 +78,7 @@ class Experiment:
     """
 
     scenario: Scenario
-    robot: str = "talos"
+    robot: str | None = None
     controller: Tracking | MPC | TSIDPeer = field(default_factory=Tracking)
     simulator: Welded | MuJoCo = field(default_factory=Welded)
     reference: ReferenceMode = ReferenceMode.REHEARSED
@@ -89,6 +90,8 @@ class Experiment:
         if not isinstance(self.scenario, Scenario):
             raise InvalidArgument(f"experiment.scenario must be a Scenario (mcwcm.robots.scenarios.scenario(name or file)), "
                                   f"got {self.scenario!r}")
+        if self.robot is None:
+            object.__setattr__(self, "robot", self.scenario.robot)
         if self.robot not in robot_names():
             raise InvalidArgument(f"experiment.robot must be one of {list(robot_names())}, got {self.robot!r}")
         if not isinstance(self.controller, (Tracking, MPC, TSIDPeer)):

@@ -13,7 +13,7 @@ place besides the CLI that may read them)::
     phase_duration: 3.0         # seconds per phase where the scenario gives none
     knots: 20
     disturbances:
-      pushes: [{time: 4.0, force: [150, 0, 0], duration: 0.1}]   # body: base_link by default
+      pushes: [{time: 4.0, force: [150, 0, 0], duration: 0.1}]   # body: the root link by default
       mass_scale: 1.0           # inertia_scale, com_offset [x, y, z]
       sigma_q: 0.0              # sigma_v, delay, seed
 

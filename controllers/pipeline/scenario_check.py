@@ -121,7 +121,7 @@ class ScenarioCheck:
 
     Attributes:
         scenario: The scenario's name. source: What it was made from (a file's path).
-        robot: The robot's name.
+        robot: The robot's name (None: the one the scenario is for).
         phase_duration: Seconds per phase the plan used where a phase gives none. knots: Per phase.
         torque_limits: Whether torques over their limits fail a phase (a run with motor limits).
         phases: Per phase, its `PhaseCheck`.
@@ -184,19 +184,20 @@ def _cell(check: Check | None) -> str:
     return check.text + ("!" if check.passed is False else "*" if check.warning else "")
 
 
-def check_scenario(chosen: Scenario, robot: str = "talos", phase_duration: float = 3.0, knots: int = 20,
+def check_scenario(chosen: Scenario, robot: str | None = None, phase_duration: float = 3.0, knots: int = 20,
                    torque_limits: bool = False, log=None) -> ScenarioCheck:
     """Check a scenario phase by phase (see the module docstring).
 
     Args:
         chosen: The `Scenario`.
-        robot: The robot's name.
+        robot: The robot's name (None: the one the scenario is for).
         phase_duration: Seconds per phase where the scenario gives none (as `Experiment`'s).
         knots: Plan intervals per phase (as `Experiment`'s).
         torque_limits: A torque over its limit fails its phase (else it is a warning).
         log: Called with progress lines.
     """
     say = log or (lambda line: None)
+    robot = chosen.robot if robot is None else robot
     model, scene, phases = load_robot(robot), chosen.scene(), chosen.phases()
     checks, problems, results = [dict() for _ in phases], [], []
     say(f"checking {len(phases)} stances")

@@ -83,11 +83,12 @@ class PlanningProblem:
 
 
 def planning_problem(chosen: Scenario, duration: float = PHASE_DURATION, with_visuals: bool = False,
-                     robot: str = "talos") -> PlanningProblem:
+                     robot: str | None = None) -> PlanningProblem:
     """Solve the scenario's stances and build its planning problem (see the module docstring).
 
     `duration` is each phase's, seconds, unless the phase gives its own; `with_visuals` loads the
-    robot's visual meshes too (for a replay page); `robot` names the robot (`robots.robot_names`).
+    robot's visual meshes too (for a replay page); `robot` names the robot (`robots.robot_names`;
+    None: the scenario's).
     """
     from mcwcm.robots.report import solve_scenario
 

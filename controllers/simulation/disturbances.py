@@ -33,8 +33,6 @@ from .log import DT
 #: A delay within this many control periods of a whole number counts as that number (seconds
 #: given as decimals are not exact multiples of 1 ms in binary).
 DELAY_TOL = 1e-6
-#: The link a push acts on unless it names one: Talos' root link, the pelvis.
-DEFAULT_PUSH_BODY = "base_link"
 
 
 @dataclass(frozen=True)
@@ -45,19 +43,20 @@ class Push:
         time: When it starts, seconds.
         force: Shape (3,), newtons, world frame, acting at the link frame's origin.
         duration: Seconds (> 0).
-        body: The link (a URDF link name: a Pinocchio BODY frame, a MuJoCo body).
+        body: The link (a URDF link name: a Pinocchio BODY frame, a MuJoCo body); None: the
+            robot's root link, its pelvis (`Robot.root_link`).
     """
 
     time: float
     force: tuple
     duration: float
-    body: str = DEFAULT_PUSH_BODY
+    body: str | None = None
 
     def __post_init__(self) -> None:
         tolerance(self.time, "push.time", InvalidArgument)
         object.__setattr__(self, "force", tuple(float(x) for x in real_array(self.force, (3,), "push.force", InvalidArgument)))
         positive_number(self.duration, "push.duration", InvalidArgument)
-        if not isinstance(self.body, str) or not self.body:
+        if self.body is not None and (not isinstance(self.body, str) or not self.body):
             raise InvalidArgument(f"push.body must be a link name, got {self.body!r}")
 
     def active(self, t: float) -> bool:
@@ -212,6 +211,11 @@ def perturb_mujoco(model, error: ModelError, root_body: int = 1) -> None:
     mujoco.mj_setConst(model, mujoco.MjData(model))
 
 
+def push_link(robot, push: Push) -> str:
+    """The link `push` acts on: the one it names, or the robot's root link."""
+    return robot.root_link if push.body is None else push.body
+
+
 def push_generalised_force(robot, data, q: np.ndarray, push: Push) -> np.ndarray:
     """Jᵀ F, Shape (nv,): the push's force at its link's origin as generalised forces.
 
@@ -219,7 +223,7 @@ def push_generalised_force(robot, data, q: np.ndarray, push: Push) -> np.ndarray
     """
     import pinocchio as pin
 
-    fid = robot.frame_id(push.body)
+    fid = robot.frame_id(push_link(robot, push))
     J = pin.computeFrameJacobian(robot.model, data, q, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
     return J[:3].T @ np.asarray(push.force)
 

@@ -34,7 +34,7 @@ from mcwcm.robots.configuration import joint_names
 from mcwcm.robots.stance_problem import ancestors, carried_joints
 
 from ..control.torques import torque_limits
-from .disturbances import StateFeed, perturb_mujoco
+from .disturbances import StateFeed, perturb_mujoco, push_link
 from .log import DT, FRAME_EVERY, SimulationLog
 from .loop import LoopSetup, SimulationSpan
 from .mujoco_model import TIMESTEP, build_model, link_of
@@ -84,7 +84,7 @@ def simulate_mujoco(loop: LoopSetup, span: SimulationSpan | None, progress, sett
     perturb_mujoco(m, disturbances.model)
     feed = StateFeed(robot.model, disturbances.sensing, DT)
     truth = None if feed.exact else robot.model.createData()  # the true placements, when the controller's are not
-    push_bodies = {p.body: _body_id(mujoco, m, p.body) for p in disturbances.pushes}
+    push_bodies = {p.body: _body_id(mujoco, m, push_link(robot, p)) for p in disturbances.pushes}
     geom_surface = {g: s for s, g in built.surface_geoms.items()}
     end_effectors = _carried_bodies(robot) | _neighbour_bodies(robot)
     scene_geoms = set(built.block_geoms.values())

@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from mcwcm.robots.configuration import joint_position_limits, joint_positions, joint_rows, joint_velocity_limits
+from mcwcm.robots.description import ACCELERATION_LIMIT  # the default of a robot's acceleration_limit
 
-#: Joint accelerations are not in the URDF; this bound (rad s⁻²) is well above what the plans ask
-#: of any joint and keeps a bad tick from commanding a jump.
-ACCELERATION_LIMIT = 60.0
+__all__ = ["ACCELERATION_LIMIT", "POSITION_LIMIT_HORIZON", "VELOCITY_LIMIT_HORIZON", "JointLimits"]
 #: A joint brakes to its position limit within this horizon, seconds.
 POSITION_LIMIT_HORIZON = 0.05
 #: ... and to its velocity limit within this one.
@@ -16,7 +15,9 @@ VELOCITY_LIMIT_HORIZON = 0.01
 
 
 class JointLimits:
-    """The robot's joint limits, read from the model once: position (rad), velocity (rad/s).
+    """The robot's joint limits, read once: position (rad), velocity (rad/s), acceleration (rad s⁻²).
+
+    The acceleration bound is the robot's `acceleration_limit` (from its description: URDFs give none).
 
     Args:
         robot: The robot (its first 7 q and 6 v coordinates are the free-flyer).
@@ -27,13 +28,13 @@ class JointLimits:
         lower, upper = joint_position_limits(m)
         self.lower, self.upper = np.array(lower), np.array(upper)
         self.velocity = np.array(joint_velocity_limits(m))
-        self.acceleration = np.full(self.velocity.shape, ACCELERATION_LIMIT)
+        self.acceleration = np.full(self.velocity.shape, robot.acceleration_limit)
 
     def acceleration_bounds(self, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds on the joints' q̈, Shape (nv - 6,) each, rad s⁻².
 
         The tightest of: reaching the position limit at rest within POSITION_LIMIT_HORIZON, the
-        velocity limit within max(dt, VELOCITY_LIMIT_HORIZON), and ±ACCELERATION_LIMIT. Where a
+        velocity limit within max(dt, VELOCITY_LIMIT_HORIZON), and ± the acceleration limit. Where a
         joint is already beyond what its bounds allow (lower > upper), the lower bound is lowered
         to the upper: braking wins, and the QP stays feasible.
         """
