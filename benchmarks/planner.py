@@ -1,8 +1,9 @@
 """Benchmark the CoM planner: lazy WCM rows, every WCM row, and contact forces, in the same run.
 
-Cases: the wall-top sequence (1 s per phase), the same with the robustness objective (every
-phase's smallest row as large as it can be, so rows bind), the same sequence at a faster pace
-(`--fast` seconds per phase), and the chimney cycle. For each case and formulation, `--runs`
+Cases, per robot (`robot_cases.SCENARIOS`): its first scenario (Talos: the wall-top sequence; G1:
+the step onto a platform) at 1 s per phase, the same with the robustness objective (every phase's
+smallest row as large as it can be, so rows bind), the same at a faster pace (`--fast` seconds per
+phase), and its other scenarios (the chimney cycle) at 1 s per phase. For each case and formulation, `--runs`
 times: a new planner's first solve (building its NLP included), a second solve of the same
 planner (built: what a re-plan pays), and a re-plan from a start moved 2 cm, warm-started from the
 plan. Reported: medians and p90 of each, IPOPT iterations, lazy rounds, rows imposed, cost, and
@@ -10,6 +11,7 @@ the LP check of the plan (every knot and 10 points inside every interval). Ratio
 in the same run. The machine is named in the JSON.
 
 Usage: python benchmarks/planner.py [--knots N] [--runs R] [--fast S] [--linear-solver NAME] [--json PATH]
+       [--robot talos|g1 ...]
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import json
 import time
 
 import numpy as np
+from robot_cases import SCENARIOS, add_robot_option, chosen_scenarios, short_name
 
 from mcwcm import benchmark
 from mcwcm.controllers import CoMPlanner, ForceVariables, PlannerOptions, RowMode, WCMRows, verify_plan
@@ -40,20 +43,24 @@ def machine() -> dict:
     return {**benchmark.machine(), "casadi": casadi.__version__}
 
 
-def cases(fast: float) -> list[tuple[str, object, dict]]:
-    """(label, planning problem, extra `PlannerOptions` fields) of each case."""
-    wall = planning_problem(scenario("wall-top"))
-    quick = dataclasses.replace(wall, phases=tuple(dataclasses.replace(p, duration=fast) for p in wall.phases))
-    return [("wall-top", wall, {}), ("wall-top robust", wall, {"robustness_weight": 1.0}),
-            (f"wall-top {fast:g} s/phase", quick, {}), ("chimney", planning_problem(scenario("chimney")), {})]
+def cases(fast: float, robots: list[str] | None) -> list[tuple[str, str, object, dict]]:
+    """(robot, label, planning problem, extra `PlannerOptions` fields) of each case."""
+    out = []
+    for robot, name in chosen_scenarios(robots):
+        problem, short = planning_problem(scenario(name), robot=robot), short_name(name)
+        out.append((robot, short, problem, {}))
+        if name == SCENARIOS[robot][0]:
+            quick = dataclasses.replace(problem, phases=tuple(dataclasses.replace(p, duration=fast) for p in problem.phases))
+            out += [(robot, f"{short} robust", problem, {"robustness_weight": 1.0}), (robot, f"{short} {fast:g} s/phase", quick, {})]
+    return out
 
 
 def _stats(values: list[float]) -> dict:
     return {"median": float(np.median(values)), "p90": float(np.percentile(values, 90)), "min": float(np.min(values))}
 
 
-def bench_case(label, problem, extra: dict, knots: int, runs: int, linear_solver: str = "mumps") -> dict:
-    out = {"case": label, "knots_per_phase": knots, "phases": len(problem.phases)}
+def bench_case(robot: str, label: str, problem, extra: dict, knots: int, runs: int, linear_solver: str = "mumps") -> dict:
+    out = {"robot": robot, "case": label, "mass_kg": problem.mass, "knots_per_phase": knots, "phases": len(problem.phases)}
     plans = {}
     for name, contact_model in COMPARED:
         if isinstance(contact_model, ForceVariables) and extra.get("robustness_weight"):
@@ -127,7 +134,7 @@ def linear_solvers() -> dict:
 
 
 def table(results: list[dict]) -> str:
-    header = (f"{'case':<22} {'formulation':<9} {'first s':>8} {'p90':>7} {'built s':>8} {'re-plan s':>9} {'iters':>5} "
+    header = (f"{'robot':<6} {'case':<26} {'formulation':<9} {'first s':>8} {'p90':>7} {'built s':>8} {'re-plan s':>9} {'iters':>5} "
               f"{'rounds':>6} {'rows':>6} {'cost':>12} {'LP check':>13}")
     lines = [header, "-" * len(header)]
     for r in results:
@@ -137,13 +144,13 @@ def table(results: list[dict]) -> str:
             x = r[name]
             check = f"{x['lp_check']['points'] - x['lp_check']['failures']}/{x['lp_check']['points']}"
             rows = "-" if x["rows_used"] is None else str(x["rows_used"])
-            lines.append(f"{r['case']:<22} {name:<9} {x['first_s']['median']:>8.3f} {x['first_s']['p90']:>7.3f} "
+            lines.append(f"{r['robot']:<6} {r['case']:<26} {name:<9} {x['first_s']['median']:>8.3f} {x['first_s']['p90']:>7.3f} "
                          f"{x['built_s']['median']:>8.3f} {x['replan_s']['median']:>9.3f} {x['iterations']:>5} "
                          f"{x['rounds']:>6} {rows:>6} {x['cost']:>12.6f} {check:>13}")
         ratios = ", ".join(f"{k} {v:.1f}x" for k, v in r["ratios"].items() if "first" in k or "built" in k)
         diffs = ", ".join(f"{k[8:]}: cost {v['cost_rel_diff']:.1e}, CoM {1e3 * v['max_com_diff_m']:.4f} mm"
                           for k, v in r.items() if k.startswith("lazy_vs_"))
-        lines.append(f"{'':<22} {ratios}; lazy against {diffs}")
+        lines.append(f"{'':<33} {ratios}; lazy against {diffs}")
     return "\n".join(lines)
 
 
@@ -154,9 +161,10 @@ def main(argv=None) -> int:
     parser.add_argument("--fast", type=float, default=0.15, help="seconds per phase of the fast case (default 0.15)")
     parser.add_argument("--linear-solver", default="mumps", help="IPOPT's linear solver (default mumps; spral loads too)")
     parser.add_argument("--json", metavar="PATH", help="write the results as JSON")
+    add_robot_option(parser)
     args = parser.parse_args(argv)
-    results = [bench_case(label, problem, extra, args.knots, args.runs, args.linear_solver)
-               for label, problem, extra in cases(args.fast)]
+    results = [bench_case(robot, label, problem, extra, args.knots, args.runs, args.linear_solver)
+               for robot, label, problem, extra in cases(args.fast, args.robot)]
     print(table(results))
     solvers = linear_solvers()
     print("IPOPT linear solvers: " + "; ".join(f"{k}: {v}" for k, v in solvers.items()))

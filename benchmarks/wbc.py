@@ -13,7 +13,9 @@ what its server measures: references and `computeProblemData`, the HQP solve, re
 the forces out; the pipe between the processes is not counted. Without TSID's environment its
 rows say so and the rest runs.
 
-Usage: python benchmarks/wbc.py [--runs R] [--json PATH] [--no-limits]
+Usage: python benchmarks/wbc.py [--runs R] [--json PATH] [--no-limits] [--robot talos|g1 ...]
+
+Each robot runs its scenarios (`robot_cases.SCENARIOS`: Talos the paper's two, G1 its two files).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import json
 import platform
 
 import numpy as np
+from robot_cases import add_robot_option, chosen_scenarios, short_name
 
 from mcwcm.benchmark import machine
 from mcwcm.controllers.peers import tsid_python
@@ -60,12 +63,13 @@ def _summary(runs) -> dict:
             "full_solves": getattr(getattr(runs[0].controller, "qp", None), "full_solves", None)}
 
 
-def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
+def bench(robot: str, name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
     # the demo's motion: the plan tracked directly, 1 s phases, welded
-    base = Experiment(scenario(name), reference=ReferenceMode.DIRECT, phase_duration=PHASE_DURATION)
+    base = Experiment(scenario(name), robot=robot, reference=ReferenceMode.DIRECT, phase_duration=PHASE_DURATION)
     prepared = base.prepare()
     plan = prepared.plan
-    out = {"scenario": name, "phases": len(prepared.problem.phases), "duration_s": float(plan.durations.sum())}
+    out = {"robot": robot, "scenario": short_name(name), "source": name, "phases": len(prepared.problem.phases),
+           "mass_kg": prepared.problem.robot.mass, "duration_s": float(plan.durations.sum())}
     motions = {}
     for label, controller in CONTROLLERS.items():
         if isinstance(controller, TSIDPeer) and not with_tsid:
@@ -100,28 +104,29 @@ def bench(name: str, runs: int, limits: bool, with_tsid: bool) -> dict:
 
 
 def table(results: list[dict]) -> str:
-    lines = [f"{'scenario':<9} {'controller':<8} {'tick ms':>8} {'p90':>6} {'terms':>6} {'QP':>6} {'forces':>6} "
+    lines = [f"{'robot':<6} {'scenario':<16} {'controller':<8} {'tick ms':>8} {'p90':>6} {'terms':>6} {'QP':>6} {'forces':>6} "
              f"{'torques':>7} {'track max mm':>12} {'rms mm':>7} {'contact':>8} {'fails':>5}"]
     for r in results:
         for c in (c for c in CONTROLLERS if c in r):
             s, p = r[c], r[c]["parts_ms_median"]
-            lines.append(f"{r['scenario']:<9} {c:<8} {s['tick_ms_median']:>8.3f} {s['tick_ms_p90']:>6.3f} {p['terms']:>6.3f} "
+            lines.append(f"{r['robot']:<6} {r['scenario']:<16} {c:<8} {s['tick_ms_median']:>8.3f} {s['tick_ms_p90']:>6.3f} "
+                         f"{p['terms']:>6.3f} "
                          f"{p['qp']:>6.3f} {p['forces']:>6.3f} {p['torques']:>7.3f} {s['tracking_error_max_mm']:>12.2f} "
                          f"{s['tracking_error_rms_mm']:>7.2f} {s['contact_margin_min']:>+8.4f} {s['qp_failures']:>5}")
         w = r["wcm"]
-        lines.append(f"{'':<9} wcm without torques (terms + QP of the same ticks): {w['tick_without_torques_ms_median']:.3f} ms, "
+        lines.append(f"{'':<23} wcm without torques (terms + QP of the same ticks): {w['tick_without_torques_ms_median']:.3f} ms, "
                      f"p90 {w['tick_without_torques_ms_p90']:.3f}")
-        lines.append(f"{'':<9} forces/wcm tick time {r['tick_ratio_forces_over_wcm']:.3f}; wcm/forces RMS tracking "
+        lines.append(f"{'':<23} forces/wcm tick time {r['tick_ratio_forces_over_wcm']:.3f}; wcm/forces RMS tracking "
                      f"{r['tracking_ratio_wcm_over_forces']:.4f}; CoM paths differ by {r['com_path_difference_mm']:.4f} mm")
         if "tick_ratio_tsid_over_wcm" in r:
-            lines.append(f"{'':<9} tsid/wcm tick time {r['tick_ratio_tsid_over_wcm']:.3f} (p90 {r['tick_p90_ratio_tsid_over_wcm']:.3f}); "
+            lines.append(f"{'':<23} tsid/wcm tick time {r['tick_ratio_tsid_over_wcm']:.3f} (p90 {r['tick_p90_ratio_tsid_over_wcm']:.3f}); "
                          f"CoM paths differ by {r['com_path_difference_tsid_mm']:.4f} mm")
         else:
-            lines.append(f"{'':<9} tsid: not run (no TSID environment; python controllers/peers/tsid_environment.py makes it)")
+            lines.append(f"{'':<23} tsid: not run (no TSID environment; python controllers/peers/tsid_environment.py makes it)")
         if "forces_torque_limits" in r:
             t = r["forces_torque_limits"]
             how = "ran through" if t["stopped"] is None else f"stopped at {t['stopped']['time']:.3f} s"
-            lines.append(f"{'':<9} with torque limits: {how}, {t['qp_failures']} failed QP ticks")
+            lines.append(f"{'':<23} with torque limits: {how}, {t['qp_failures']} failed QP ticks")
     return "\n".join(lines)
 
 
@@ -130,9 +135,10 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=3, help="closed-loop runs per controller (default 3)")
     ap.add_argument("--json", metavar="PATH", help="write the results as JSON")
     ap.add_argument("--no-limits", action="store_true", help="skip the torque-limited runs")
+    add_robot_option(ap)
     args = ap.parse_args()
     with_tsid = tsid_python() is not None
-    results = [bench(name, args.runs, not args.no_limits, with_tsid) for name in ("wall-top", "chimney")]
+    results = [bench(robot, name, args.runs, not args.no_limits, with_tsid) for robot, name in chosen_scenarios(args.robot)]
     host = machine()
     print(f"machine: {host['cpu']}, {host['cores']} cores")
     print(table(results))

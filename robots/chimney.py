@@ -153,4 +153,5 @@ SCENARIO = Scenario(
     table=table,
     phase_extras=phase_extras,
     report_fields={"spacing_m": SPACING},
+    robot="talos",
 )

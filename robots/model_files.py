@@ -22,7 +22,7 @@ from .surface_measure import link_vertices, measure_surface
 _INSTALL_HINT = "pip install example-robot-data pin"
 
 
-def data_directory(relative: str = "robots/talos_data/robots/talos_reduced.urdf") -> Path:
+def data_directory(relative: str) -> Path:
     """The installed ``share/`` folder holding ``example-robot-data/``, found through one of its files.
 
     Args:
@@ -73,7 +73,10 @@ def build_robot(description: RobotDescription, with_visuals: bool = False):
     for i, spec in enumerate(description.surfaces):
         if not model.existFrame(spec.frame):
             raise ConfigError(f"{where}: surfaces[{i}].frame: {description.name} has no frame {spec.frame!r}")
-        surfaces.append(measure_surface(spec, link_vertices(model, data, collision_model, spec.frame, spec.links)))
+        try:
+            surfaces.append(measure_surface(spec, link_vertices(model, data, collision_model, spec.frame, spec.links)))
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: surfaces[{i}]: {exc}") from None
     return Robot(description.name, model, collision_model, surfaces, q_reference, visual_model if with_visuals else None, urdf,
                  acceleration_limit=description.acceleration_limit)
 

@@ -96,4 +96,5 @@ SCENARIO = Scenario(
     phases=phases,
     camera_offset=CAMERA_OFFSET,
     table=table,
+    robot="talos",
 )

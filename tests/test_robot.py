@@ -8,6 +8,7 @@ from conftest import assert_close
 from mcwcm import InvalidConfiguration, UnknownName
 from mcwcm.robots import load_talos
 from mcwcm.robots.model_files import data_directory
+from mcwcm.robots.robots import description
 
 pytestmark = pytest.mark.slow  # Pinocchio (Talos)
 
@@ -20,7 +21,7 @@ def talos():
 def test_model_sizes_and_mass(talos):
     assert (talos.nq, talos.nv) == (39, 38)
     assert_close(talos.mass, 90.272192, atol=1e-6, what="Talos mass (kg)")
-    assert (data_directory() / "example-robot-data").is_dir()
+    assert (data_directory(description("talos").urdf) / "example-robot-data" / description("talos").urdf).is_file()
 
 
 def test_surface_dimensions_are_the_documented_ones(talos):
