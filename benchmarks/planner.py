@@ -2,8 +2,9 @@
 
 Cases, per robot (`robot_cases.SCENARIOS`): its first scenario (Talos: the wall-top sequence; G1:
 the step onto a platform) at 1 s per phase, the same with the robustness objective (every phase's
-smallest row as large as it can be, so rows bind), the same at a faster pace (`--fast` seconds per
-phase), and its other scenarios (the chimney cycle) at 1 s per phase. For each case and formulation, `--runs`
+smallest row as large as it can be, so rows bind), on Talos the same at a faster pace (`--fast`
+seconds per phase; `robot_cases.PLANNER_VARIANTS`), and its other scenarios (the chimney cycle)
+at 1 s per phase. For each case and formulation, `--runs`
 times: a new planner's first solve (building its NLP included), a second solve of the same
 planner (built: what a re-plan pays), and a re-plan from a start moved 2 cm, warm-started from the
 plan. Reported: medians and p90 of each, IPOPT iterations, lazy rounds, rows imposed, cost, and
@@ -22,11 +23,12 @@ import json
 import time
 
 import numpy as np
-from robot_cases import SCENARIOS, add_robot_option, chosen_scenarios, short_name
+from robot_cases import PLANNER_VARIANTS, SCENARIOS, add_robot_option, chosen_scenarios, short_name
 
 from mcwcm import benchmark
 from mcwcm.controllers import CoMPlanner, ForceVariables, PlannerOptions, RowMode, WCMRows, verify_plan
 from mcwcm.controllers.pipeline.scenario_plan import planning_problem
+from mcwcm.exceptions import SolverError
 from mcwcm.robots.scenarios import scenario
 
 COMPARED = (("lazy", WCMRows()), ("all rows", WCMRows(rows=RowMode.ALL)), ("forces", ForceVariables()))
@@ -49,9 +51,12 @@ def cases(fast: float, robots: list[str] | None) -> list[tuple[str, str, object,
     for robot, name in chosen_scenarios(robots):
         problem, short = planning_problem(scenario(name), robot=robot), short_name(name)
         out.append((robot, short, problem, {}))
-        if name == SCENARIOS[robot][0]:
+        variants = PLANNER_VARIANTS.get(robot, ()) if name == SCENARIOS[robot][0] else ()
+        if "robust" in variants:
+            out.append((robot, f"{short} robust", problem, {"robustness_weight": 1.0}))
+        if "fast" in variants:
             quick = dataclasses.replace(problem, phases=tuple(dataclasses.replace(p, duration=fast) for p in problem.phases))
-            out += [(robot, f"{short} robust", problem, {"robustness_weight": 1.0}), (robot, f"{short} {fast:g} s/phase", quick, {})]
+            out.append((robot, f"{short} {fast:g} s/phase", quick, {}))
     return out
 
 
@@ -72,7 +77,11 @@ def bench_case(robot: str, label: str, problem, extra: dict, knots: int, runs: i
                                  references=problem.stance_coms, regions=problem.regions, options=options,
                                  contact_model=contact_model)
             t = time.perf_counter()
-            plan = planner.solve(log=lambda line: None)
+            try:
+                plan = planner.solve(log=lambda line: None)
+            except SolverError as exc:  # an infeasible case is a finding: recorded, not a crash
+                out[name] = {"failed": f"{exc} (after {time.perf_counter() - t:.2f} s)"}
+                break
             first.append(time.perf_counter() - t)
             build.append(planner.build_s)
             t = time.perf_counter()
@@ -83,6 +92,8 @@ def bench_case(robot: str, label: str, problem, extra: dict, knots: int, runs: i
             t = time.perf_counter()
             again = planner.solve(warm_start=plan, start=moved, log=lambda line: None)
             replan.append(time.perf_counter() - t)
+        if name in out:
+            continue
         check = verify_plan(plan, problem.phases, problem.mass)
         plans[name] = plan
         s = plan.stats
@@ -92,6 +103,8 @@ def bench_case(robot: str, label: str, problem, extra: dict, knots: int, runs: i
                      "constraints": s["constraints"], "cost": plan.cost, "min_margin": float(np.min(plan.margins)),
                      "max_rows_per_knot": max(s["rows_per_knot"]) if "rows_per_knot" in s else None,
                      "lp_check": check.to_json()}
+    if COMPARED[0][0] not in plans:
+        return out
     first_name, *others = plans  # the first of COMPARED, the lazy rows, is what the others are compared with
     lazy = plans[first_name]
     for name in others:
@@ -142,11 +155,16 @@ def table(results: list[dict]) -> str:
             if name not in r:
                 continue
             x = r[name]
+            if "failed" in x:
+                lines.append(f"{r['robot']:<6} {r['case']:<26} {name:<9} no plan: {x['failed'][:110]}")
+                continue
             check = f"{x['lp_check']['points'] - x['lp_check']['failures']}/{x['lp_check']['points']}"
             rows = "-" if x["rows_used"] is None else str(x["rows_used"])
             lines.append(f"{r['robot']:<6} {r['case']:<26} {name:<9} {x['first_s']['median']:>8.3f} {x['first_s']['p90']:>7.3f} "
                          f"{x['built_s']['median']:>8.3f} {x['replan_s']['median']:>9.3f} {x['iterations']:>5} "
                          f"{x['rounds']:>6} {rows:>6} {x['cost']:>12.6f} {check:>13}")
+        if "ratios" not in r:
+            continue
         ratios = ", ".join(f"{k} {v:.1f}x" for k, v in r["ratios"].items() if "first" in k or "built" in k)
         diffs = ", ".join(f"{k[8:]}: cost {v['cost_rel_diff']:.1e}, CoM {1e3 * v['max_com_diff_m']:.4f} mm"
                           for k, v in r.items() if k.startswith("lazy_vs_"))

@@ -18,6 +18,12 @@ SCENARIOS = {
 }
 
 
+#: The planner benchmark's variants of each robot's first scenario: the robustness objective, and a
+#: fast pace (`--fast` s per phase). G1's step-up has no fast variant: at 0.15 s per phase its
+#: swings are infeasible, and IPOPT takes minutes to say so.
+PLANNER_VARIANTS = {"talos": ("robust", "fast"), "g1": ("robust",)}
+
+
 def add_robot_option(parser) -> None:
     """``--robot NAME`` (repeatable; default: every robot with scenarios here)."""
     parser.add_argument("--robot", action="append", choices=[r for r in robot_names() if r in SCENARIOS],

@@ -1,4 +1,4 @@
-"""The robot layer: Talos from Pinocchio, its contact surfaces, scenes, stances (IK), scenarios.
+"""The robot layer: robots described by data (Talos, G1) in Pinocchio, their contact surfaces, scenes, stances (IK), scenarios.
 
 Installed as `mcwcm.robots`. May import `mcwcm` and `mcwcm.controllers.solvers` (the IK step's QP).
 Pinocchio is imported when a robot is loaded, not before.
@@ -6,6 +6,7 @@ Pinocchio is imported when a robot is loaded, not before.
 
 from .placement import Placement, Target
 from .robot import Robot
+from .robots import load_robot, robot_names
 from .scenario import PhaseResult, ScenarioPhase, analyze_phase, solve_phases
 from .scene import Block, Scene, SceneSurface, chimney_scene, wall_top_scene
 from .stance import Stance, solve_stance
@@ -25,7 +26,9 @@ __all__ = [
     "Target",
     "analyze_phase",
     "chimney_scene",
+    "load_robot",
     "load_talos",
+    "robot_names",
     "solve_phases",
     "solve_stance",
     "wall_top_scene",

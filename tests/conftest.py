@@ -7,6 +7,8 @@ they touch, and cdd is an independent implementation.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.optimize import linprog
@@ -188,6 +190,17 @@ def wall_top_problem():
     from mcwcm.controllers.pipeline.closed_loop import prepare
 
     return prepare(scenario("wall-top"))
+
+
+#: G1's step onto a platform holding a rail (the shipped example): the G1 case of tests that run on every robot.
+G1_STEP_UP = str(Path(__file__).resolve().parent.parent / "examples" / "scenarios" / "g1_step_up_rail.yaml")
+
+
+@pytest.fixture(scope="session")
+def g1_step_problem():
+    from mcwcm.controllers.pipeline.closed_loop import prepare
+
+    return prepare(scenario(G1_STEP_UP))
 
 
 @pytest.fixture(scope="session")

@@ -4,6 +4,8 @@ import numpy as np
 import pytest
 
 import mcwcm
+from mcwcm.robots.robots import load_robot, robot_names
+from mcwcm.robots.scene import wall_top_scene
 
 mujoco = pytest.importorskip("mujoco", reason="the MuJoCo simulator needs mujoco (pip install mujoco)")
 
@@ -18,6 +20,15 @@ def wall_top_model(wall_top_problem):
     return problem, build_model(problem.robot, problem.scene)
 
 
+@pytest.fixture(scope="module", params=robot_names())
+def robot_model(request):
+    """(robot, its MuJoCo model in the wall-top scene) for every robot."""
+    from mcwcm.controllers.simulation.mujoco_model import build_model
+
+    robot = load_robot(request.param)
+    return robot, build_model(robot, wall_top_scene())
+
+
 def _random_q(robot, rng):
     m = robot.model
     q = robot.q_reference.copy()
@@ -29,13 +40,13 @@ def _random_q(robot, rng):
     return q
 
 
-def test_the_same_q_and_v_give_the_same_com_frames_velocities_and_contact_points(wall_top_model, rng):
+def test_the_same_q_and_v_give_the_same_com_frames_velocities_and_contact_points(robot_model, rng):
     """Random states within the joint limits: MuJoCo's CoM, every link's pose and velocity, and
-    every surface's contact points agree with Pinocchio's to 1e-6 (m, rad, m/s)."""
+    every surface's contact points agree with Pinocchio's to 1e-6 (m, rad, m/s), on every robot."""
     import pinocchio as pin
 
-    problem, built = wall_top_model
-    robot, m, d = problem.robot, built.model, built.data()
+    robot, built = robot_model
+    m, d = built.model, built.data()
     for _ in range(10):
         q, v = _random_q(robot, rng), rng.normal(size=robot.nv)
         built.state_map.to_mujoco(q, v, d.qpos, d.qvel)
@@ -59,7 +70,7 @@ def test_the_same_q_and_v_give_the_same_com_frames_velocities_and_contact_points
             np.testing.assert_allclose(velocity[3:], ours.linear, atol=1e-6, err_msg=name)
             np.testing.assert_allclose(velocity[:3], ours.angular, atol=1e-6, err_msg=name)
             compared += 1
-        assert compared == m.nbody - 1 == 33
+        assert compared == m.nbody - 1 == robot.nv - 5  # a body per joint and the base
         for surface, g in built.surface_geoms.items():
             corners, normal = robot.surface_corners(q, surface), robot.frame_placement(q, surface)[0][:, 2]
             np.testing.assert_allclose(_geom_contact_points(m, d, g, robot.surface(surface), normal), corners, atol=1e-6,
@@ -156,14 +167,14 @@ def test_the_links_a_stance_may_touch_with_are_not_a_fall(wall_top_model):
                                                    for limb, i in (("arm", 6), ("arm", 5), ("leg", 5), ("leg", 4))}
 
 
-def test_the_same_dynamics_and_every_torque_reaches_its_joint_unclamped(wall_top_model, rng):
+def test_the_same_dynamics_and_every_torque_reaches_its_joint_unclamped(robot_model, rng):
     """Mass matrix and gravity torques agree with Pinocchio's to rounding, and τ written through
     the state map arrives at each joint as it is: MuJoCo's URDF reader clamps a joint's actuator
     force at its effort limit unless told not to, which once made the "unlimited" motors limited."""
     import pinocchio as pin
 
-    problem, built = wall_top_model
-    robot, m, d = problem.robot, built.model, built.data()
+    robot, built = robot_model
+    m, d = built.model, built.data()
     q = _random_q(robot, rng)
     built.state_map.to_mujoco(q, np.zeros(robot.nv), d.qpos, d.qvel)
     tau = 50.0 * rng.normal(size=robot.nv - 6)  # well above the wrists' 3 N m limits
@@ -180,7 +191,7 @@ def test_the_same_dynamics_and_every_torque_reaches_its_joint_unclamped(wall_top
     np.testing.assert_allclose(M[np.ix_(joints, joints)], ours[6:, 6:], atol=1e-9)
     from mcwcm.controllers.simulation.mujoco_model import build_model
 
-    limited = build_model(robot, problem.scene, motor_limits=True)
+    limited = build_model(robot, wall_top_scene(), motor_limits=True)
     dl = limited.data()
     limited.state_map.to_mujoco(q, np.zeros(robot.nv), dl.qpos, dl.qvel)
     limited.state_map.controls(tau, dl.ctrl)

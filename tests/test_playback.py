@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import G1_STEP_UP
 
 from mcwcm.robots import analyze_phase, load_talos, solve_phases, wall_top
 from mcwcm.robots.playback import BACKGROUND, BAR_BORDER, BLEND_S, CAMERA_OFFSET, HOLD_S, replay_page
@@ -171,13 +172,23 @@ def _overlap(a, b):
     return max(0.0, min(a[2], b[2]) - max(a[0], b[0])) * max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
 
 
-@pytest.fixture(scope="module")
-def platform_rail():
+def _solved(path):
     from mcwcm.robots.report import solve_scenario
 
-    chosen = scenario(str(DATA / "platform_rail.yaml"))
+    chosen = scenario(str(path))
     robot, scene, results = solve_scenario(chosen, with_visuals=True)
     return chosen, robot, scene, results
+
+
+@pytest.fixture(scope="module")
+def platform_rail():
+    return _solved(DATA / "platform_rail.yaml")
+
+
+@pytest.fixture(scope="module", params=["talos", "g1"])
+def new_scene(request, platform_rail):
+    """A scene no camera was chosen for, on each robot: Talos's platform and rail, G1's step-up."""
+    return platform_rail if request.param == "talos" else _solved(G1_STEP_UP)
 
 
 def _held(results):
@@ -185,12 +196,12 @@ def _held(results):
     return [(HOLD_S + BLEND_S) * i + HOLD_S / 2 for i in range(len(results))]
 
 
-def test_a_new_scene_shows_the_robot_unhidden_its_phase_card_off_it_and_a_time_control(platform_rail, tmp_path):
-    """The platform-and-rail scene (no `camera` key): from the page's own three.js scene, no block
+def test_a_new_scene_shows_the_robot_unhidden_its_phase_card_off_it_and_a_time_control(new_scene, tmp_path):
+    """A platform-and-rail scene (no `camera` key), on Talos and on G1: from the page's own three.js scene, no block
     hides the robot in any phase, the phase card names the phase and is nowhere on the robot, and
     the time control is on top, spans the animation and drives it."""
     _require_chromium()
-    chosen, robot, scene, results = platform_rail
+    chosen, robot, scene, results = new_scene
     assert chosen.camera_offset is None  # the page chooses its camera
     page = tmp_path / "platform.html"
     replay_page(page, scene, results, robot, chosen.camera_offset)

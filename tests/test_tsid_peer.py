@@ -37,11 +37,13 @@ def _moving_first_stance(problem):
 
 
 @needs_tsid
-def test_tsid_and_the_wcm_controller_make_the_same_qdd_on_a_static_stance(wall_top_problem):
-    """Wall top, both feet, at the stance with the joints moving (so that q̈ is not zero): no
-    inequality binds, and the two QPs differ only in their regularisation (ε |q̈|² here, the
-    contact wrenches' there). Measured: 3.5e-4 rad/s² apart at |q̈| 4.4 (8e-5 relative)."""
-    problem, plan = wall_top_problem
+@pytest.mark.parametrize("case", ["wall_top_problem", "g1_step_problem"])
+def test_tsid_and_the_wcm_controller_make_the_same_qdd_on_a_static_stance(case, request):
+    """Talos's wall top and G1's step-up, both feet, at the first stance with the joints moving (so
+    that q̈ is not zero): no inequality binds, and the two QPs differ only in their
+    regularisation (ε |q̈|² here, the contact wrenches' there). Measured on Talos: 3.5e-4 rad/s²
+    apart at |q̈| 4.4 (8e-5 relative)."""
+    problem, plan = request.getfixturevalue(case)
     ours, peer = _controllers(problem, plan)
     try:
         robot = problem.robot

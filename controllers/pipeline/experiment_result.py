@@ -93,6 +93,8 @@ class ExperimentResult:
             ``{"time", "phase", "phase_name", "reason"}``); a stopped run's `stopped` names it too.
         arrivals: Each contact the run made: ``{"time", "surface", "position_error_mm"}``, how far
             the surface was from where its stance puts it when the contact was taken.
+        mass_kg: The robot's mass as the controller models it, kg (the simulated one is this
+            times the disturbances' mass scale).
     """
 
     experiment: object
@@ -111,6 +113,7 @@ class ExperimentResult:
     run: object = field(default=None, repr=False)
     began: dict | None = None
     arrivals: tuple = ()
+    mass_kg: float | None = None
 
     @property
     def landed(self) -> bool:
@@ -146,7 +149,7 @@ class ExperimentResult:
                    s["violations"], s["softened_ticks"], _rehearsal_summary(run.rehearsal),
                    RunTimings(run.wall_s, s["tick_ms_median"], rtf, mpc_timings), run, onset,
                    tuple({"time": a["time"], "surface": a["surface"], "position_error_mm": 1e3 * a["position_error"]}
-                         for a in s["arrivals"]))
+                         for a in s["arrivals"]), run.problem.robot.mass)
 
     @property
     def tracking_max_mm(self) -> float:
@@ -162,7 +165,8 @@ class ExperimentResult:
     def to_json(self) -> dict:
         """Plain JSON data: the fields `mcwcm run --json` writes (DESIGN's names), and the experiment."""
         e = self.experiment
-        out = {"scenario": e.scenario.name, "simulator": e.simulator.name, "controller": e.controller.name,
+        out = {"scenario": e.scenario.name, "robot": {"name": e.robot, "mass_kg": self.mass_kg},
+               "simulator": e.simulator.name, "controller": e.controller.name,
                "reference": e.reference.value, "motor_limits": e.simulator.motor_limits,
                "cone": getattr(getattr(e.simulator, "cone", None), "value", None),
                "completed": self.completed, "fell": self.fell, "stopped": self.stopped, "began": self.began,

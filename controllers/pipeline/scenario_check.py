@@ -255,7 +255,7 @@ def _stance_checks(r, torque_limits: bool) -> dict:
     out["static_margin"] = Check(not on_edge(m), "any" if not np.isfinite(m) else f"{m:.3f}",
                                  f"standing still has margin {m:.3g} x weight, below {EDGE_MARGIN:g} (on the edge of its support)",
                                  {"margin": json_margin(m), "edge_margin": EDGE_MARGIN})
-    ratio = _static_torque_ratio(r)
+    ratio = static_torque_ratio(r)
     held = ratio <= TORQUE_RATIO_MAX
     out["torque"] = Check(held if torque_limits or held else None, "none" if not np.isfinite(ratio) else f"{ratio:.2f}",
                           "" if held else f"holding the stance needs {ratio:.3g} x some joint's torque limit at least"
@@ -264,7 +264,7 @@ def _stance_checks(r, torque_limits: bool) -> dict:
     return out
 
 
-def _static_torque_ratio(r) -> float:
+def static_torque_ratio(r) -> float:
     """The least max |τ_i| / τ_i,max over force splits that hold the stance still (`least_torque_ratio`)."""
     from ..control.dynamics_terms import dynamics_terms
     from .closed_loop import least_torque_ratio

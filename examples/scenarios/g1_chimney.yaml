@@ -17,16 +17,19 @@ blocks:
     surfaces: {right_wall: +y}         # inner face at y = -0.4; at = (z - 1.2, x)
 phases:
   - name: "1: soles only"
+    limit_margin: 0.03
     contacts:
       - {surface: left_sole, on: left_wall, at: [0.0, -0.4]}
       - {surface: right_sole, on: right_wall, at: [-0.4, 0.0]}
   - name: "2: soles and fists"
+    limit_margin: 0.03
     contacts:
       - {surface: left_sole, on: left_wall, at: [0.0, -0.4]}
       - {surface: right_sole, on: right_wall, at: [-0.4, 0.0]}
       - {surface: left_hand, on: left_wall, at: [0.0, 0.2]}
       - {surface: right_hand, on: right_wall, at: [0.2, 0.0]}
   - name: "3: fists only"
+    limit_margin: 0.03
     posture: {left_knee_joint: 2.0, right_knee_joint: 2.0}
     contacts:
       - {surface: left_hand, on: left_wall, at: [0.0, 0.2]}
