@@ -284,9 +284,10 @@ def _robots(args) -> int:
     if args.json:
         print(json.dumps({"robots": robots}))
         return 0
-    print(f"{'robot':<8} {'joints':>6} {'mass kg':>8} {'height m':>9}  surfaces")
+    print(f"{'robot':<8} {'joints':>6} {'mass kg':>8} {'height m':>9}  surfaces (x by y, metres; an edge is x by 0)")
     for r in robots:
-        print(f"{r['name']:<8} {r['dof']:>6} {r['mass_kg']:>8.2f} {r['height_m']:>9.3f}  {', '.join(r['surfaces'])}")
+        sizes = ", ".join(f"{name} {x:.3f}x{y:.3f}" for name, (x, y) in r["surface_sizes_m"].items())
+        print(f"{r['name']:<8} {r['dof']:>6} {r['mass_kg']:>8.2f} {r['height_m']:>9.3f}  {sizes}")
         print(f"{'':<8} {r['summary']}")
     return 0
 

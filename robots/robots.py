@@ -52,10 +52,11 @@ def load_robot(name: str, with_visuals: bool = False):
 
 
 def robot_summary(name: str) -> dict:
-    """``{"name", "summary", "dof", "mass_kg", "height_m", "surfaces"}`` of a robot (loads it).
+    """``{"name", "summary", "dof", "mass_kg", "height_m", "surfaces", "surface_sizes_m"}`` of a robot (loads it).
 
     ``dof`` counts the actuated joints (nv - 6); ``height_m`` is the reference posture's height,
-    from the lowest to the highest point of its collision meshes.
+    from the lowest to the highest point of its collision meshes; ``surface_sizes_m`` gives each
+    surface's extent along its x and y axes (an edge's width is 0).
     """
     from .mesh_vertices import mesh_vertices
 
@@ -63,4 +64,5 @@ def robot_summary(name: str) -> dict:
     robot.frame_origins(robot.q_reference)  # places the joints for the vertices
     points, _ = mesh_vertices(robot).world(robot.data)
     return {"name": robot.name, "summary": description(name).summary, "dof": robot.nv - 6, "mass_kg": robot.mass,
-            "height_m": float(np.ptp(points[:, 2])), "surfaces": list(robot.surfaces)}
+            "height_m": float(np.ptp(points[:, 2])), "surfaces": list(robot.surfaces),
+            "surface_sizes_m": {name: list(s.size) for name, s in robot.surfaces.items()}}

@@ -306,7 +306,8 @@ def test_run_of_a_scenario_file_names_its_files_after_the_scenario(tmp_path, cap
     out, err = capfd.readouterr()
     assert "visualizer" not in out + err and "127.0.0.1" not in out + err
     table = out[out.index("wall-top-file in pinocchio"):].splitlines()
-    assert table[0] == "wall-top-file in pinocchio: tracking controller (wcm contacts), direct reference, motors not limited"
+    assert table[0] == ("wall-top-file in pinocchio on talos (90.27 kg): tracking controller (wcm contacts), direct reference, "
+                        "motors not limited")
     for p, row in zip(report["phases"], table[3:], strict=False):
         assert row.startswith(p["name"][:52]) and row.endswith(f"{p['torque_ratio_max']:.2f}{'!' if p['torque_ratio_max'] > 1 else ' '} "
                                                               f"{p['torque_joint']}"), row

@@ -2,7 +2,8 @@
 
 A step up onto a 15 cm platform holding a narrow side rail (the shipped example), a step across a
 gap with a hand on a wall, and a crouch under a low beam with a hand on a table (test fixtures), on
-Talos; on G1, its two shipped scenarios (a step onto a platform holding a rail, the chimney).
+Talos; on G1, its step onto a platform holding a rail (the shipped example; G1's chimney is checked
+stance by stance in test_g1.py, and its closed loop measured in docs/g1.md).
 Each runs on `Experiment`'s defaults, as `mcwcm run FILE` does: every contact made within
 `ARRIVAL_TOL` of its target, no stop, no fall, and MuJoCo's slip under 5 mm in every phase. The
 check of the example is in test_check.py with the other shipped scenarios.
@@ -25,8 +26,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SCENES = {"step-up": ROOT / "examples" / "scenarios" / "step_up_rail.yaml",
           "gap-step": ROOT / "tests" / "data" / "scenarios" / "gap_step.yaml",
           "crouch-beam": ROOT / "tests" / "data" / "scenarios" / "crouch_beam.yaml",
-          "g1-step-up": ROOT / "examples" / "scenarios" / "g1_step_up_rail.yaml",
-          "g1-chimney": ROOT / "examples" / "scenarios" / "g1_chimney.yaml"}
+          "g1-step-up": ROOT / "examples" / "scenarios" / "g1_step_up_rail.yaml"}
 
 
 @pytest.mark.parametrize("name", sorted(SCENES))

@@ -106,6 +106,7 @@ def test_mcwcm_robots_json_lists_each_robot_with_its_figures(capsys):
         assert set(SHARED_SURFACES) <= set(r["surfaces"])
         robot = load_robot(name)
         assert r["dof"] == robot.nv - 6 and r["mass_kg"] == pytest.approx(robot.mass, rel=1e-12)
+        assert r["surface_sizes_m"] == {n: list(sf.size) for n, sf in robot.surfaces.items()}
     assert 1.6 < listed["talos"]["height_m"] < 1.8 and 1.2 < listed["g1"]["height_m"] < 1.4  # m: the robots' published heights
     assert main(["robots"]) == 0
     assert "g1" in capsys.readouterr().out

@@ -67,7 +67,7 @@ def run_table(report: dict) -> str:
     limits = "motors limited to their effort limits" if report["motor_limits"] else "motors not limited"
     robot = report.get("robot") or {}
     on = f" on {robot['name']} ({robot['mass_kg']:.2f} kg)" if robot.get("mass_kg") is not None else ""
-    lines = [f"{report['scenario']}{on} in {report['simulator']}: {controller_text(report)}, {report['reference']} reference, "
+    lines = [f"{report['scenario']} in {report['simulator']}{on}: {controller_text(report)}, {report['reference']} reference, "
              f"{limits}", header, "-" * len(header)]
     for p in report["phases"]:
         contact = "-" if p["contact_margin_min"] is None else f"{p['contact_margin_min']:+.4f}"

@@ -247,7 +247,8 @@ def _stance_checks(r, torque_limits: bool) -> dict:
     kept = float(room[j]) >= asked * (1 - 1e-6)  # the IK clips to the margin exactly; 1e-6 is its rounding
     tight = float(room[j]) < JOINT_ROOM
     why = (f"{name} is {room[j]:.4g} rad from its limit, the phase asks {asked:g}" if not kept
-           else f"{name} is {room[j]:.4g} rad from its limit: little room for the controller (limit_margin asks more)"
+           else f"{name} is {room[j]:.4g} rad from its limit: little room for the controller "
+                f"(give the phase limit_margin: {JOINT_ROOM:g} or more)"
            if tight else "")
     out["joints"] = Check(False if not kept else (None if tight else True), f"{room[j]:.4f}", why,
                           {"least_room_rad": float(room[j]), "joint": name, "asked_rad": asked})
