@@ -284,6 +284,13 @@ def rotation_matrix(value: object, field: str, error: type[McwcmError]) -> np.nd
     return R
 
 
+def text(value: object, field: str, error: type[McwcmError]) -> str:
+    """A non-empty string (not only whitespace), with the message naming `field`."""
+    if not isinstance(value, str) or not value.strip():
+        raise error(f"{field} must be a non-empty string, got {show(value)}")
+    return value
+
+
 def sequence_of(value: object, kind: type, field: str, noun: str, error: type[McwcmError], maximum: int | None = None) -> tuple:
     """A non-empty tuple of `kind` items (at most `maximum`), with messages naming `field` and `noun`."""
     if isinstance(value, (str, bytes)):

@@ -38,7 +38,7 @@ import numpy as np
 
 from mcwcm.documents import check_mapping, read_document
 from mcwcm.exceptions import ConfigError, McwcmError
-from mcwcm.validation import positive_number, real_array, real_number, show
+from mcwcm.validation import positive_number, real_array, real_number, sequence_of, show, text
 
 from .surface_measure import MESH_FACE_TOL, SurfaceSpec
 
@@ -116,15 +116,11 @@ def read_description(path) -> RobotDescription:
 
 
 def _text(value: object, field: str) -> str:
-    if not isinstance(value, str) or not value.strip():
-        raise ConfigError(f"{field} must be a non-empty string, got {show(value)}")
-    return value
+    return text(value, field, ConfigError)
 
 
 def _names(value: object, field: str) -> tuple[str, ...]:
-    if not isinstance(value, list) or not value:
-        raise ConfigError(f"{field} must be a non-empty list of names, got {show(value)}")
-    return tuple(_text(v, f"{field}[{i}]") for i, v in enumerate(value))
+    return tuple(_text(v, f"{field}[{i}]") for i, v in enumerate(sequence_of(value, str, field, "name", ConfigError)))
 
 
 def _description(doc: object, path: str) -> RobotDescription:
@@ -144,7 +140,8 @@ def _description(doc: object, path: str) -> RobotDescription:
     elif "base" in ref:
         base = tuple(real_array(ref["base"], (3,), "reference.base", ConfigError).tolist())
         given = ref.get("joints", {})
-        check_mapping(given, set(given) if isinstance(given, dict) else set(), "reference.joints")
+        if not isinstance(given, dict):
+            raise ConfigError(f"reference.joints must be a mapping of joint name to angle, got {show(given)}")
         joints = tuple((_text(j, "reference.joints"), real_number(a, f"reference.joints.{j}", ConfigError)) for j, a in given.items())
     else:
         raise ConfigError("reference must give srdf and configuration, or base (and joints)")

@@ -41,7 +41,7 @@ from mcwcm.documents import check_mapping, read_document
 from mcwcm.exceptions import ConfigError, McwcmError
 from mcwcm.limits import MAX_COORDINATE
 from mcwcm.linalg import skew
-from mcwcm.validation import coordinates, positive_number, real_array, real_number, show
+from mcwcm.validation import coordinates, positive_number, real_array, real_number, show, text
 
 from .placement import Placement
 from .robots import DEFAULT_ROBOT, description, robot_names
@@ -133,9 +133,7 @@ def _keys(value: object, allowed: set[str], field: str, required: set[str] = fro
 
 
 def _text(value: object, field: str) -> str:
-    if not isinstance(value, str) or not value.strip():
-        raise ConfigError(f"{field} must be a non-empty string, got {show(value)}")
-    return value
+    return text(value, field, ConfigError)
 
 
 def _items(value: object, field: str, maximum: int) -> list:

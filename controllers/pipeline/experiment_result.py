@@ -93,8 +93,6 @@ class ExperimentResult:
             ``{"time", "phase", "phase_name", "reason"}``); a stopped run's `stopped` names it too.
         arrivals: Each contact the run made: ``{"time", "surface", "position_error_mm"}``, how far
             the surface was from where its stance puts it when the contact was taken.
-        mass_kg: The robot's mass as the controller models it, kg (the simulated one is this
-            times the disturbances' mass scale).
     """
 
     experiment: object
@@ -113,12 +111,19 @@ class ExperimentResult:
     run: object = field(default=None, repr=False)
     began: dict | None = None
     arrivals: tuple = ()
-    mass_kg: float | None = None
 
     @property
     def landed(self) -> bool:
         """Every contact was made within `ARRIVAL_TOL` of its target."""
         return all(a["position_error_mm"] <= 1e3 * ARRIVAL_TOL for a in self.arrivals)
+
+    @property
+    def mass_kg(self) -> float | None:
+        """The robot's mass as the controller models it, kg; None without the run.
+
+        The simulated robot's is this times the disturbances' mass scale.
+        """
+        return None if self.run is None else self.run.problem.robot.mass
 
     @classmethod
     def of(cls, experiment, run) -> ExperimentResult:
@@ -149,7 +154,7 @@ class ExperimentResult:
                    s["violations"], s["softened_ticks"], _rehearsal_summary(run.rehearsal),
                    RunTimings(run.wall_s, s["tick_ms_median"], rtf, mpc_timings), run, onset,
                    tuple({"time": a["time"], "surface": a["surface"], "position_error_mm": 1e3 * a["position_error"]}
-                         for a in s["arrivals"]), run.problem.robot.mass)
+                         for a in s["arrivals"]))
 
     @property
     def tracking_max_mm(self) -> float:
