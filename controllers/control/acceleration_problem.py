@@ -7,11 +7,12 @@ failed tick commands instead (`fallback_acceleration`).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from mcwcm.wcm import GRAVITY
 
-from ..solvers.qp_solver import INFINITY
 from .limits import JointLimits
 from .motion_reference import FrameReference
 from .tasks import Task
@@ -37,41 +38,47 @@ def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits:
         lower and upper bounds on q̈ (nv,) (the base unbounded).
     """
     nv = terms.v.shape[0]
-    H = np.zeros((nv, nv))
-    diagonal = H.reshape(-1)[:: nv + 1]  # a view of H's diagonal
-    diagonal += regularization
-    g = np.zeros(nv)
     eq_A = [terms.jacobians[s] for s in contacts]
     if any(contact_gains):
-        eq_b = [contact_acceleration(terms, s, ref.anchors.get(s), contact_gains) - terms.drifts[s] for s in contacts]
+        eq_b = [terms.drifts[s] - contact_acceleration(terms, s, ref.anchors.get(s), contact_gains) for s in contacts]
     else:  # held still: J q̈ + J̇ v = 0
-        eq_b = [-terms.drifts[s] for s in contacts]
-    dense_A, dense_b = [], []  # tasks on all of q̈, scaled by √weight: one product for all
+        eq_b = [terms.drifts[s] for s in contacts]  # each -b (b_eq is negated once, below)
+    # Σ w |A q̈ - b|² as ½ q̈ᵀ H q̈ + gᵀ q̈ (up to 2): the blocks on all of q̈ stacked, scaled by √w,
+    # into one D, d (H = DᵀD, g = -Dᵀd in one product each); the identity blocks on H's diagonal
+    diagonal = np.full(nv, regularization)
+    g = np.zeros(nv)
+    dense, partial = [], []
     for task in tasks:
         w = task.weight
         for block in task.rows(terms, ref):
-            c = block.cols
             if task.strict:
                 eq_A.append(block.matrix(nv))
-                eq_b.append(block.b)
+                eq_b.append(-block.b)
             elif block.A is None:  # the identity on its columns
-                diagonal[c] += w
-                g[c] -= w * block.b
-            elif c.start == 0 and c.stop == nv:
-                dense_A.append(np.sqrt(w) * block.A)
-                dense_b.append(np.sqrt(w) * block.b)
+                diagonal[block.cols] += w
+                g[block.cols] -= w * block.b
+            elif block.cols.start == 0 and block.cols.stop == nv:
+                dense.append((math.sqrt(w), block))
             else:
-                H[c, c] += w * (block.A.T @ block.A)
-                g[c] -= w * (block.A.T @ block.b)
-    if dense_A:
-        D, d = np.vstack(dense_A), np.concatenate(dense_b)
-        H += D.T @ D
-        g -= D.T @ d
-    lo, hi = limits.acceleration_bounds(terms.q, terms.v, dt)
-    lower = np.concatenate([np.full(6, -INFINITY), lo])
-    upper = np.concatenate([np.full(6, INFINITY), hi])
+                partial.append((w, block))
+    D = np.empty((sum(block.b.shape[0] for _, block in dense), nv))
+    d = np.empty(D.shape[0])
+    r = 0
+    for sw, block in dense:
+        r1 = r + block.b.shape[0]
+        np.multiply(block.A, sw, out=D[r:r1])
+        np.multiply(block.b, sw, out=d[r:r1])
+        r = r1
+    H = D.T @ D
+    g -= D.T @ d
+    H.reshape(-1)[:: nv + 1] += diagonal  # H's diagonal, as a view
+    for w, block in partial:
+        c = block.cols
+        H[c, c] += w * (block.A.T @ block.A)
+        g[c] -= w * (block.A.T @ block.b)
+    lower, upper = limits.box(terms.q, terms.v, dt)
     A_eq = np.vstack(eq_A) if eq_A else np.zeros((0, nv))
-    b_eq = np.concatenate(eq_b) if eq_b else np.zeros(0)
+    b_eq = -np.concatenate(eq_b) if eq_b else np.zeros(0)
     return H, g, A_eq, b_eq, lower, upper
 
 

@@ -19,10 +19,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.robots.configuration import joint_slice
 from mcwcm.wcm import GRAVITY, moment_transfer
 
-from ..solvers import INFINITY, Problem, Solution
+from ..solvers import INFINITY, DenseQP, Problem, Solution
+from ..solvers.equality_elimination import EqualityElimination
+from ..solvers.problem import DeferredSolution
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
+from .active_rows import ActiveRows, ActiveRowsKKT, CertifiedOptimum
 from .limits import JointLimits
 from .limits.elastic_bounds import ELASTIC, ElasticQP
 from .qp_step import QPStep
@@ -40,6 +44,12 @@ ROW_TOL = 1e-4
 #: (1e-6), and a wrench that far outside the cone would leave the force distribution only its
 #: nearest answer. A millinewton is nothing to the contacts.
 ROW_MARGIN = 1e-3
+#: The status of a tick certified on the last tick's binding rows (`active_rows`): no solver ran.
+CERTIFIED = "KKT_CERTIFIED"
+
+
+_NO_EQUALITY = np.zeros(0)
+_NO_EQUALITY.flags.writeable = False
 
 
 class WholeBodyQP:
@@ -65,12 +75,16 @@ class WholeBodyQP:
         self.full_solves = 0
         self.limits = JointLimits(robot)
         self._qp = ElasticQP()
-        self._last_wrench: dict = {}
+        self._eliminations: dict = {}  # per shape of the equalities
+        self._reduced_qps: dict = {}  # per phase and shape of the reduced rows
+        self._joints = joint_slice(robot.nv)
+        self._last_values: dict = {}  # per phase, W's rows at the last answer's wrench
+        self._binding: dict = {}  # per phase, the last answer's `ActiveRows` (None: unknown)
+        self._active = ActiveRowsKKT(robot.nv)
         self._gravity = np.concatenate([robot.mass * np.asarray(GRAVITY), np.zeros(3)])
 
     def solve(self, terms, ref) -> QPStep:
         """This tick's q̈ for the measured `terms` and the `Reference`."""
-        m = self.robot.mass
         H, g, A, b, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
                                                   ref, self.dt, self.settings.contact_gains)
         wcm = self.wcms[ref.phase]
@@ -80,31 +94,140 @@ class WholeBodyQP:
         # are formed, never the k rows of W T(Δ)
         T = moment_transfer(*(terms.com - wcm.point))
         TA = T @ terms.centroidal_map
-        Td = T @ (terms.centroidal_drift - self._gravity)  # W (TA q̈ + Td) >= ROW_MARGIN
+        drift = terms.centroidal_drift - self._gravity  # the wrench about the CoM is A_g q̈ + drift
+        Td = T @ drift  # W (TA q̈ + Td) >= ROW_MARGIN
+        phase = ref.phase
+        problem = self._problem(H, g, A, b, W, TA, Td, lo, hi)
+        guess = self._binding.get(phase)
+        if guess is not None:  # the last answer's binding rows: certified, the optimum without a solver
+            optimum = self._active.certify(guess, H, g, A, b, W, TA, Td, ROW_MARGIN, lo, hi)
+            if optimum is not None:
+                return self._certified(phase, optimum, terms.centroidal_map, drift, CERTIFIED, 0, problem)
+        self._binding[phase] = None
+        rows = self._rows(ref, W, T)
+        elimination = self._elimination(A.shape)
+        if elimination is not None and elimination.eliminate(A, b):
+            found = self._reduced(phase, elimination, H, g, W, rows, TA, Td, lo, hi)
+            if found is not None:
+                x, sol, binding, values, multipliers = found
+                # proxsuite's answer meets its tolerance; on its binding rows the KKT system gives the optimum exactly
+                optimum = self._active.certify(binding, H, g, A, b, W, TA, Td, ROW_MARGIN, lo, hi)
+                if optimum is not None:
+                    return self._certified(phase, optimum, terms.centroidal_map, drift, sol.status, sol.iterations, problem)
+                self._binding[phase], self._last_values[phase] = binding, values
+                return QPStep(x, terms.centroidal_map @ x + drift, None,
+                              DeferredSolution(x, True, sol.status, sol.iterations, problem, multipliers))
+        return self._full(phase, H, g, A, b, W, np.arange(W.shape[0]) if rows is None else rows, TA, Td, lo, hi, terms,
+                          ref.contacts)
+
+    def _certified(self, phase: int, optimum: CertifiedOptimum, Ag, drift, status: str, iterations: int, problem) -> QPStep:
+        """The step of a certified optimum; its binding rows are the next tick's guess."""
+        self._binding[phase], self._last_values[phase] = optimum.rows, optimum.values
+        x, k = optimum.x, optimum.values.shape[0]
+        return QPStep(x, Ag @ x + drift, None, DeferredSolution(x, True, status, iterations, problem,
+                                                                lambda: optimum.multipliers(k)))
+
+    def _rows(self, ref, W, T) -> np.ndarray | None:
+        """The WCM rows handed to proxsuite this tick (None: all): those nearest at the last answer."""
+        if self.active_rows is None or W.shape[0] <= self.active_rows:
+            return None
+        values = self._last_values.get(ref.phase)  # W's rows at the last tick's wrench
+        if values is None:  # at the planned one
+            planned = np.concatenate([self.robot.mass * ref.com_acceleration, ref.angular_momentum_rate]) - self._gravity
+            values = W @ (T @ planned)
+        return np.argpartition(values, self.active_rows)[: self.active_rows]
+
+    def _elimination(self, shape) -> EqualityElimination | None:
+        """The `EqualityElimination` of equalities of this shape (None: they leave nothing free)."""
+        found = self._eliminations.get(shape)
+        if found is None and shape not in self._eliminations:
+            found = self._eliminations[shape] = EqualityElimination(*shape) if shape[0] < shape[1] else None
+        return found
+
+    def _reduced(self, phase: int, elimination: EqualityElimination, H, g, W, rows, TA, Td, lo, hi):
+        """Proxsuite on the tick in z (q̈ = q̈₀ + N z): the WCM rows and the joints' bounds its only rows.
+
+        Returns (q̈, the reduced `Solution`, its `ActiveRows`, every WCM row's value, a function
+        giving the whole problem's multipliers), or None when the hard problem has no answer
+        here (`_full` then solves it with the equalities and, when it must, elastic bounds).
+        """
+        N, M = elimination.N, elimination.basis  # M = [N q̈₀]: one product gives both images
+        nz = N.shape[1]
+        HM = H @ M
+        HM[:, nz] += g
+        reduced = N.T @ HM  # [Nᵀ H N, Nᵀ (H q̈₀ + g)]
+        TM = TA @ M
+        TM[:, nz] += Td  # [TA N, c₀]: the WCM's rows act on TA q̈ + Td = TA N z + c₀
+        j = self._joints
+        for attempt in ((None,) if rows is None else (rows, None)):
+            sub = W if attempt is None else W[attempt]
+            r = sub.shape[0]
+            P = sub @ TM  # [sub TA N, sub c₀]
+            qp, C, lower, upper = self._reduced_qp(phase, r, nz, lo.shape[0] - j.start)
+            C[:r], C[r:] = P[:, :nz], M[j, :nz]
+            np.subtract(ROW_MARGIN, P[:, nz], out=lower[:r])
+            np.subtract(lo[j], M[j, nz], out=lower[r:])
+            np.subtract(hi[j], M[j, nz], out=upper[r:])
+            sol = qp.solve(reduced[:, :nz], reduced[:, nz], None, _NO_EQUALITY, C, lower, upper)
+            if not sol.solved:
+                return None
+            z1 = np.append(sol.x, 1.0)  # [z; 1]
+            values = W @ (TM @ z1)  # every WCM row at this answer's wrench
+            if attempt is None or values.min() >= -ROW_TOL:
+                break
+            self.full_solves += 1
+        x = M @ z1
+        wcm_rows = np.arange(W.shape[0]) if attempt is None else attempt
+        binding = ActiveRows.of_multipliers(wcm_rows, sol.z[:r], j, sol.z[r:])
+        equality_multipliers = elimination.multipliers_map()
+
+        def multipliers():
+            # the WCM rows' from the reduced rows, the joints' box from theirs, the equalities'
+            # from what is left of stationarity (it lies in range(Aᵀ))
+            z_rows = np.zeros(W.shape[0])
+            z_rows[wcm_rows] = sol.z[:r]
+            z_box = np.zeros(x.shape[0])
+            z_box[j] = sol.z[r:]
+            residual = HM @ z1 + TA.T @ (sub.T @ sol.z[:r]) + z_box  # H x + g + Cᵀ z + z_box
+            return equality_multipliers(residual), z_rows, z_box
+
+        return x, sol, binding, values, multipliers
+
+    def _reduced_qp(self, phase: int, r: int, nz: int, nj: int):
+        """The `DenseQP` of a phase's reduced tick with r WCM rows, and its row buffers (C, lower, upper)."""
+        key = (phase, r, nz)
+        found = self._reduced_qps.get(key)
+        if found is None:
+            upper = np.full(r + nj, INFINITY)  # the WCM rows: lower bounds only
+            found = self._reduced_qps[key] = (DenseQP(nz, 0, r + nj), np.empty((r + nj, nz)), np.empty(r + nj), upper)
+        return found
+
+    @staticmethod
+    def _problem(H, g, A, b, W, TA, Td, lo, hi):
+        """The tick's whole problem (module docstring), built when a caller reads it."""
         k = W.shape[0]
-        rows = np.arange(k)
-        if self.active_rows is not None and k > self.active_rows:
-            last = self._last_wrench.get(ref.phase)
-            if last is None:  # the planned wrench
-                last = np.concatenate([m * ref.com_acceleration, ref.angular_momentum_rate]) - self._gravity
-            rows = np.argpartition(W @ (T @ last), self.active_rows)[: self.active_rows]
+        return lambda: Problem(H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, np.full(k, INFINITY), lo, hi)
+
+    def _full(self, phase: int, H, g, A, b, W, rows, TA, Td, lo, hi, terms, contacts) -> QPStep:
+        """The tick with q̈ as the variables and the equalities as rows (dependent equalities, or no hard answer)."""
+        m = self.robot.mass
+        k = W.shape[0]
         sub = W[rows]
-        sol, x, slack = self._solve(ref.phase, H, g, A, b, sub @ TA, ROW_MARGIN - sub @ Td, lo, hi)
+        sol, x, slack = self._solve(phase, H, g, A, b, sub @ TA, ROW_MARGIN - sub @ Td, lo, hi)
         if sol.solved and rows.size < k and np.min(W @ (TA @ x + Td)) < -ROW_TOL:
             self.full_solves += 1
             rows = np.arange(k)
-            sol, x, slack = self._solve(ref.phase, H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, lo, hi)
+            sol, x, slack = self._solve(phase, H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, lo, hi)
         if not sol.solved:
-            qdd = fallback_acceleration(terms, ref.contacts)
+            qdd = fallback_acceleration(terms, contacts)
             return QPStep(qdd, contact_wrench(terms, qdd, m), None, sol)
+        self._last_values[phase] = W @ (TA @ x + Td)  # (the binding rows stay unknown: the next tick runs proxsuite)
         wrench = contact_wrench(terms, x, m)
-        self._last_wrench[ref.phase] = wrench
         if sol.status == ELASTIC:  # the elastic problem's own answer (its rows and slack), as solved
             return QPStep(x, wrench, None, sol, softened=slack)
         z = np.zeros(k)
         z[rows] = sol.z
-        full = Solution(sol.x, sol.y, z, sol.z_box, True, sol.status, sol.iterations,
-                        lambda: Problem(H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, np.full(k, INFINITY), lo, hi))
+        full = Solution(sol.x, sol.y, z, sol.z_box, True, sol.status, sol.iterations, self._problem(H, g, A, b, W, TA, Td, lo, hi))
         return QPStep(x, wrench, None, full)
 
     def _solve(self, phase: int, H, g, A, b, C, l_in, lo, hi):

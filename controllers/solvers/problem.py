@@ -98,6 +98,33 @@ class Solution:
         return kkt_residuals(self.problem() if callable(self.problem) else self.problem, self)
 
 
+class DeferredSolution(Solution):
+    """A `Solution` whose multipliers (y, z, z_box) are computed when first read.
+
+    A control tick reads only x and the status; the multipliers of the problem it states (not of
+    the smaller one it solved, `equality_elimination`) cost a few products more, paid only by a
+    caller who asks for them (`kkt`, say).
+
+    Args:
+        x, solved, status, iterations, problem: As `Solution`'s.
+        multipliers: Returns (y, z, z_box), as `Solution` holds them.
+    """
+
+    def __init__(self, x: np.ndarray, solved: bool, status: str, iterations: int,
+                 problem: Problem | Callable[[], Problem] | None, multipliers: Callable[[], tuple]) -> None:
+        for name, value in (("x", x), ("solved", solved), ("status", status), ("iterations", iterations),
+                            ("problem", problem), ("message", ""), ("_multipliers", multipliers)):
+            object.__setattr__(self, name, value)
+
+    def __getattr__(self, name: str):
+        """y, z and z_box, computed on the first read of any of them (the fields are unset until then)."""
+        if name not in ("y", "z", "z_box"):
+            raise AttributeError(name)
+        for field_name, value in zip(("y", "z", "z_box"), self._multipliers(), strict=True):
+            object.__setattr__(self, field_name, value)
+        return self.__dict__[name]
+
+
 #: The name the controllers have used for a solve.
 QPSolution = Solution
 

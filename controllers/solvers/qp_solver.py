@@ -57,6 +57,7 @@ class DenseQP:
         self._qp.settings.max_iter = MAX_ITER
         self._qp.settings.verbose = False
         self._started = False
+        self._solved = proxqp.QPSolverOutput.PROXQP_SOLVED
         self.cold_retries = 0  # warm-started solves that failed and were solved again from cold
         self.active_set_solves = 0  # solves proxsuite left at its iteration cap, finished by quadprog
         self.no_upper = np.full(n_in, INFINITY)  # for rows bounded below only
@@ -75,7 +76,7 @@ class DenseQP:
         else:
             qp.update(*args, *box)
             qp.solve()
-            if qp.results.info.status != self._proxqp.QPSolverOutput.PROXQP_SOLVED:
+            if qp.results.info.status != self._solved:
                 # a warm start far from this tick's answer can stall where a cold one converges:
                 # try once more from the equality-constrained guess before reporting the status
                 self.cold_retries += 1
@@ -84,16 +85,15 @@ class DenseQP:
                 qp.settings.initial_guess = self._proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
         r = qp.results
         status = r.info.status
-        problem = Problem(H, g, args[2], b, args[4], lower, upper, *box)
+        problem = lambda: Problem(H, g, args[2], b, args[4], lower, upper, *box)  # noqa: E731 (built when the KKT residuals are read)
         if status == self._proxqp.QPSolverOutput.PROXQP_MAX_ITER_REACHED:
-            exact = active_set_solve(problem)
+            exact = active_set_solve(problem())
             if exact.solved:
                 self.active_set_solves += 1
                 return dataclasses.replace(exact, iterations=int(r.info.iter))  # proxsuite's count, as before
-        x, y, z = np.array(r.x), np.array(r.y), np.array(r.z)
+        z = r.z.copy()  # proxsuite's results are views of its own buffers, rewritten by the next solve
         z_in, z_box = (z[: self.n_in], z[self.n_in:]) if self.box else (z, None)
-        return Solution(x, y, z_in, z_box, status == self._proxqp.QPSolverOutput.PROXQP_SOLVED, status.name,
-                        int(r.info.iter), problem)
+        return Solution(r.x.copy(), r.y.copy(), z_in, z_box, status == self._solved, status.name, r.info.iter, problem)
 
 
 def _rows(M, n: int) -> np.ndarray:
