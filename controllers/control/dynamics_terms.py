@@ -8,6 +8,7 @@ linear and angular acceleration are J q̈ + drift.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,22 +57,29 @@ def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms
     import pinocchio as pin
 
     model, data = robot.model, robot.data
-    pin.computeCentroidalMapTimeVariation(model, data, q, v)  # A_g, its derivative, h_g, the CoM
+    # one kinematic pass with q̈ = 0 leaves each body's drift acceleration in data.a; the centroidal
+    # pass after it recomputes the placements and fills the joint Jacobians without touching data.a
+    pin.forwardKinematics(model, data, q, v, _zero_acceleration(model.nv))
+    pin.computeCentroidalMapTimeVariation(model, data, q, v)  # A_g, its derivative, h_g, the CoM, data.J
     A_g = np.array(data.Ag)
     momentum = A_g @ v
     drift_g = np.array(data.dAg) @ v
     com = np.array(data.com[0])
-    # forward kinematics with q̈ = 0 leaves each body's drift acceleration in data.a
-    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
-    pin.computeJointJacobians(model, data)  # on the placements just computed
-    pin.updateFramePlacements(model, data)
     world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     jacobians, drifts, placements = {}, {}, {}
     for name in frames:
         fid = robot.frame_id(name)
+        M = pin.updateFramePlacement(model, data, fid).homogeneous  # a fresh array: its views are this tick's own
         jacobians[name] = pin.getFrameJacobian(model, data, fid, world)
         drifts[name] = pin.getFrameClassicalAcceleration(model, data, fid, world).vector
-        M = data.oMf[fid]
-        placements[name] = (M.rotation.copy(), M.translation.copy())
+        placements[name] = (M[:3, :3], M[:3, 3])
     return DynamicsTerms(q, v, com, momentum[:3] / robot.mass, momentum, A_g, drift_g, jacobians, drifts, placements,
                          data.oMi[1].rotation.copy(), np.array(v[3:6]))
+
+
+@functools.cache
+def _zero_acceleration(nv: int) -> np.ndarray:
+    """q̈ = 0 for the drift pass, made once per size (read-only: Pinocchio only reads it)."""
+    a = np.zeros(nv)
+    a.flags.writeable = False
+    return a

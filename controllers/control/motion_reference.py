@@ -136,6 +136,8 @@ class MotionReference:
             w = self._pin.log3(R0.T @ R1)
             self._swings[name] = (R0, p0, p1 - p0, SWING_HEIGHT * n / np.linalg.norm(n), w, R0 @ w)
         nxt = min(k + 1, len(self.stances) - 1)
+        q0 = joint_positions(self.stances[k].q)
+        self._timing = (float(self.starts[k]), float(self.plan.durations[k]), q0, joint_positions(self.stances[nxt].q) - q0)
         B0, B1 = base_rotation(self.stances[k].q), base_rotation(self.stances[nxt].q)
         w = self._pin.log3(B0.T @ B1)
         self._base = (B0, w, B0 @ w)
@@ -155,20 +157,20 @@ class MotionReference:
         """The references at t (call `start_phase` when a phase begins)."""
         k = self.started_phase(t)
         c, cd, cdd, ld = self.plan.sample(t)
-        T = float(self.plan.durations[k])
-        sig, dsig, ddsig = minimum_jerk((t - self.starts[k]) / T, T)
-        q0 = self.stances[k].q
-        dq = joint_positions(self.stances[min(k + 1, len(self.stances) - 1)].q) - joint_positions(q0)
+        start, T, q0, dq = self._timing
+        s = (t - start) / T
+        sig, dsig, ddsig = minimum_jerk(s, T)
+        posture = np.multiply.outer((sig, dsig, ddsig), dq)  # rows: q* - q0, q̇*, q̈*
+        posture[0] += q0
         base = _slerp(self._pin, *self._base, sig, dsig, ddsig)
         swings = {}
-        beta = _bump((t - self.starts[k]) / T, T)
+        beta = _bump(s, T)
         for name, (R0, p0, dp, lift, w, axis) in self._swings.items():
             velocity, acceleration = np.empty(6), np.empty(6)
             velocity[:3], velocity[3:] = dp * dsig + beta[1] * lift, axis * dsig
             acceleration[:3], acceleration[3:] = dp * ddsig + beta[2] * lift, axis * ddsig
             swings[name] = FrameReference(R0 @ self._pin.exp3(sig * w), p0 + dp * sig + beta[0] * lift, velocity, acceleration)
-        return Reference(k, c, cd, cdd, ld, joint_positions(q0) + dq * sig, dq * dsig, dq * ddsig, base, swings, self.contacts[k],
-                         self._anchors)
+        return Reference(k, c, cd, cdd, ld, posture[0], posture[1], posture[2], base, swings, self.contacts[k], self._anchors)
 
 
 def base_rotation(q: np.ndarray) -> np.ndarray:

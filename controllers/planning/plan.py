@@ -7,12 +7,11 @@ The planner (`com_planner`) produces it; the whole-body controller's references
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
-
-from .com_trajectory import evaluate
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,13 +61,36 @@ class Plan:
                    phase_of_knot=np.array([0, 0]), cost=0.0, margins=np.zeros(1))
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(c, ċ, c̈, L̇) at time t, each Shape (3,) (L̇ linear between knots)."""
-        times, L = self.times, self.angular_momentum_rate
+        """(c, ċ, c̈, L̇) at time t, each Shape (3,) (L̇ linear between knots), t clipped to the plan.
+
+        Every one of them is a cubic in τ = t - t_k on interval k (`_polynomials`): one product.
+        """
+        times = self._knot_times
         t = min(max(float(t), times[0]), times[-1])
-        k = min(int(np.searchsorted(times, t, side="right")) - 1, len(times) - 2)
-        c, v, a = evaluate(self.times, self.com, self.com_velocity, self.com_acceleration, self.jerk, t, k)
-        s = (t - times[k]) / (times[k + 1] - times[k])
-        return c, v, a, (1.0 - s) * L[k] + s * L[k + 1]
+        k = min(max(bisect.bisect_right(times, t) - 1, 0), len(times) - 2)
+        tau = t - times[k]
+        out = self._polynomials[k] @ np.array((1.0, tau, tau * tau, tau * tau * tau))
+        return out[0:3], out[3:6], out[6:9], out[9:12]
+
+    @cached_property
+    def _knot_times(self) -> tuple[float, ...]:
+        return tuple(float(t) for t in self.times)
+
+    @cached_property
+    def _polynomials(self) -> np.ndarray:
+        """Shape (K, 12, 4): on interval k, [c; ċ; c̈; L̇] = P_k [1, τ, τ², τ³] (constant jerk j_k).
+
+        c = c_k + τ ċ_k + τ²/2 c̈_k + τ³/6 j_k, ċ = ċ_k + τ c̈_k + τ²/2 j_k, c̈ = c̈_k + τ j_k, and
+        L̇ = L̇_k + τ (L̇_{k+1} - L̇_k) / (t_{k+1} - t_k).
+        """
+        K = self.jerk.shape[0]
+        P = np.zeros((K, 12, 4))
+        c, v, a, j, L = self.com[:-1], self.com_velocity[:-1], self.com_acceleration[:-1], self.jerk, self.angular_momentum_rate
+        P[:, 0:3, 0], P[:, 0:3, 1], P[:, 0:3, 2], P[:, 0:3, 3] = c, v, a / 2, j / 6
+        P[:, 3:6, 0], P[:, 3:6, 1], P[:, 3:6, 2] = v, a, j / 2
+        P[:, 6:9, 0], P[:, 6:9, 1] = a, j
+        P[:, 9:12, 0], P[:, 9:12, 1] = L[:-1], (L[1:] - L[:-1]) / np.diff(self.times)[:, None]
+        return P
 
     @cached_property
     def phase_ends(self) -> np.ndarray:
@@ -77,5 +99,9 @@ class Plan:
 
     def phase_at(self, t: float) -> int:
         """The phase running at time t."""
-        ends = self.phase_ends
-        return min(int(np.searchsorted(ends, t, side="right")), len(ends) - 1)
+        ends = self._phase_ends
+        return min(bisect.bisect_right(ends, t), len(ends) - 1)
+
+    @cached_property
+    def _phase_ends(self) -> tuple[float, ...]:
+        return tuple(float(t) for t in self.phase_ends)

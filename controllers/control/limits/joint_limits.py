@@ -42,9 +42,17 @@ class JointLimits:
         """
         T, Tv = POSITION_LIMIT_HORIZON, max(dt, VELOCITY_LIMIT_HORIZON)
         qj, vj = joint_positions(q), joint_rows(v)
-        upper = np.minimum(np.minimum(2 * (self.upper - qj - vj * T) / T**2, (self.velocity - vj) / Tv), self.acceleration)
-        lower = np.maximum(np.maximum(2 * (self.lower - qj - vj * T) / T**2, (-self.velocity - vj) / Tv), -self.acceleration)
-        return np.minimum(lower, upper), upper
+        at_rest = vj * T
+        at_rest += qj  # where the joint is after T at its speed
+        upper = self.upper - at_rest
+        upper *= 2 / T**2
+        lower = self.lower - at_rest
+        lower *= 2 / T**2
+        np.minimum(upper, (self.velocity - vj) / Tv, out=upper)
+        np.maximum(lower, (self.velocity + vj) / -Tv, out=lower)
+        np.minimum(upper, self.acceleration, out=upper)
+        np.maximum(lower, -self.acceleration, out=lower)
+        return np.minimum(lower, upper, out=lower), upper
 
     def box(self, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """`acceleration_bounds` on all of q̈: Shape (nv,) each, the free-flyer's six unbounded (±INFINITY)."""
