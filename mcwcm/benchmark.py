@@ -14,6 +14,14 @@ around vertical, so that the paper's second case applies):
 * ``cdd``: pycddlib (double description, span to face) on the same generators, the paper's
   comparison; ``cdd_over_wcm`` is the ratio of medians.
 * ``rows`` and ``cdd_rows``: the H-representation sizes.
+* ``shift_bare`` and ``contains_bare``: the bare products a shift and a query compute, W @ T (T
+  built beforehand) and W @ w, on the same W in the same run; ``shift_over_bare`` and
+  ``contains_over_bare`` are the ratios of medians.
+
+``sizes`` holds the project's own configurations at every size; ``families`` holds random contact
+sets of the kinds users have (`FAMILIES`: normals anywhere in a hemisphere or in any direction,
+friction and sides drawn per contact, contacts clustered on surfaces, positions spread wide), each
+at FAMILY_SIZES, with the same columns.
 
 Times are medians (and the 10th-90th percentile spread) over repetitions after a warm-up, in
 milliseconds (microseconds for shift and contains).
@@ -25,6 +33,7 @@ import json
 import os
 import platform
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -33,12 +42,26 @@ from . import point_contact
 from .contact_set import ContactSet
 from .exceptions import MissingDependency
 from .force_cone import classify_force_cone
+from .linalg import rotation_from_z
 from .lp import paper_lp
-from .wcm import WCM
+from .wcm import WCM, moment_transfer
 
 SIZES = [(n, m) for n in (4, 8, 12, 16, 24, 32) for m in (4, 8)]
 QUICK_SIZES = [(4, 4), (12, 4), (32, 8)]
 SHIFT_ROWS = (16, 64, 128, 256, 500)
+#: The sizes every random family is reported at (contacts, sides; the mixed-sides family draws its
+#: sides per contact and keeps only the number of contacts).
+FAMILY_SIZES = [(12, 4), (32, 8)]
+QUICK_FAMILY_SIZES = [(12, 4)]
+#: Friction coefficients of the random families: from polished metal on metal to rubber on rough
+#: ground.
+FAMILY_MU = (0.2, 1.2)
+#: The mixed-sides family's pyramid sides per contact (inclusive).
+FAMILY_SIDES = (3, 8)
+#: The humanoid-sized box (metres, about the CoM at the origin) contacts are placed in.
+HUMANOID_BOX = ([-0.5, -0.5, -1.0], [0.5, 0.5, 0.6])
+#: A redrawn contact that keeps failing this many times restarts the configuration.
+_REDRAWS = 200
 
 
 @dataclass
@@ -85,6 +108,111 @@ def random_configuration(rng: np.random.Generator, n: int, m: int, mu: float = 0
             return contacts
 
 
+def _hemisphere_normal(rng: np.random.Generator, axis: np.ndarray | None = None) -> np.ndarray:
+    """A unit vector uniform (by solid angle) on the hemisphere about `axis` (default +z)."""
+    v = rng.normal(size=3)
+    v /= np.linalg.norm(v)
+    up = np.array([0.0, 0.0, 1.0]) if axis is None else axis
+    return v if v @ up >= 0.0 else v - 2.0 * (v @ up) * up
+
+
+def _sphere_normal(rng: np.random.Generator) -> np.ndarray:
+    v = rng.normal(size=3)
+    return v / np.linalg.norm(v)
+
+
+def _mu(rng: np.random.Generator) -> float:
+    return float(rng.uniform(*FAMILY_MU))
+
+
+def _kept_in_second_case(rng: np.random.Generator, n: int, draw_group: Callable[[np.random.Generator, int], list]) -> list:
+    """N contacts kept in the paper's second case, drawn a group at a time.
+
+    `draw_group(rng, missing)` gives a few contacts (one, or a surface's corners); a group is
+    redrawn until the contacts so far leave some force direction infeasible (the second case,
+    where the WCM has rows). A group that fails _REDRAWS times restarts the configuration.
+    """
+    while True:
+        contacts: list = []
+        failures = 0
+        while len(contacts) < n and failures < _REDRAWS:
+            group = draw_group(rng, n - len(contacts))
+            if ContactSet(contacts + group).allows_arbitrary_com_acceleration():
+                failures += 1
+            else:
+                contacts += group
+        if len(contacts) == n:
+            return contacts
+
+
+def hemisphere_configuration(rng: np.random.Generator, n: int, m: int) -> list:
+    """Normals uniform on the upper hemisphere, mu uniform in FAMILY_MU, positions in HUMANOID_BOX."""
+    return _kept_in_second_case(rng, n, lambda r, _: [point_contact(r.uniform(*HUMANOID_BOX), _hemisphere_normal(r), _mu(r), m)])
+
+
+def sphere_configuration(rng: np.random.Generator, n: int, m: int) -> list:
+    """Normals in any direction (uniform on the sphere), mu uniform in FAMILY_MU, positions in HUMANOID_BOX."""
+    return _kept_in_second_case(rng, n, lambda r, _: [point_contact(r.uniform(*HUMANOID_BOX), _sphere_normal(r), _mu(r), m)])
+
+
+def mixed_sides_configuration(rng: np.random.Generator, n: int, m: int) -> list:
+    """As `hemisphere_configuration`, with each contact's sides uniform in FAMILY_SIDES (m is ignored)."""
+    lo, hi = FAMILY_SIDES
+    return _kept_in_second_case(rng, n, lambda r, _: [point_contact(r.uniform(*HUMANOID_BOX), _hemisphere_normal(r), _mu(r),
+                                                                    int(r.integers(lo, hi + 1)))])
+
+
+def clustered_configuration(rng: np.random.Generator, n: int, m: int) -> list:
+    """Contacts clustered on surfaces, four exactly coplanar corners each (feet, hands).
+
+    Each surface (5-25 cm by 5-15 cm, centre in HUMANOID_BOX) has one normal from the upper
+    hemisphere and one mu; a remainder of fewer than four contacts is a smaller polygon. Coplanar
+    corners sharing a frame make the 5-D hull degenerate: many generators on one facet.
+    """
+    def surface(r: np.random.Generator, missing: int) -> list:
+        R = rotation_from_z(_hemisphere_normal(r))
+        corners = min(4, missing)
+        a, b = r.uniform(0.025, 0.125), r.uniform(0.025, 0.075)
+        V = [(a, b), (-a, b), (-a, -b), (a, -b)] if corners == 4 else [(a, 0.0), (-a, b), (-a, -b)][:corners]
+        centre = r.uniform(*HUMANOID_BOX)
+        mu = _mu(r)
+        return [point_contact(centre + R[:, :2] @ np.array(v), R[:, 2], mu, m) for v in V]
+    return _kept_in_second_case(rng, n, surface)
+
+
+def spread_configuration(rng: np.random.Generator, n: int, m: int) -> list:
+    """Positions spread over a 4 m cube about the CoM (a robot on a large structure).
+
+    Normals within 60 degrees of vertical, mu uniform in FAMILY_MU.
+    """
+    def contact(r: np.random.Generator, _: int) -> list:
+        normal = _hemisphere_normal(r)
+        while normal[2] < 0.5:
+            normal = _hemisphere_normal(r)
+        return [point_contact(r.uniform(-2.0, 2.0, 3), normal, _mu(r), m)]
+    return _kept_in_second_case(rng, n, contact)
+
+
+@dataclass(frozen=True)
+class Family:
+    """A named kind of random contact set: `draw(rng, contacts, sides)` gives one configuration."""
+
+    name: str
+    description: str
+    draw: Callable[[np.random.Generator, int, int], list]
+    mixed_sides: bool = False
+
+
+#: The random families reported beside the project's configurations (`random_configuration`).
+FAMILIES = (
+    Family("hemisphere", "normals uniform on the upper hemisphere, mu 0.2-1.2", hemisphere_configuration),
+    Family("sphere", "normals in any direction, mu 0.2-1.2", sphere_configuration),
+    Family("mixed-sides", "as hemisphere, 3-8 pyramid sides per contact", mixed_sides_configuration, mixed_sides=True),
+    Family("clustered", "4 coplanar corners per surface (feet, hands), one normal and mu per surface", clustered_configuration),
+    Family("spread", "positions over a 4 m cube, normals within 60 deg of vertical, mu 0.2-1.2", spread_configuration),
+)
+
+
 def cdd_span_to_face(G: np.ndarray):
     """Cdd's H-representation of cone(G) (pycddlib-standalone); returns the number of rows."""
     try:
@@ -95,31 +223,51 @@ def cdd_span_to_face(G: np.ndarray):
     return len(cdd.copy_inequalities(cdd.polyhedron_from_matrix(mat)).array)
 
 
-def bench_size(n: int, m: int, configs: int, runs: int, seed: int) -> dict:
-    """Time every column on `configs` seeded configurations of one size."""
+_MICRO = ("shift", "contains", "shift_bare", "contains_bare")  # columns in microseconds
+
+
+def bench_size(n: int, m: int, configs: int, runs: int, seed: int, draw: Callable = random_configuration) -> dict:
+    """Time every column on `configs` seeded configurations of one size, drawn by `draw(rng, n, m)`."""
     rng = np.random.default_rng(seed)
-    series: dict[str, list[float]] = {k: [] for k in ("lp", "lp_linprog", "contacts", "wcm", "shift", "contains", "cdd")}
-    rows, cdd_rows = [], []
+    series: dict[str, list[float]] = {k: [] for k in ("lp", "lp_linprog", "contacts", "wcm", "cdd", *_MICRO)}
+    rows, cdd_rows, generators = [], [], []
     for _ in range(configs):
-        timings, k, k_cdd = _bench_configuration(random_configuration(rng, n, m), rng, runs)
+        contacts = draw(rng, n, m)
+        timings, k, k_cdd = _bench_configuration(contacts, rng, runs)
         for key, durations in timings.items():
             series[key] += durations
         rows.append(k)
         cdd_rows.append(k_cdd)
+        generators.append(sum(c.sides for c in contacts))
     ms, us = 1e-3, 1e-6
-    stats = {k: Stat.of(v, us if k in ("shift", "contains") else ms) for k, v in series.items()}
+    stats = {k: Stat.of(v, us if k in _MICRO else ms) for k, v in series.items()}
     return {
         "contacts": n,
         "sides": m,
         "generators": n * m,
         "configurations": configs,
-        **{f"{k}_{'us' if k in ('shift', 'contains') else 'ms'}": asdict(s) for k, s in stats.items()},
+        **{f"{k}_{'us' if k in _MICRO else 'ms'}": asdict(s) for k, s in stats.items()},
         "cdd_over_wcm": stats["cdd"].median / stats["wcm"].median,
         "contacts_over_wcm": stats["contacts"].median / stats["wcm"].median,
         "linprog_over_lp": stats["lp_linprog"].median / stats["lp"].median,
+        "shift_over_bare": stats["shift"].median / stats["shift_bare"].median,
+        "contains_over_bare": stats["contains"].median / stats["contains_bare"].median,
         "rows": rows,
         "cdd_rows": cdd_rows,
+        "generators_each": generators,
     }
+
+
+def bench_family(family: Family, sizes: list[tuple[int, int]], configs: int, runs: int, seed: int) -> dict:
+    """Every column on one random family at each size (`bench_size` with the family's draw)."""
+    out = []
+    for n, m in sizes:
+        r = bench_size(n, m, configs, runs, seed + 100 * n + m, family.draw)
+        if family.mixed_sides:
+            r["sides"] = None
+            r["generators"] = int(np.median(r["generators_each"]))
+        out.append(r)
+    return {"family": family.name, "description": family.description, "sizes": out}
 
 
 def _bench_configuration(contacts: list, rng: np.random.Generator, runs: int) -> tuple[dict, int, int]:
@@ -133,6 +281,7 @@ def _bench_configuration(contacts: list, rng: np.random.Generator, runs: int) ->
     delta = rng.normal(scale=0.05, size=3)
     wrench = WCM.centroidal_wrench(90.0, rng.normal(size=3))
     G = cs.wrench_generators(point)
+    W, T = wcm.W, moment_transfer(*delta.tolist())
     one_cdd = time_call(lambda: cdd_span_to_face(G), 1, warmup=1)[0]
     timings = {
         "lp": time_call(lambda: classify_force_cone(U, normals), runs),
@@ -140,7 +289,9 @@ def _bench_configuration(contacts: list, rng: np.random.Generator, runs: int) ->
         "contacts": time_call(build, runs),
         "wcm": time_call(lambda: ContactSet(build()).wcm(point), runs),
         "shift": time_call(lambda: wcm.shift(delta), 10 * runs),
+        "shift_bare": time_call(lambda: W @ T, 10 * runs),
         "contains": time_call(lambda: wcm.contains(wrench), 10 * runs),
+        "contains_bare": time_call(lambda: W @ wrench, 10 * runs),
         "cdd": time_call(lambda: cdd_span_to_face(G), 20 if one_cdd < 0.02 else 3, warmup=0),
     }
     return timings, wcm.k, cdd_span_to_face(G)
@@ -152,10 +303,15 @@ def _shift_row(k: int, rng: np.random.Generator, runs: int) -> dict:
     wcm = WCM(W / np.linalg.norm(W, axis=1, keepdims=True), np.zeros(3))
     delta = rng.normal(scale=0.05, size=3)
     wrench = rng.normal(size=6)
+    W, T = wcm.W, moment_transfer(*delta.tolist())
+    stats = {key: Stat.of(time_call(step, runs), 1e-6) for key, step in (
+        ("shift", lambda: wcm.shift(delta)), ("shift_bare", lambda: W @ T),
+        ("contains", lambda: wcm.contains(wrench)), ("contains_bare", lambda: W @ wrench))}
     return {
         "rows": k,
-        "shift_us": asdict(Stat.of(time_call(lambda: wcm.shift(delta), runs), 1e-6)),
-        "contains_us": asdict(Stat.of(time_call(lambda: wcm.contains(wrench), runs), 1e-6)),
+        **{f"{key}_us": asdict(s) for key, s in stats.items()},
+        "shift_over_bare": stats["shift"].median / stats["shift_bare"].median,
+        "contains_over_bare": stats["contains"].median / stats["contains_bare"].median,
     }
 
 
@@ -225,11 +381,16 @@ def run(quick: bool = False, seed: int = 2026, progress=print) -> dict:
     for n, m in sizes:
         progress(f"  {n:>2} contacts x {m} sides ...")
         results.append(bench_size(n, m, configs, runs, seed + 100 * n + m))
+    families = []
+    for i, family in enumerate(FAMILIES):
+        progress(f"  family {family.name} ...")
+        families.append(bench_family(family, QUICK_FAMILY_SIZES if quick else FAMILY_SIZES, configs, runs, seed + 7919 * (i + 1)))
     return {
         "machine": machine(),
         "seed": seed,
         "quick": quick,
         "sizes": results,
+        "families": families,
         "shift_by_rows": bench_shift_rows(200 if quick else 2000, seed),
         "first_case": bench_first_case(20 if quick else 200, seed),
     }
@@ -250,6 +411,8 @@ def table(result: dict) -> str:
             f"| {r['cdd_ms']['median']:.1f} | {r['cdd_over_wcm']:.1f}x | {rows} / {cdd_rows} |"
         )
     lines.append("")
+    lines += family_table(result)
+    lines.append("")
     lines.append("| chimney stance (first case) | LP ours [ms] | LP linprog [ms] | linprog / ours | paper's LP [ms] |")
     lines.append("|---|---|---|---|---|")
     paper = {4: 0.2, 8: 0.35, 12: 0.55}
@@ -257,11 +420,30 @@ def table(result: dict) -> str:
         lines.append(f"| {r['contacts']} contacts, {r['generators']} generators | {r['lp_ms']['median']:.3f} "
                      f"| {r['lp_linprog_ms']['median']:.2f} | {r['linprog_over_lp']:.0f}x | {paper[r['contacts']]} |")
     lines.append("")
-    lines.append("| rows | shift [us] | contains [us] |")
-    lines.append("|---|---|---|")
+    lines.append("| rows | shift [us] | W @ T [us] | shift / W @ T | contains [us] | W @ w [us] | contains / W @ w |")
+    lines.append("|---|---|---|---|---|---|---|")
     for r in result["shift_by_rows"]:
-        lines.append(f"| {r['rows']} | {r['shift_us']['median']:.1f} | {r['contains_us']['median']:.1f} |")
+        lines.append(f"| {r['rows']} | {r['shift_us']['median']:.1f} | {r['shift_bare_us']['median']:.1f} "
+                     f"| {r['shift_over_bare']:.1f}x | {r['contains_us']['median']:.1f} | {r['contains_bare_us']['median']:.1f} "
+                     f"| {r['contains_over_bare']:.1f}x |")
     return "\n".join(lines)
+
+
+def family_table(result: dict) -> list[str]:
+    """The random families as Markdown table lines (medians), one line per family and size."""
+    lines = ["| family | contacts x sides | contacts to W [ms] | cdd [ms] | cdd / WCM | shift [us] | shift / W @ T "
+             "| contains [us] | contains / W @ w | rows (ours / cdd) |", "|" + "---|" * 10]
+    for fam in result["families"]:
+        for r in fam["sizes"]:
+            sides = r["sides"] if r["sides"] is not None else "{}-{}".format(*FAMILY_SIDES)
+            rows = "/".join(str(x) for x in r["rows"])
+            cdd_rows = "/".join(str(x) for x in r["cdd_rows"])
+            lines.append(
+                f"| {fam['family']} | {r['contacts']} x {sides} | {r['wcm_ms']['median']:.3f} | {r['cdd_ms']['median']:.1f} "
+                f"| {r['cdd_over_wcm']:.1f}x | {r['shift_us']['median']:.1f} | {r['shift_over_bare']:.1f}x "
+                f"| {r['contains_us']['median']:.1f} | {r['contains_over_bare']:.1f}x | {rows} / {cdd_rows} |"
+            )
+    return lines
 
 
 def plot(result: dict, path: str) -> None:
