@@ -36,6 +36,7 @@ from .exceptions import SolverError
 from .hull import hull_facets, origin_hull
 from .linalg import complement_of_direction, positive_combination_depth, span_and_complement
 from .lp import centred_direction, max_support_direction
+from .min_norm import nearest_point
 from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, ORIGIN_FACET_TOL, RANK_RTOL, WELL_CENTRED_MARGIN
 
 
@@ -169,6 +170,18 @@ def _centred_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> t
             return _pointed_facets(H, y, frame), 0
         except SolverError:
             pass
+    nearest = nearest_point(H)
+    if nearest is not None:
+        x = nearest[0]
+        reach = float(np.sqrt(x @ x))  # no unit y does better than this (x is in conv(H))
+        if reach < WELL_CENTRED_MARGIN:
+            return _facets_through_origin(H)
+        centred_margin = float(np.min((x / reach) @ H))
+        if centred_margin >= WELL_CENTRED_MARGIN:
+            try:
+                return _pointed_facets(H, x / reach, None), 0
+            except SolverError:
+                pass
     centred, centred_margin = centred_direction(H)
     if centred is not None and centred_margin >= WELL_CENTRED_MARGIN:
         try:
