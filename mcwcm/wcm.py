@@ -14,6 +14,7 @@ from .validation import cheap_array, coordinates, positive_number, real_array, r
 
 GRAVITY = (0.0, 0.0, -9.81)
 _INF = float("inf")
+_FLOAT = np.dtype(np.float64)
 _IDENTITY6 = np.eye(6)
 
 #: Equality pairs (e, -e) of a user-built W must cancel to this (unit rows): what rounding of a
@@ -136,18 +137,30 @@ class WCM:
             InvalidWrench: delta is not finite, or moves the point outside ±MAX_COORDINATE
                 (`mcwcm.limits`), where the answers are no longer guaranteed.
         """
-        d = cheap_array(delta, (3,), "delta", InvalidWrench)
+        d = delta if type(delta) is np.ndarray and delta.dtype == _FLOAT and delta.shape == (3,) else cheap_array(
+            delta, (3,), "delta", InvalidWrench)
         x, y, z = d.tolist()
         px, py, pz = self.point.tolist()
+        px, py, pz = px + x, py + y, pz + z  # a NaN fails every comparison below
         L = MAX_COORDINATE
-        if not (-L <= px + x <= L and -L <= py + y <= L and -L <= pz + z <= L):
+        if not (-L <= px <= L and -L <= py <= L and -L <= pz <= L):
             self._refuse_shift(d)
+        # what the WCM already knows is not checked again: W is finite with unit rows, the point
+        # and delta are within bounds, so the shifted rows are finite and non-zero (T is invertible)
         shifted = self.W @ moment_transfer(x, y, z)
         if self.n_equalities:
             shifted = _canonical_rows(shifted, self.n_equalities)
         else:
-            shifted /= np.sqrt(np.einsum("ij,ij->i", shifted, shifted))[:, None]
-        return WCM._trusted(shifted, self.point + d, self.n_equalities, self.lineality, self.force_cone)
+            norms = np.einsum("ij,ij->i", shifted, shifted)
+            np.sqrt(norms, out=norms)
+            shifted /= norms[:, None]
+        shifted.flags.writeable = False
+        point = np.array((px, py, pz))
+        point.flags.writeable = False
+        out = object.__new__(WCM)
+        out.__dict__.update(W=shifted, point=point, n_equalities=self.n_equalities, lineality=self.lineality,
+                            force_cone=self.force_cone)
+        return out
 
     def _refuse_shift(self, d: np.ndarray) -> None:
         real_array(d, (3,), "delta", InvalidWrench)  # raises when delta itself is not finite
@@ -193,6 +206,10 @@ class WCM:
         """
         if not (type(tol) is float and 0.0 <= tol < _INF):
             tol = tolerance(tol, "tol", InvalidWrench)
+        if type(wrench) is np.ndarray and wrench.dtype == _FLOAT and wrench.shape == (6,) and self.W.shape[0]:
+            m = float((self.W @ wrench).min())  # `margin`'s common case, inlined: one product and its minimum
+            if -_INF < m < _INF:
+                return m >= -tol
         return self.margin(wrench) >= -tol
 
     def com_acceleration_feasible(
