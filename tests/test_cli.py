@@ -167,6 +167,11 @@ def test_bench_quick_writes_json_and_plot(tmp_path):
     assert {r["contacts"] for r in data["sizes"]} == {4, 12, 32}
     for r in data["sizes"]:
         assert r["rows"] == r["cdd_rows"] and r["wcm_ms"]["median"] > 0 and r["wcm_ms"]["runs"] >= 5
+    assert [f["family"] for f in data["families"]] == ["hemisphere", "sphere", "mixed-sides", "clustered", "spread"]
+    for f in data["families"]:
+        (r,) = f["sizes"]
+        assert r["contacts"] == 12 and r["rows"] == r["cdd_rows"] and r["cdd_over_wcm"] > 0 and r["shift_bare_us"]["median"] > 0
+    assert "| clustered | 12 x 4 |" in res.stdout and "| mixed-sides | 12 x 3-8 |" in res.stdout
     assert (tmp_path / "b.png").stat().st_size > 10_000
 
 
