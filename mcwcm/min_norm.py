@@ -26,8 +26,9 @@ from scipy.linalg.lapack import dgesv
 WOLFE_TOL = 1e-12
 
 #: Major steps before giving up (the caller then takes the LP). Wolfe's algorithm needs a few
-#: more steps than the corral size on the cones met here (measured: 4-25 on 1,000 random contact
-#: sets of 12-32 contacts); cycling by rounding is what the cap guards against.
+#: more steps than the corral size on the cones met here (measured: 2-21 corral solves on 50 sets
+#: of the benchmark's random families, 12 x 4 and 32 x 8, in R^3 and R^6); cycling by rounding is
+#: what the cap guards against.
 WOLFE_MAX_STEPS = 200
 
 _INF = float("inf")
