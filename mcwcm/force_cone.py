@@ -12,11 +12,7 @@ The decision is exact and needs no LP solver:
 3. A strictly positive combination of the unit generators that sums to zero (the all-ones vector
    projected onto their null space) certifies "arbitrary" when the depth it proves,
    min(alpha) sigma_min / (2 sum(alpha)), exceeds FORCE_SPAN_TOL (see `mcwcm.linalg.positive_combination_depth`).
-4. The point x of the unit generators' convex hull nearest the origin (Wolfe's algorithm,
-   `mcwcm.min_norm`): when v = x / |x| makes more than FORCE_SPAN_TOL with every unit generator,
-   they lie in an open half-space, so they do not positively span R^3, and v is the best-centred
-   direction there is (its margin |x| is the largest any v has).
-5. Otherwise the 3-D convex hull (Qhull) of the unit generators together with the origin decides:
+4. Otherwise the 3-D convex hull (Qhull) of the unit generators together with the origin decides:
    the origin is deep inside it (inradius > FORCE_SPAN_TOL) exactly when the generators positively
    span R^3; else the hull's facets through the origin are the facets of the force cone, and the
    sum of their inward normals is a v when the dual cone has an interior.
@@ -31,7 +27,6 @@ import numpy as np
 from .exceptions import SolverError
 from .hull import origin_hull
 from .linalg import positive_combination_depth
-from .min_norm import nearest_point
 from .tolerances import CENTRAL_DIRECTION_MIN_MARGIN, FORCE_SPAN_TOL, PARALLEL_NORMALS_TOL
 
 
@@ -47,8 +42,8 @@ class ForceCone:
             one).
         margin: For arbitrary cones, minus the inradius (< 0) of the hull of the unit generators
             about the origin; otherwise min_j v . u_j / |u_j| (> 0 when v exists, 0 when it does not).
-        method: ``"parallel normals"``, ``"central direction"``, ``"positive combination"``,
-            ``"nearest point"`` or ``"hull"``: what decided it. With ``"positive combination"`` the margin is minus a
+        method: ``"parallel normals"``, ``"central direction"``, ``"positive combination"`` or
+            ``"hull"``: what decided it. With ``"positive combination"`` the margin is minus a
             lower bound of the inradius.
     """
 
@@ -98,14 +93,6 @@ def classify_force_cone(U: np.ndarray, normals: np.ndarray | None = None) -> For
     depth = positive_combination_depth(Uh)
     if depth > FORCE_SPAN_TOL:
         return ForceCone(True, None, -depth, "positive combination")
-    nearest = nearest_point(Uh)
-    if nearest is not None:
-        x = nearest[0]
-        reach = float(np.sqrt(x @ x))
-        if reach > 0.0:
-            margin = float(np.min((x / reach) @ Uh))
-            if margin > max(central_margin, FORCE_SPAN_TOL):
-                return ForceCone(False, x / reach, margin, "nearest point")
     hull_cone = _classify_by_hull(Uh)
     # the central direction only where it beats the hull's v by the hull's own standard: a margin of
     # rounding size (seen: 1e-17 on a force cone that is a half-space) is not a dual vector
