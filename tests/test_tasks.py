@@ -104,10 +104,11 @@ def test_base_task_turns_toward_its_target_about_the_right_axis():
     terms = _terms(rng, base_rotation=R, base_angular_velocity=np.zeros(3))
     (rows,) = BaseOrientationTask(gains=(100.0, 20.0)).rows(terms, _reference(base=_still(rotation=yaw)))
     assert rows.cols == slice(3, 6)
-    assert_close(rows.A, R, what="the base's world angular acceleration is R q̈[3:6]")
-    # the error rotation R Exp(e) = R*, with e in the base frame: Kp R e in world axes
+    # the world angular acceleration R q̈[3:6] is asked to be Kp R e, the error rotation R Exp(e) = R*
+    # with e in the base frame; R a rotation, the rows say it as q̈[3:6] = Rᵀ (Kp R e) = Kp e
+    assert rows.A is None
     e = pin.log3(R.T @ yaw)
-    assert_close(rows.b, 100.0 * R @ e, what="Kp R log(Rᵀ R*)")
+    assert_close(R @ rows.b, 100.0 * R @ e, what="Kp R log(Rᵀ R*) in world axes")
     assert_close(R @ pin.exp3(e), yaw, what="the error's rotation reaches the target")
 
 

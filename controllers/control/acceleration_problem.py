@@ -11,8 +11,10 @@ import math
 
 import numpy as np
 
+from mcwcm.robots.configuration import BASE_NV
 from mcwcm.wcm import GRAVITY
 
+from ..solvers.problem import INFINITY
 from .limits import JointLimits
 from .motion_reference import FrameReference
 from .tasks import Task
@@ -76,7 +78,10 @@ def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits:
         c = block.cols
         H[c, c] += w * (block.A.T @ block.A)
         g[c] -= w * (block.A.T @ block.b)
-    lower, upper = limits.box(terms.q, terms.v, dt)
+    lo, hi = limits.acceleration_bounds(terms.q, terms.v, dt)
+    lower, upper = np.empty(nv), np.empty(nv)
+    lower[:BASE_NV], upper[:BASE_NV] = -INFINITY, INFINITY  # the free-flyer: unbounded
+    lower[BASE_NV:], upper[BASE_NV:] = lo, hi
     A_eq = np.vstack(eq_A) if eq_A else np.zeros((0, nv))
     b_eq = -np.concatenate(eq_b) if eq_b else np.zeros(0)
     return H, g, A_eq, b_eq, lower, upper

@@ -134,5 +134,5 @@ def inverse_dynamics(robot, terms, qdd: np.ndarray, points: ContactPoints, force
     return tau - np.vstack([terms.jacobians[s] for s, _ in points.groups]).T @ w.ravel()
 
 
-#: (o x F)_i = o_{i+1} F_{i+2} - o_{i+2} F_{i+1}, indices mod 3.
-_NEXT, _AFTER = [1, 2, 0], [2, 0, 1]
+#: (o x F)_i = o_{i+1} F_{i+2} - o_{i+2} F_{i+1}, indices mod 3 (index arrays: a list would be converted every call).
+_NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])

@@ -4,10 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from mcwcm.robots.configuration import BASE_NV, joint_position_limits, joint_positions, joint_rows, joint_velocity_limits
+from mcwcm.robots.configuration import joint_position_limits, joint_positions, joint_rows, joint_velocity_limits
 from mcwcm.robots.description import ACCELERATION_LIMIT  # the default of a robot's acceleration_limit
-
-from ...solvers.problem import INFINITY
 
 __all__ = ["ACCELERATION_LIMIT", "POSITION_LIMIT_HORIZON", "VELOCITY_LIMIT_HORIZON", "JointLimits"]
 #: A joint brakes to its position limit within this horizon, seconds.
@@ -53,11 +51,3 @@ class JointLimits:
         np.minimum(upper, self.acceleration, out=upper)
         np.maximum(lower, -self.acceleration, out=lower)
         return np.minimum(lower, upper, out=lower), upper
-
-    def box(self, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-        """`acceleration_bounds` on all of q̈: Shape (nv,) each, the free-flyer's six unbounded (±INFINITY)."""
-        lo, hi = self.acceleration_bounds(q, v, dt)
-        lower, upper = np.empty(BASE_NV + lo.shape[0]), np.empty(BASE_NV + lo.shape[0])
-        lower[:BASE_NV], upper[:BASE_NV] = -INFINITY, INFINITY
-        lower[BASE_NV:], upper[BASE_NV:] = lo, hi
-        return lower, upper
