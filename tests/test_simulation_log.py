@@ -23,7 +23,7 @@ def _command(phase, com, com_reference, solved=True, distribution="ok", tau=(10.
     motion = SimpleNamespace(com=np.asarray(com_reference, float))
     tracked = motion if replan is None else SimpleNamespace(com=np.asarray(replan, float))
     return SimpleNamespace(qdd=np.zeros(8), phase=phase, terms=SimpleNamespace(com=np.asarray(com, float)),
-                           reference=tracked, plan_reference=motion, solved=solved,
+                           reference=tracked, plan_reference=motion, solved=solved, status="PROXQP_SOLVED" if solved else "FAILED",
                            distribution=distribution, timing={"terms": 1e-4, "qp": 2e-4, "forces": 0.0, "torques": 5e-5},
                            tau=np.asarray(tau), softened=softened)
 

@@ -12,8 +12,10 @@ from mcwcm.controllers.control.force_distribution import ForceDistributor, distr
 from mcwcm.controllers.control.force_qp import ForceQP
 from mcwcm.controllers.control.tasks import TaskSettings
 from mcwcm.controllers.control.torques import ContactPoints, inverse_dynamics, joint_torques
-from mcwcm.controllers.control.whole_body_qp import ROW_TOL, WholeBodyQP
+from mcwcm.controllers.control.whole_body_qp import CERTIFIED, POLISHED, ROW_TOL, WholeBodyQP
 from mcwcm.controllers.planning.contact_model import WCMRows
+from mcwcm.controllers.solvers import INFINITY, Problem, active_set_solve
+from mcwcm.controllers.solvers.equality_elimination import EqualityElimination
 
 pytestmark = pytest.mark.slow  # closed-loop runs and Pinocchio
 
@@ -49,6 +51,44 @@ def test_qp_answers_pass_kkt_checks_and_keep_every_wcm_row(name, request):
         # and the contacts keep still: J q̈ + J̇ v = 0
         for s in ref.contacts:
             np.testing.assert_allclose(terms.jacobians[s] @ step.qdd + terms.drifts[s], 0.0, atol=1e-5)
+
+
+def _reduced_optimum(problem):
+    """The exact optimum of `problem` solved in z, x = x₀ + N z (its equalities eliminated), or None."""
+    el = EqualityElimination(*problem.A.shape)
+    assert el.eliminate(problem.A, problem.b)
+    N, x0 = el.N, el.x0
+    bounded = np.flatnonzero(problem.l_box > -INFINITY)
+    C = np.vstack([problem.C @ N, N[bounded]])
+    shift = np.concatenate([problem.C @ x0, x0[bounded]])
+    lower = np.concatenate([problem.lower, problem.l_box[bounded]]) - shift
+    upper = np.concatenate([problem.upper, problem.u_box[bounded]])
+    upper = np.where(upper >= INFINITY, INFINITY, upper - shift)
+    z = active_set_solve(Problem(N.T @ problem.P @ N, N.T @ (problem.P @ x0 + problem.q), C=C, lower=lower, upper=upper))
+    return x0 + N @ z.x if z.solved else None
+
+
+@pytest.mark.parametrize("name", ["chimney_run", "wall_top_run"])
+def test_the_reduced_tick_has_the_whole_problems_optimum(name, request):
+    """Eliminating the contacts' equalities changes the variables, not the optimum: both solved exactly
+    (quadprog) agree to 1e-8; and the controller's answers are that optimum, to 1e-8 where certified
+    on their binding rows (most ticks) and to proxsuite's tolerance where not."""
+    run = request.getfixturevalue(name)
+    ctl = run.controller
+    qp = WholeBodyQP(ctl.robot, ctl.wcms, ctl.settings)
+    statuses = []
+    for terms, ref in _ticks(run, every=50):
+        step = qp.solve(terms, ref)
+        assert step.solved
+        problem = step.solution.problem()
+        exact = active_set_solve(problem)
+        assert exact.solved
+        scale = 1.0 + np.abs(exact.x).max()
+        np.testing.assert_allclose(_reduced_optimum(problem), exact.x, atol=1e-8 * scale)
+        exactly = step.status in (CERTIFIED, POLISHED)
+        np.testing.assert_allclose(step.qdd, exact.x, atol=(1e-8 if exactly else 1e-3) * scale)
+        statuses.append(exactly)
+    assert np.mean(statuses) > 0.5, statuses
 
 
 def test_the_force_variable_qp_makes_the_same_motion(wall_top_run):

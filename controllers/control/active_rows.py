@@ -21,6 +21,14 @@ from ..solvers.equality_kkt import RESIDUAL_RTOL
 #: s⁻² for a joint): the rounding of products of unit rows with wrenches of 1e3 N and accelerations
 #: of 1e2 rad s⁻², far below any tolerance a solver meets.
 PRIMAL_TOL = 1e-9
+#: A solver's row counts as binding within this of its bound (newtons, rad s⁻²): ten times
+#: proxsuite's tolerance (`solvers.EPS_ABS`), so that a row it meets to its tolerance is counted,
+#: and one it leaves by more is not. A wrong count costs only the certification (the tick keeps
+#: proxsuite's answer), never a wrong answer.
+BINDING_TOL = 1e-5
+#: ... and within this, whatever its multiplier, for the second guess (`ActiveRows.near`): a
+#: hundred times the largest miss of a binding row seen in proxsuite's answers (1e-5 on the chimney).
+NEAR_TOL = 1e-3
 #: A binding row's multiplier with the wrong sign by at most this (newtons per unit of the cost's
 #: residual) is zero to rounding: the row is on its bound and does not push.
 DUAL_TOL = 1e-9
@@ -47,17 +55,36 @@ class ActiveRows:
         return cls(empty, empty, empty)
 
     @classmethod
-    def of_multipliers(cls, wcm_rows: np.ndarray, z_wcm: np.ndarray, joints: slice, z_joints: np.ndarray) -> ActiveRows:
-        """The rows a solver's multipliers say bind (non-zero: proxsuite zeroes the others).
+    def of_solver(cls, wcm_rows: np.ndarray, joints: slice, z: np.ndarray, lower_slack: np.ndarray,
+                  upper_slack: np.ndarray) -> ActiveRows:
+        """The rows a solver's answer says bind: a multiplier on (proxsuite's sign) and the row at that bound.
+
+        proxsuite's proximal iterates leave small multipliers on rows that are near their bound
+        but do not bind; a row counts only within `BINDING_TOL` of the bound its multiplier pushes.
 
         Args:
-            wcm_rows: Indices into W of the WCM rows it had, Shape (r,).
-            z_wcm: Their multipliers (<= 0 when binding: lower bounds only).
-            joints: The joints' slice of q̈.
-            z_joints: The joints' multipliers, Shape (nv - 6,) (< 0 at the lower bound, > 0 at the upper).
+            wcm_rows: Indices into W of the r WCM rows it had.
+            joints: The joints' slice of q̈ (its rows follow the WCM rows, one per joint).
+            z: The multipliers, Shape (r + nj,) (< 0 at a lower bound, > 0 at an upper one).
+            lower_slack: Each row's value less its lower bound, Shape (r + nj,).
+            upper_slack: Its upper bound less its value.
         """
-        return cls(wcm_rows[z_wcm != 0.0], np.flatnonzero(z_joints < 0.0) + joints.start,
-                   np.flatnonzero(z_joints > 0.0) + joints.start)
+        return cls._of(wcm_rows, joints, (z < 0.0) & (lower_slack <= BINDING_TOL), (z > 0.0) & (upper_slack <= BINDING_TOL))
+
+    @classmethod
+    def near(cls, wcm_rows: np.ndarray, joints: slice, lower_slack: np.ndarray, upper_slack: np.ndarray) -> ActiveRows:
+        """The rows within `NEAR_TOL` of a bound, each at the nearer one, whatever their multipliers.
+
+        The second guess when a solver's own binding rows fail (`of_solver`): its answer can stop
+        short of rows that bind, by more than `BINDING_TOL` when it converged loosely.
+        """
+        at_lower = (lower_slack <= NEAR_TOL) & (lower_slack <= upper_slack)
+        return cls._of(wcm_rows, joints, at_lower, (upper_slack <= NEAR_TOL) & ~at_lower)
+
+    @classmethod
+    def _of(cls, wcm_rows: np.ndarray, joints: slice, at_lower: np.ndarray, at_upper: np.ndarray) -> ActiveRows:
+        r = wcm_rows.shape[0]
+        return cls(wcm_rows[at_lower[:r]], np.flatnonzero(at_lower[r:]) + joints.start, np.flatnonzero(at_upper[r:]) + joints.start)
 
 
 @dataclass(frozen=True, eq=False)

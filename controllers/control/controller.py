@@ -51,7 +51,8 @@ class Command:
         phase: The phase index.
         reference: The `Reference` the QP tracked (with an MPC, its re-plan's CoM).
         terms: The `DynamicsTerms` at the measured state.
-        timing: Seconds spent on ``terms``, ``qp``, ``forces`` and ``torques``.
+        timing: Seconds spent on ``terms``, ``qp``, ``forces`` and ``torques``; and, of ``qp``, on
+            what its QP times itself (`WholeBodyQP.timing`: ``cost``, ``null_space``).
         tracked: The motion's own `Reference` at this time, before an MPC re-planned it (None:
             `reference` is it). How far the robot is from its motion is measured against this:
             a re-plan starts from the measured CoM, so the error against it is always small.
@@ -78,6 +79,11 @@ class Command:
     def solved(self) -> bool:
         """The QP was solved (False: `qdd` is the fallback, see `whole_body_qp`)."""
         return self.step.solved
+
+    @property
+    def status(self) -> str:
+        """The QP's status name (`QPStep.status`)."""
+        return self.step.status
 
     @property
     def softened(self) -> float:
@@ -211,7 +217,7 @@ class WholeBodyController:
             t3 = time.perf_counter()
             tau = joint_rows(inverse_dynamics(self.robot, terms, step.qdd, self._points[k], forces))
         t4 = time.perf_counter() if tau is not None else t3
-        return Command(tau, step.qdd, forces, step.wrench, step, how, k, ref, terms,
-                       {"terms": t1 - t0, "qp": t2 - t1, "forces": t3 - t2, "torques": t4 - t3},
-                       None if self.mpc is None else tracked)
+        timing = {"terms": t1 - t0, "qp": t2 - t1, "forces": t3 - t2, "torques": t4 - t3}
+        timing.update(getattr(self.qp, "timing", ()))  # the QP's own parts of its time, where it keeps them
+        return Command(tau, step.qdd, forces, step.wrench, step, how, k, ref, terms, timing, None if self.mpc is None else tracked)
 

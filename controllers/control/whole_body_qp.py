@@ -12,10 +12,23 @@ contact wrench the motion needs, [m c̈ - m g; L̇] about the CoM, lies in the c
 WCM is computed once per phase and shifted every tick (eq. 14); a phase whose contacts allow any
 CoM acceleration has no rows at all.
 
-Each phase and row count gets its own `DenseQP` (`ElasticQP`), made at its first tick and reused.
+How a tick is solved (docs/solvers.md has the measurements):
+1. The last answer's binding rows (`active_rows.ActiveRows`) are held as equalities and the KKT
+   system solved once; when every other row holds and every binding multiplier has its sign, that
+   is the optimum exactly (status `CERTIFIED`). Most ticks end here: the rows that bind change
+   only at the edges of what the contacts and joints allow.
+2. Otherwise proxsuite solves the tick with the contacts' equalities eliminated
+   (`solvers.equality_elimination`: q̈ = q̈₀ + N z, nv - 6k variables, the WCM rows and joint
+   bounds its only rows), and its answer is certified on its own binding rows (`POLISHED`), or
+   kept as proxsuite's (its status) when that fails.
+3. Dependent equalities, or no hard answer: the QP in q̈ with the equalities as rows, and the
+   joint bounds elastic if they must be (`ElasticQP`), as before the reduction.
+Each phase and row count gets its own `DenseQP`, made at its first tick and reused.
 """
 
 from __future__ import annotations
+
+import time
 
 import numpy as np
 
@@ -46,6 +59,8 @@ ROW_TOL = 1e-4
 ROW_MARGIN = 1e-3
 #: The status of a tick certified on the last tick's binding rows (`active_rows`): no solver ran.
 CERTIFIED = "KKT_CERTIFIED"
+#: The status of proxsuite's answer made exact on its own binding rows (the same certification).
+POLISHED = "PROXQP_SOLVED_POLISHED"
 
 
 _NO_EQUALITY = np.zeros(0)
@@ -64,6 +79,8 @@ class WholeBodyQP:
 
     Attributes:
         full_solves: Ticks that needed every row (the subset missed one).
+        timing: The last tick's seconds on the cost (``cost``: tasks, bounds, equalities) and on the
+            contacts' null space (``null_space``: 0 on a certified tick, which needs none).
     """
 
     def __init__(self, robot, wcms, settings: TaskSettings | None = None, dt: float = 1e-3,
@@ -73,6 +90,7 @@ class WholeBodyQP:
         self.tasks = self.settings.tasks(robot.mass)
         self.dt, self.active_rows = dt, active_rows
         self.full_solves = 0
+        self.timing: dict = {}
         self.limits = JointLimits(robot)
         self._qp = ElasticQP()
         self._eliminations: dict = {}  # per shape of the equalities
@@ -85,8 +103,10 @@ class WholeBodyQP:
 
     def solve(self, terms, ref) -> QPStep:
         """This tick's q̈ for the measured `terms` and the `Reference`."""
+        t0 = time.perf_counter()
         H, g, A, b, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
                                                   ref, self.dt, self.settings.contact_gains)
+        timing = self.timing = {"cost": time.perf_counter() - t0, "null_space": 0.0}
         wcm = self.wcms[ref.phase]
         W = wcm.W
         # eq. 14 without renormalising: W T(Δ) acts on wrenches about the CoM, Δ = c - W's point,
@@ -106,15 +126,19 @@ class WholeBodyQP:
         self._binding[phase] = None
         rows = self._rows(ref, W, T)
         elimination = self._elimination(A.shape)
-        if elimination is not None and elimination.eliminate(A, b):
+        t1 = time.perf_counter()
+        eliminated = elimination is not None and elimination.eliminate(A, b)
+        timing["null_space"] = time.perf_counter() - t1
+        if eliminated:
             found = self._reduced(phase, elimination, H, g, W, rows, TA, Td, lo, hi)
             if found is not None:
-                x, sol, binding, values, multipliers = found
+                x, sol, guesses, values, multipliers = found
                 # proxsuite's answer meets its tolerance; on its binding rows the KKT system gives the optimum exactly
-                optimum = self._active.certify(binding, H, g, A, b, W, TA, Td, ROW_MARGIN, lo, hi)
-                if optimum is not None:
-                    return self._certified(phase, optimum, terms.centroidal_map, drift, sol.status, sol.iterations, problem)
-                self._binding[phase], self._last_values[phase] = binding, values
+                for guess in guesses:
+                    optimum = self._active.certify(guess, H, g, A, b, W, TA, Td, ROW_MARGIN, lo, hi)
+                    if optimum is not None:
+                        return self._certified(phase, optimum, terms.centroidal_map, drift, POLISHED, sol.iterations, problem)
+                self._binding[phase], self._last_values[phase] = guesses[0], values
                 return QPStep(x, terms.centroidal_map @ x + drift, None,
                               DeferredSolution(x, True, sol.status, sol.iterations, problem, multipliers))
         return self._full(phase, H, g, A, b, W, np.arange(W.shape[0]) if rows is None else rows, TA, Td, lo, hi, terms,
@@ -147,7 +171,7 @@ class WholeBodyQP:
     def _reduced(self, phase: int, elimination: EqualityElimination, H, g, W, rows, TA, Td, lo, hi):
         """Proxsuite on the tick in z (q̈ = q̈₀ + N z): the WCM rows and the joints' bounds its only rows.
 
-        Returns (q̈, the reduced `Solution`, its `ActiveRows`, every WCM row's value, a function
+        Returns (q̈, the reduced `Solution`, two guesses of its `ActiveRows`, every WCM row's value, a function
         giving the whole problem's multipliers), or None when the hard problem has no answer
         here (`_full` then solves it with the equalities and, when it must, elastic bounds).
         """
@@ -178,7 +202,10 @@ class WholeBodyQP:
             self.full_solves += 1
         x = M @ z1
         wcm_rows = np.arange(W.shape[0]) if attempt is None else attempt
-        binding = ActiveRows.of_multipliers(wcm_rows, sol.z[:r], j, sol.z[r:])
+        reduced_values = C @ sol.x
+        lower_slack, upper_slack = reduced_values - lower, upper - reduced_values
+        guesses = (ActiveRows.of_solver(wcm_rows, j, sol.z, lower_slack, upper_slack),
+                   ActiveRows.near(wcm_rows, j, lower_slack, upper_slack))
         equality_multipliers = elimination.multipliers_map()
 
         def multipliers():
@@ -191,7 +218,7 @@ class WholeBodyQP:
             residual = HM @ z1 + TA.T @ (sub.T @ sol.z[:r]) + z_box  # H x + g + Cᵀ z + z_box
             return equality_multipliers(residual), z_rows, z_box
 
-        return x, sol, binding, values, multipliers
+        return x, sol, guesses, values, multipliers
 
     def _reduced_qp(self, phase: int, r: int, nz: int, nj: int):
         """The `DenseQP` of a phase's reduced tick with r WCM rows, and its row buffers (C, lower, upper)."""

@@ -10,6 +10,8 @@ import numpy as np
 DT = 1e-3
 #: The parts of a tick `SimulationLog.tick_parts` keeps, in order.
 TICK_PARTS = ("terms", "qp", "forces", "torques")
+#: The parts of the QP's time a QP that keeps them reports (`WholeBodyQP.timing`), NaN where absent.
+QP_PARTS = ("cost", "null_space")
 #: Every this many steps a frame is kept for the replay (50 Hz).
 FRAME_EVERY = 20
 #: Where trouble begins (`SimulationLog.onset`): the CoM this far from the tracked reference,
@@ -45,6 +47,9 @@ class SimulationLog:
         torque_ratio: Shape (T,): max |τ_i| / τ_i,max. torque_joint: Shape (T,), which joint.
         solved: Shape (T,), the QP was solved. distribution_ok: Shape (T,).
         tick_s: Shape (T,), the controller's time per tick.
+        qp_parts: Shape (T, 2): of the QP's seconds, those on its cost and the contacts' null space
+            (`QP_PARTS`; NaN for a controller whose QP does not time them).
+        qp_status: Shape (T,): the QP's status name each tick (e.g. ``KKT_CERTIFIED``).
         tick_parts: Shape (T, 4): its seconds on Pinocchio terms and references, the QP, the force
             distribution and the torques (`Command.timing`).
         violations: (time, surface, margin) of each step with a margin below -SLIP_TOL.
@@ -82,6 +87,8 @@ class SimulationLog:
     distribution_ok: list = field(default_factory=list)
     tick_s: list = field(default_factory=list)
     tick_parts: list = field(default_factory=list)
+    qp_parts: list = field(default_factory=list)
+    qp_status: list = field(default_factory=list)
     violations: list = field(default_factory=list)
     arrivals: list = field(default_factory=list)
     frames: list = field(default_factory=list)
@@ -131,11 +138,14 @@ class SimulationLog:
         self.distribution_ok.append(command.distribution in ("ok", "qp"))
         self.tick_s.append(tick_s)
         self.tick_parts.append([command.timing[p] for p in TICK_PARTS])
+        self.qp_parts.append([command.timing.get(p, np.nan) for p in QP_PARTS])
+        self.qp_status.append(command.status)
 
     def arrays(self) -> None:
         """Turn the per-step lists into arrays (done once the run ends)."""
         for name in ("times", "q", "v", "qdd", "phase", "com", "com_reference", "com_command", "wcm_margin", "contact_margin",
-                     "torque_ratio", "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts",
+                     "torque_ratio", "torque_joint", "torque_ratios_max", "solved", "distribution_ok", "tick_s", "tick_parts", "qp_parts",
+                     "qp_status",
                      "slip", "grazes", "softened"):
             setattr(self, name, np.asarray(getattr(self, name)))
 
