@@ -127,12 +127,10 @@ def inverse_dynamics(robot, terms, qdd: np.ndarray, points: ContactPoints, force
 
     tau = np.array(pin.rnea(robot.model, robot.data, terms.q, terms.v, qdd))
     w = (points.wrench_map @ np.ravel(forces)).reshape(-1, 6)  # per surface, moments about the origin
-    origins = np.array([terms.placements[s][1] for s, _ in points.groups])
-    F = w[:, :3]
-    # the moments about each frame's origin o: M - o x F, row by row
-    w[:, 3:] -= origins[:, _NEXT] * F[:, _AFTER] - origins[:, _AFTER] * F[:, _NEXT]
-    return tau - np.vstack([terms.jacobians[s] for s, _ in points.groups]).T @ w.ravel()
-
-
-#: (o x F)_i = o_{i+1} F_{i+2} - o_{i+2} F_{i+1}, indices mod 3 (index arrays: a list would be converted every call).
-_NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])
+    jacobians = []
+    for (s, _), ws in zip(points.groups, w, strict=True):
+        o = terms.placements[s][1]
+        F = ws[:3]
+        ws[3:] -= (o[1] * F[2] - o[2] * F[1], o[2] * F[0] - o[0] * F[2], o[0] * F[1] - o[1] * F[0])
+        jacobians.append(terms.jacobians[s])
+    return tau - np.vstack(jacobians).T @ w.ravel()
