@@ -34,6 +34,7 @@ from mcwcm.controllers.pipeline import Experiment, ReferenceMode, Tracking, TSID
 from mcwcm.controllers.pipeline.closed_loop import torque_answer
 from mcwcm.controllers.pipeline.scenario_plan import PHASE_DURATION
 from mcwcm.controllers.planning.contact_model import FORCE_VARIABLES, ForceVariables
+from mcwcm.controllers.simulation.log import QP_PARTS
 from mcwcm.controllers.simulation.welded import TICK_PARTS
 from mcwcm.robots.scenarios import scenario
 
@@ -45,18 +46,31 @@ def _summary(runs) -> dict:
     """Medians over repeated runs of one controller (the motion is the same every run).
 
     TSID's tick is the sum of the parts its server measured (`round_trip_ms_median` adds the pipe,
-    the pickling and this process's terms for the log); ours is the whole `tick` call.
+    the pickling and this process's terms for the log); ours is the whole `tick` call. Every part
+    of ours is listed (`parts_ms_median`): terms and references, the QP's cost and null space and
+    the rest of it (``solver``: the certification or proxsuite), forces, torques, and the tick's
+    own bookkeeping (what the parts leave of it). `statuses` counts the QP's answers by kind.
     """
     parts = np.concatenate([r.log.tick_parts for r in runs])
+    qp_parts = np.concatenate([r.log.qp_parts for r in runs])
     round_trip = np.concatenate([r.log.tick_s for r in runs])
     ticks = parts.sum(axis=1) if isinstance(runs[0].choice, TSIDPeer) else round_trip
     s = runs[0].log.summary()
     cheap = parts[:, 0] + parts[:, 1]  # terms and references + QP: the tick of a caller who wants no torques
+    named = {p: parts[:, i] for i, p in enumerate(TICK_PARTS)}
+    if not np.isnan(qp_parts).all():
+        named.update({p: qp_parts[:, i] for i, p in enumerate(QP_PARTS)})
+        named["solver"] = parts[:, 1] - qp_parts.sum(axis=1)
+    named["bookkeeping"] = ticks - parts.sum(axis=1)
+    statuses, counts = np.unique(np.concatenate([r.log.qp_status for r in runs]), return_counts=True)
     return {"tick_ms_median": float(np.median(ticks) * 1e3), "tick_ms_p90": float(np.percentile(ticks, 90) * 1e3),
+            "tick_ms_p99": float(np.percentile(ticks, 99) * 1e3), "tick_ms_max": float(ticks.max() * 1e3),
             "round_trip_ms_median": float(np.median(round_trip) * 1e3),
             "tick_without_torques_ms_median": float(np.median(cheap) * 1e3),
             "tick_without_torques_ms_p90": float(np.percentile(cheap, 90) * 1e3),
-            "parts_ms_median": {p: float(np.median(parts[:, i]) * 1e3) for i, p in enumerate(TICK_PARTS)},
+            "parts_ms_median": {p: float(np.median(v) * 1e3) for p, v in named.items()},
+            "parts_share_of_mean": {p: float(np.mean(v) / np.mean(ticks)) for p, v in named.items()},
+            "statuses": {str(k): int(c) for k, c in zip(statuses, counts, strict=True)},
             "tracking_error_max_mm": 1e3 * s["tracking_error_max_m"], "tracking_error_rms_mm": 1e3 * s["tracking_error_rms_m"],
             "contact_margin_min": s["contact_margin_min"], "violations": s["violations"], "qp_failures": s["qp_failures"],
             "stopped": s["stopped"], "steps": s["steps"], "sim_wall_s_median": float(np.median([r.wall_s for r in runs])),
@@ -104,16 +118,20 @@ def bench(robot: str, name: str, runs: int, limits: bool, with_tsid: bool) -> di
 
 
 def table(results: list[dict]) -> str:
-    lines = [f"{'robot':<6} {'scenario':<16} {'controller':<8} {'tick ms':>8} {'p90':>6} {'terms':>6} {'QP':>6} {'forces':>6} "
-             f"{'torques':>7} {'track max mm':>12} {'rms mm':>7} {'contact':>8} {'fails':>5}"]
+    lines = [f"{'robot':<6} {'scenario':<16} {'controller':<8} {'tick ms':>8} {'p90':>6} {'p99':>6} {'max':>6} {'terms':>6} {'QP':>6} "
+             f"{'forces':>6} {'torques':>7} {'track max mm':>12} {'rms mm':>7} {'contact':>8} {'fails':>5}"]
     for r in results:
         for c in (c for c in CONTROLLERS if c in r):
             s, p = r[c], r[c]["parts_ms_median"]
             lines.append(f"{r['robot']:<6} {r['scenario']:<16} {c:<8} {s['tick_ms_median']:>8.3f} {s['tick_ms_p90']:>6.3f} "
-                         f"{p['terms']:>6.3f} "
+                         f"{s['tick_ms_p99']:>6.3f} {s['tick_ms_max']:>6.3f} {p['terms']:>6.3f} "
                          f"{p['qp']:>6.3f} {p['forces']:>6.3f} {p['torques']:>7.3f} {s['tracking_error_max_mm']:>12.2f} "
                          f"{s['tracking_error_rms_mm']:>7.2f} {s['contact_margin_min']:>+8.4f} {s['qp_failures']:>5}")
         w = r["wcm"]
+        wp = w["parts_ms_median"]
+        lines.append(f"{'':<23} wcm QP parts (medians): cost {wp['cost']:.3f}, null space {wp['null_space']:.3f}, solver "
+                     f"{wp['solver']:.3f}; bookkeeping {wp['bookkeeping']:.3f} ms; answers: "
+                     + ", ".join(f"{k} {v}" for k, v in w["statuses"].items()))
         lines.append(f"{'':<23} wcm without torques (terms + QP of the same ticks): {w['tick_without_torques_ms_median']:.3f} ms, "
                      f"p90 {w['tick_without_torques_ms_p90']:.3f}")
         lines.append(f"{'':<23} forces/wcm tick time {r['tick_ratio_forces_over_wcm']:.3f}; wcm/forces RMS tracking "

@@ -12,15 +12,21 @@ Variables x = [q̈; φ], φ Shape (3 n,) the contact forces in units of the robo
 
 Same tasks, weights and bounds as `WholeBodyQP`; the pyramids' faces replace the WCM. With
 `torque_limits=True` it is the controller that keeps every motor within its URDF effort limit.
+
+Given the WCM controller's care for its q̈ part: the contacts' equalities are eliminated
+(q̈ = q̈₀ + N z, `solvers.equality_elimination`), so proxsuite solves for [z; φ] with the base's six
+Newton-Euler rows as its only equalities (the step's `solution` is that reduced problem's); the QP
+in [q̈; φ] above, with elastic bounds, remains for dependent equalities or no hard answer.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from mcwcm.robots.configuration import base_rows, joint_rows
+from mcwcm.robots.configuration import base_rows, joint_rows, joint_slice
 
-from ..solvers.qp_solver import INFINITY
+from ..solvers.equality_elimination import EqualityElimination
+from ..solvers.qp_solver import INFINITY, DenseQP
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .force_distribution import stacked_pyramid_faces
 from .limits import JointLimits
@@ -58,6 +64,8 @@ class ForceQP:
         self._tau_max = effort_limits(robot)
         self.limits = JointLimits(robot)
         self._qp = ElasticQP()
+        self._eliminations: dict = {}
+        self._reduced_qps: dict = {}
 
     def solve(self, terms, ref) -> QPStep:
         """This tick's q̈, forces and torques for the measured `terms` (with M and h) and `ref`."""
@@ -71,14 +79,19 @@ class ForceQP:
         nv, nf = terms.v.shape[0], Jc.shape[0]
         Hq, gq, Aq, bq, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
                                                   ref, self.dt, self.settings.contact_gains)
+        JcT = self.weight * Jc.T  # generalized force per unit of φ
+        faces = self._faces[ref.phase]
+        elimination = self._elimination(Aq.shape)
+        if elimination is not None and elimination.eliminate(Aq, bq):
+            step = self._reduced(ref.phase, elimination, Hq, gq, M, h, JcT, faces, lo, hi, terms)
+            if step is not None:
+                return step
         H = np.zeros((nv + nf, nv + nf))
         H[:nv, :nv] = Hq
         H[nv:, nv:] = FORCE_REGULARIZATION * np.eye(nf)
         g = np.concatenate([gq, np.zeros(nf)])
-        JcT = self.weight * Jc.T  # generalized force per unit of φ
         A = np.vstack([np.hstack([Aq, np.zeros((Aq.shape[0], nf))]), np.hstack([base_rows(M), -base_rows(JcT)])])
         b = np.concatenate([bq, -base_rows(h)])
-        faces = self._faces[ref.phase]
         C = [np.hstack([np.zeros((faces.shape[0], nv)), faces])]
         l_in, u_in = [np.zeros(faces.shape[0])], [np.full(faces.shape[0], INFINITY)]
         if self.torque_limits:
@@ -96,3 +109,46 @@ class ForceQP:
         tau = joint_rows(M) @ qdd + joint_rows(h) - joint_rows(JcT) @ phi
         return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), self.weight * phi.reshape(-1, 3), sol, tau, slack)
 
+    def _elimination(self, shape) -> EqualityElimination | None:
+        found = self._eliminations.get(shape)
+        if found is None and shape not in self._eliminations:
+            found = self._eliminations[shape] = EqualityElimination(*shape) if shape[0] < shape[1] else None
+        return found
+
+    def _reduced(self, phase: int, elimination: EqualityElimination, Hq, gq, M, h, JcT, faces, lo, hi, terms) -> QPStep | None:
+        """The tick in [z; φ] with q̈ = q̈₀ + N z (the contacts' equalities eliminated, as `WholeBodyQP` does).
+
+        The base's six Newton-Euler rows stay equalities; the faces, the torque limits and the
+        joints' bounds are its rows. None when proxsuite finds no answer (the tick then solves
+        the QP in q̈ with elastic bounds, as before).
+        """
+        N, x0 = elimination.N, elimination.x0
+        nv, nz, nf = N.shape[0], N.shape[1], JcT.shape[1]
+        H = np.zeros((nz + nf, nz + nf))
+        HN = Hq @ N
+        H[:nz, :nz] = N.T @ HN
+        H[nz:, nz:] = FORCE_REGULARIZATION * np.eye(nf)
+        g = np.concatenate([N.T @ (Hq @ x0 + gq), np.zeros(nf)])
+        MN, Mx0 = M @ N, M @ x0
+        A = np.hstack([base_rows(MN), -base_rows(JcT)])
+        b = -base_rows(h) - base_rows(Mx0)
+        j = joint_slice(nv)
+        C = [np.hstack([np.zeros((faces.shape[0], nz)), faces]), np.hstack([N[j], np.zeros((nv - j.start, nf))])]
+        l_in = [np.zeros(faces.shape[0]), lo[j] - x0[j]]
+        u_in = [np.full(faces.shape[0], INFINITY), hi[j] - x0[j]]
+        if self.torque_limits:
+            C.append(np.hstack([joint_rows(MN), -joint_rows(JcT)]))
+            l_in.append(-self._tau_max - joint_rows(h) - joint_rows(Mx0))
+            u_in.append(self._tau_max - joint_rows(h) - joint_rows(Mx0))
+        C, l_in, u_in = np.vstack(C), np.concatenate(l_in), np.concatenate(u_in)
+        key = (phase, nz, C.shape[0])
+        qp = self._reduced_qps.get(key)
+        if qp is None:
+            qp = self._reduced_qps[key] = DenseQP(nz + nf, 6, C.shape[0])
+        sol = qp.solve(H, g, A, b, C, l_in, u_in)
+        if not sol.solved:
+            return None
+        qdd = x0 + N @ sol.x[:nz]
+        phi = sol.x[nz:]
+        tau = joint_rows(M) @ qdd + joint_rows(h) - joint_rows(JcT) @ phi
+        return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), self.weight * phi.reshape(-1, 3), sol, tau)
