@@ -25,7 +25,7 @@ import numpy as np
 
 from mcwcm.robots.configuration import base_rows, joint_rows, joint_slice
 
-from ..solvers.equality_elimination import EqualityElimination
+from ..solvers.equality_elimination import Eliminations, EqualityElimination
 from ..solvers.qp_solver import INFINITY, DenseQP
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .force_distribution import stacked_pyramid_faces
@@ -64,7 +64,7 @@ class ForceQP:
         self._tau_max = effort_limits(robot)
         self.limits = JointLimits(robot)
         self._qp = ElasticQP()
-        self._eliminations: dict = {}
+        self._eliminations = Eliminations()
         self._reduced_qps: dict = {}
 
     def solve(self, terms, ref) -> QPStep:
@@ -81,7 +81,7 @@ class ForceQP:
                                                   ref, self.dt, self.settings.contact_gains)
         JcT = self.weight * Jc.T  # generalized force per unit of φ
         faces = self._faces[ref.phase]
-        elimination = self._elimination(Aq.shape)
+        elimination = self._eliminations(Aq.shape)
         if elimination is not None and elimination.eliminate(Aq, bq):
             step = self._reduced(ref.phase, elimination, Hq, gq, M, h, JcT, faces, lo, hi, terms)
             if step is not None:
@@ -108,12 +108,6 @@ class ForceQP:
         qdd, phi = x[:nv], x[nv:]
         tau = joint_rows(M) @ qdd + joint_rows(h) - joint_rows(JcT) @ phi
         return QPStep(qdd, contact_wrench(terms, qdd, self.robot.mass), self.weight * phi.reshape(-1, 3), sol, tau, slack)
-
-    def _elimination(self, shape) -> EqualityElimination | None:
-        found = self._eliminations.get(shape)
-        if found is None and shape not in self._eliminations:
-            found = self._eliminations[shape] = EqualityElimination(*shape) if shape[0] < shape[1] else None
-        return found
 
     def _reduced(self, phase: int, elimination: EqualityElimination, Hq, gq, M, h, JcT, faces, lo, hi, terms) -> QPStep | None:
         """The tick in [z; φ] with q̈ = q̈₀ + N z (the contacts' equalities eliminated, as `WholeBodyQP` does).

@@ -36,7 +36,7 @@ from mcwcm.robots.configuration import joint_slice
 from mcwcm.wcm import GRAVITY, moment_transfer
 
 from ..solvers import INFINITY, DenseQP, Problem, Solution
-from ..solvers.equality_elimination import EqualityElimination
+from ..solvers.equality_elimination import Eliminations, EqualityElimination
 from ..solvers.problem import DeferredSolution
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .active_rows import ActiveRows, ActiveRowsKKT, CertifiedOptimum
@@ -93,7 +93,7 @@ class WholeBodyQP:
         self.timing: dict = {}
         self.limits = JointLimits(robot)
         self._qp = ElasticQP()
-        self._eliminations: dict = {}  # per shape of the equalities
+        self._eliminations = Eliminations()
         self._reduced_qps: dict = {}  # per phase and shape of the reduced rows
         self._joints = joint_slice(robot.nv)
         self._last_values: dict = {}  # per phase, W's rows at the last answer's wrench
@@ -125,7 +125,7 @@ class WholeBodyQP:
                 return self._certified(phase, optimum, terms.centroidal_map, drift, CERTIFIED, 0, problem)
         self._binding[phase] = None
         rows = self._rows(ref, W, T)
-        elimination = self._elimination(A.shape)
+        elimination = self._eliminations(A.shape)
         t1 = time.perf_counter()
         eliminated = elimination is not None and elimination.eliminate(A, b)
         timing["null_space"] = time.perf_counter() - t1
@@ -160,13 +160,6 @@ class WholeBodyQP:
             planned = np.concatenate([self.robot.mass * ref.com_acceleration, ref.angular_momentum_rate]) - self._gravity
             values = W @ (T @ planned)
         return np.argpartition(values, self.active_rows)[: self.active_rows]
-
-    def _elimination(self, shape) -> EqualityElimination | None:
-        """The `EqualityElimination` of equalities of this shape (None: they leave nothing free)."""
-        found = self._eliminations.get(shape)
-        if found is None and shape not in self._eliminations:
-            found = self._eliminations[shape] = EqualityElimination(*shape) if shape[0] < shape[1] else None
-        return found
 
     def _reduced(self, phase: int, elimination: EqualityElimination, H, g, W, rows, TA, Td, lo, hi):
         """Proxsuite on the tick in z (q̈ = q̈₀ + N z): the WCM rows and the joints' bounds its only rows.

@@ -88,6 +88,23 @@ class EqualityElimination:
         return EqualityMultipliers(self._q[:, :e].copy(order="F"), self._r.copy(order="F"))
 
 
+class Eliminations:
+    """One `EqualityElimination` per shape of the equalities (e, n), made at its first use.
+
+    Calling it with a shape gives that shape's elimination, or None where the equalities leave
+    nothing free (e >= n): a QP then keeps them as rows.
+    """
+
+    def __init__(self) -> None:
+        self._found: dict = {}
+
+    def __call__(self, shape: tuple[int, int]) -> EqualityElimination | None:
+        """The elimination for equalities of this shape (None: e >= n)."""
+        if shape not in self._found:
+            self._found[shape] = EqualityElimination(*shape) if shape[0] < shape[1] else None
+        return self._found[shape]
+
+
 class EqualityMultipliers:
     """The multipliers y of A x = b from the rest of a reduced answer's stationarity.
 
