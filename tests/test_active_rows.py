@@ -110,3 +110,13 @@ def test_the_second_guess_takes_every_row_near_a_bound_at_the_nearer_one():
     upper_slack = np.array([INFINITY, INFINITY, 0.0, 1.0, 3e-4])  # joint 6 has lo = hi: counted once
     rows = ActiveRows.near(np.array([7, 3]), slice(6, 9), lower_slack, upper_slack)
     assert rows.wcm.tolist() == [7] and rows.lower.tolist() == [6, 7] and rows.upper.tolist() == [8]
+
+
+def test_dependent_binding_rows_that_ask_two_values_are_refused():
+    """A guess whose rows contradict each other (a joint at both its bounds, lo < hi) makes a singular
+    system with no answer: the KKT solve's residual shows it, and the guess is refused."""
+    kkt = ActiveRowsKKT(N)
+    data, exact = CASES[0]
+    rows = _binding(exact)
+    both = ActiveRows(rows.wcm, np.append(rows.lower, 6), np.append(rows.upper, 6))
+    assert kkt.certify(both, *data) is None

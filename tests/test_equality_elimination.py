@@ -1,13 +1,19 @@
-"""The equalities eliminated (`EqualityElimination`), the equality QP's KKT solve (`EqualityKKT`) and
-multipliers read on demand (`DeferredSolution`): against their definitions and against each other."""
+"""The equalities eliminated (`EqualityElimination`) and multipliers read on demand (`DeferredSolution`):
+against their definitions, the equality QP's KKT system and quadprog."""
 
 import numpy as np
 import pytest
 
 from mcwcm.controllers.solvers import Problem, active_set_solve, kkt_residuals
 from mcwcm.controllers.solvers.equality_elimination import EqualityElimination
-from mcwcm.controllers.solvers.equality_kkt import EqualityKKT
 from mcwcm.controllers.solvers.problem import DeferredSolution
+
+
+def _kkt(H, g, A, b):
+    """[x; y] of min ½ xᵀ H x + gᵀ x, A x = b, from its KKT system (H x + g + Aᵀ y = 0)."""
+    e = A.shape[0]
+    K = np.block([[H, A.T], [A, np.zeros((e, e))]])
+    return np.linalg.solve(K, np.concatenate([-g, b]))
 
 
 def _equality_qp(rng, n, e):
@@ -64,25 +70,17 @@ def test_the_reduced_optimum_and_its_multipliers_are_the_equality_qps():
         x = x0 + N @ z
         y = el.multipliers_map()(H @ x + g)
         np.testing.assert_allclose(H @ x + g + A.T @ y, 0.0, atol=1e-9)  # stationarity, proxsuite's sign
-        s = EqualityKKT(n, e).solve(H, g, A, b)
+        s = _kkt(H, g, A, b)
         np.testing.assert_allclose(s[:n], x, atol=1e-9)
         np.testing.assert_allclose(s[n:], y, atol=1e-8)
         exact = active_set_solve(Problem(H, g, A, b))
         np.testing.assert_allclose(exact.x, x, atol=1e-9)
 
 
-def test_the_kkt_solve_refuses_dependent_rows_whose_system_it_cannot_meet():
-    rng = np.random.default_rng(4)
-    H, g, A, b = _equality_qp(rng, 12, 4)
-    inconsistent = np.vstack([A, A[0]]), np.concatenate([b, [b[0] + 1.0]])  # the same row asked two values
-    assert EqualityKKT(12, 5).solve(H, g, *inconsistent) is None
-    assert EqualityKKT(12, 4).solve(H, g, A, b) is not None
-
-
 def test_a_deferred_solution_computes_its_multipliers_once_when_first_read():
     rng = np.random.default_rng(5)
     H, g, A, b = _equality_qp(rng, 8, 3)
-    s = EqualityKKT(8, 3).solve(H, g, A, b)
+    s = _kkt(H, g, A, b)
     calls = []
 
     def multipliers():

@@ -5,7 +5,7 @@ ROW_MARGIN, joint bounds lo <= q̈ <= hi) is the optimum exactly when, with the 
 as equalities, it solves the KKT system, meets every other row, and each binding row's multiplier
 pushes the right way (proxsuite's signs: z <= 0 on a lower bound, z >= 0 on an upper one). From
 one tick to the next the binding rows seldom change, so the last tick's `ActiveRows` is tried
-first: one KKT solve (as `solvers.equality_kkt`'s) and these checks certify it, or send the tick to proxsuite.
+first: one KKT solve and these checks certify it, or send the tick to proxsuite.
 """
 
 from __future__ import annotations
@@ -15,12 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lapack
 
-from ..solvers.equality_kkt import RESIDUAL_RTOL
-
 #: A row or a bound is met when it is off by at most this (newtons for the WCM's unit rows, rad
 #: s⁻² for a joint): the rounding of products of unit rows with wrenches of 1e3 N and accelerations
 #: of 1e2 rad s⁻², far below any tolerance a solver meets.
 PRIMAL_TOL = 1e-9
+#: The largest residual |K s - rhs| of the KKT solve accepted, relative to 1 + |rhs|: a solve of a
+#: non-singular system leaves rounding (1e-16 times its conditioning, 1e4-1e6 for a whole-body
+#: tick); one of a singular system (dependent rows) leaves what its rounding made of the lost
+#: direction, and is refused.
+RESIDUAL_RTOL = 1e-8
 #: A solver's row counts as binding within this of its bound (newtons, rad s⁻²): ten times
 #: proxsuite's tolerance (`solvers.EPS_ABS`), so that a row it meets to its tolerance is counted,
 #: and one it leaves by more is not. A wrong count costs only the certification (the tick keeps
