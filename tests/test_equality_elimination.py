@@ -95,3 +95,13 @@ def test_a_deferred_solution_computes_its_multipliers_once_when_first_read():
     assert max(kkt_residuals(Problem(H, g, A, b), sol).values()) < 1e-9
     with pytest.raises(AttributeError):
         _ = sol.not_a_field
+
+
+def test_the_warm_up_calls_every_routine_of_a_tick_and_gets_their_answers():
+    from mcwcm.controllers.solvers.warm_up import warm_up
+
+    errors = warm_up()
+    assert set(errors) == {"qr", "dsysv", "proxsuite"}
+    assert errors["qr"] < 1e-12 and errors["dsysv"] < 1e-12
+    assert errors["proxsuite"] < 1e-5  # proxsuite's tolerance, 1e-6 on its scaled problem
+    assert warm_up() is errors  # once per process

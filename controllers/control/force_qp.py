@@ -27,6 +27,7 @@ from mcwcm.robots.configuration import base_rows, joint_rows, joint_slice
 
 from ..solvers.equality_elimination import Eliminations, EqualityElimination
 from ..solvers.qp_solver import INFINITY, DenseQP
+from ..solvers.warm_up import warm_up
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .force_distribution import stacked_pyramid_faces
 from .limits import JointLimits
@@ -66,6 +67,7 @@ class ForceQP:
         self._qp = ElasticQP()
         self._eliminations = Eliminations()
         self._reduced_qps: dict = {}
+        warm_up()  # the solvers' first calls in this process, here rather than in the first tick
 
     def solve(self, terms, ref) -> QPStep:
         """This tick's q̈, forces and torques for the measured `terms` (with M and h) and `ref`."""

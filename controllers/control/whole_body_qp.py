@@ -38,6 +38,7 @@ from mcwcm.wcm import GRAVITY, moment_transfer
 from ..solvers import INFINITY, DenseQP, Problem, Solution
 from ..solvers.equality_elimination import Eliminations, EqualityElimination
 from ..solvers.problem import DeferredSolution
+from ..solvers.warm_up import warm_up
 from .acceleration_problem import contact_wrench, cost_and_constraints, fallback_acceleration
 from .active_rows import ActiveRows, ActiveRowsKKT, CertifiedOptimum
 from .limits import JointLimits
@@ -100,6 +101,7 @@ class WholeBodyQP:
         self._binding: dict = {}  # per phase, the last answer's `ActiveRows` (None: unknown)
         self._active = ActiveRowsKKT(robot.nv)
         self._gravity = np.concatenate([robot.mass * np.asarray(GRAVITY), np.zeros(3)])
+        warm_up()  # the solvers' first calls in this process, here rather than in the first tick
 
     def solve(self, terms, ref) -> QPStep:
         """This tick's q̈ for the measured `terms` and the `Reference`."""
