@@ -402,13 +402,11 @@ def table(result: dict) -> str:
             "| contains [us] | cdd [ms] | cdd / WCM | rows (ours / cdd) |")
     lines = [head, "|" + "---|" * 10]
     for r in result["sizes"]:
-        rows = "/".join(str(x) for x in r["rows"])
-        cdd_rows = "/".join(str(x) for x in r["cdd_rows"])
         lines.append(
             f"| {r['contacts']} x {r['sides']} | {r['lp_ms']['median']:.3f} | {r['lp_linprog_ms']['median']:.2f} "
             f"| {r['wcm_ms']['median']:.3f} | {r['contacts_over_wcm']:.0%} | {r['shift_us']['median']:.1f} "
             f"| {r['contains_us']['median']:.1f} "
-            f"| {r['cdd_ms']['median']:.1f} | {r['cdd_over_wcm']:.1f}x | {rows} / {cdd_rows} |"
+            f"| {r['cdd_ms']['median']:.1f} | {r['cdd_over_wcm']:.1f}x | {_row_counts(r)} |"
         )
     lines.append("")
     lines += family_table(result)
@@ -429,6 +427,11 @@ def table(result: dict) -> str:
     return "\n".join(lines)
 
 
+def _row_counts(r: dict) -> str:
+    """A size's row counts per configuration, ours then cdd's: "a/b/c / d/e/f"."""
+    return "/".join(map(str, r["rows"])) + " / " + "/".join(map(str, r["cdd_rows"]))
+
+
 def family_table(result: dict) -> list[str]:
     """The random families as Markdown table lines (medians), one line per family and size."""
     lines = ["| family | contacts x sides | contacts to W [ms] | cdd [ms] | cdd / WCM | shift [us] | shift / W @ T "
@@ -436,12 +439,10 @@ def family_table(result: dict) -> list[str]:
     for fam in result["families"]:
         for r in fam["sizes"]:
             sides = r["sides"] if r["sides"] is not None else "{}-{}".format(*FAMILY_SIDES)
-            rows = "/".join(str(x) for x in r["rows"])
-            cdd_rows = "/".join(str(x) for x in r["cdd_rows"])
             lines.append(
                 f"| {fam['family']} | {r['contacts']} x {sides} | {r['wcm_ms']['median']:.3f} | {r['cdd_ms']['median']:.1f} "
                 f"| {r['cdd_over_wcm']:.1f}x | {r['shift_us']['median']:.1f} | {r['shift_over_bare']:.1f}x "
-                f"| {r['contains_us']['median']:.1f} | {r['contains_over_bare']:.1f}x | {rows} / {cdd_rows} |"
+                f"| {r['contains_us']['median']:.1f} | {r['contains_over_bare']:.1f}x | {_row_counts(r)} |"
             )
     return lines
 

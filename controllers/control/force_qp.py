@@ -120,11 +120,11 @@ class ForceQP:
         """
         N, x0 = elimination.N, elimination.x0
         nv, nz, nf = N.shape[0], N.shape[1], JcT.shape[1]
+        Hr, gr = elimination.reduced_cost(Hq, gq)
         H = np.zeros((nz + nf, nz + nf))
-        HN = Hq @ N
-        H[:nz, :nz] = N.T @ HN
+        H[:nz, :nz] = Hr
         H[nz:, nz:] = FORCE_REGULARIZATION * np.eye(nf)
-        g = np.concatenate([N.T @ (Hq @ x0 + gq), np.zeros(nf)])
+        g = np.concatenate([gr, np.zeros(nf)])
         MN, Mx0 = M @ N, M @ x0
         A = np.hstack([base_rows(MN), -base_rows(JcT)])
         b = -base_rows(h) - base_rows(Mx0)

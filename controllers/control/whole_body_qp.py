@@ -144,7 +144,7 @@ class WholeBodyQP:
                 return QPStep(x, terms.centroidal_map @ x + drift, None,
                               DeferredSolution(x, True, sol.status, sol.iterations, problem, multipliers))
         return self._full(phase, H, g, A, b, W, np.arange(W.shape[0]) if rows is None else rows, TA, Td, lo, hi, terms,
-                          ref.contacts)
+                          ref.contacts, problem)
 
     def _certified(self, phase: int, optimum: CertifiedOptimum, Ag, drift, status: str, iterations: int, problem) -> QPStep:
         """The step of a certified optimum; its binding rows are the next tick's guess."""
@@ -172,9 +172,7 @@ class WholeBodyQP:
         """
         N, M = elimination.N, elimination.basis  # M = [N q̈₀]: one product gives both images
         nz = N.shape[1]
-        HM = H @ M
-        HM[:, nz] += g
-        reduced = N.T @ HM  # [Nᵀ H N, Nᵀ (H q̈₀ + g)]
+        Hr, gr = elimination.reduced_cost(H, g)
         TM = TA @ M
         TM[:, nz] += Td  # [TA N, c₀]: the WCM's rows act on TA q̈ + Td = TA N z + c₀
         j = self._joints
@@ -187,7 +185,7 @@ class WholeBodyQP:
             np.subtract(ROW_MARGIN, P[:, nz], out=lower[:r])
             np.subtract(lo[j], M[j, nz], out=lower[r:])
             np.subtract(hi[j], M[j, nz], out=upper[r:])
-            sol = qp.solve(reduced[:, :nz], reduced[:, nz], None, _NO_EQUALITY, C, lower, upper)
+            sol = qp.solve(Hr, gr, None, _NO_EQUALITY, C, lower, upper)
             if not sol.solved:
                 return None
             z1 = np.append(sol.x, 1.0)  # [z; 1]
@@ -210,7 +208,7 @@ class WholeBodyQP:
             z_rows[wcm_rows] = sol.z[:r]
             z_box = np.zeros(x.shape[0])
             z_box[j] = sol.z[r:]
-            residual = HM @ z1 + TA.T @ (sub.T @ sol.z[:r]) + z_box  # H x + g + Cᵀ z + z_box
+            residual = H @ x + g + TA.T @ (sub.T @ sol.z[:r]) + z_box  # H x + g + Cᵀ z + z_box
             return equality_multipliers(residual), z_rows, z_box
 
         return x, sol, guesses, values, multipliers
@@ -230,27 +228,28 @@ class WholeBodyQP:
         k = W.shape[0]
         return lambda: Problem(H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, np.full(k, INFINITY), lo, hi)
 
-    def _full(self, phase: int, H, g, A, b, W, rows, TA, Td, lo, hi, terms, contacts) -> QPStep:
+    def _full(self, phase: int, H, g, A, b, W, rows, TA, Td, lo, hi, terms, contacts, problem) -> QPStep:
         """The tick with q̈ as the variables and the equalities as rows (dependent equalities, or no hard answer)."""
         m = self.robot.mass
         k = W.shape[0]
         sub = W[rows]
         sol, x, slack = self._solve(phase, H, g, A, b, sub @ TA, ROW_MARGIN - sub @ Td, lo, hi)
-        if sol.solved and rows.size < k and np.min(W @ (TA @ x + Td)) < -ROW_TOL:
+        values = W @ (TA @ x + Td) if sol.solved else None
+        if sol.solved and rows.size < k and np.min(values) < -ROW_TOL:
             self.full_solves += 1
             rows = np.arange(k)
             sol, x, slack = self._solve(phase, H, g, A, b, W @ TA, ROW_MARGIN - W @ Td, lo, hi)
+            values = W @ (TA @ x + Td)
         if not sol.solved:
             qdd = fallback_acceleration(terms, contacts)
             return QPStep(qdd, contact_wrench(terms, qdd, m), None, sol)
-        self._last_values[phase] = W @ (TA @ x + Td)  # (the binding rows stay unknown: the next tick runs proxsuite)
+        self._last_values[phase] = values  # (the binding rows stay unknown: the next tick runs proxsuite)
         wrench = contact_wrench(terms, x, m)
         if sol.status == ELASTIC:  # the elastic problem's own answer (its rows and slack), as solved
             return QPStep(x, wrench, None, sol, softened=slack)
         z = np.zeros(k)
         z[rows] = sol.z
-        full = Solution(sol.x, sol.y, z, sol.z_box, True, sol.status, sol.iterations, self._problem(H, g, A, b, W, TA, Td, lo, hi))
-        return QPStep(x, wrench, None, full)
+        return QPStep(x, wrench, None, Solution(sol.x, sol.y, z, sol.z_box, True, sol.status, sol.iterations, problem))
 
     def _solve(self, phase: int, H, g, A, b, C, l_in, lo, hi):
         """(solution, q̈, largest slack) with these rows: the joint bounds elastic if they must be (`ElasticQP`)."""

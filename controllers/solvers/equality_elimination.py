@@ -82,6 +82,17 @@ class EqualityElimination:
         np.dot(q[:, :e], y, out=self.x0)
         return True
 
+    def reduced_cost(self, H: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """½ xᵀ H x + gᵀ x in z, up to a constant: (Nᵀ H N, Nᵀ (H x₀ + g)), Shape (n - e, n - e) and (n - e,).
+
+        One product with [N x₀] gives H N and H x₀ together (`basis`).
+        """
+        nz = self.n - self.n_eq
+        HM = H @ self.basis
+        HM[:, nz] += g
+        reduced = self.N.T @ HM
+        return reduced[:, :nz], reduced[:, nz]
+
     def multipliers_map(self) -> EqualityMultipliers:
         """The map from stationarity's residual to the multipliers of A x = b, at this factorisation (a copy)."""
         e = self.n_eq
