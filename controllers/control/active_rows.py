@@ -13,7 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import lapack
+
+from ..compiled import FLOAT, INDICES, MATRIX, VECTOR, kernel
 
 #: A row or a bound is met when it is off by at most this (newtons for the WCM's unit rows, rad
 #: s⁻² for a joint): the rounding of products of unit rows with wrenches of 1e3 N and accelerations
@@ -122,12 +123,10 @@ class CertifiedOptimum:
 
 
 class ActiveRowsKKT:
-    """`certify` for one robot: the KKT matrices by shape, each assembled in its own buffer."""
+    """`certify` for one robot (the KKT assembly, solve and checks compiled: `_certify`)."""
 
     def __init__(self, nv: int) -> None:
         self.nv = nv
-        self._buffers: dict = {}
-        self._lwork = 64 * 2 * nv  # LAPACK's work array: its block size times the largest system
 
     def certify(self, rows: ActiveRows, H, g, A, b, W, TA, Td, margin: float, lo, hi) -> CertifiedOptimum | None:
         """The optimum if `rows` are the binding ones, else None (see the module docstring).
@@ -145,47 +144,64 @@ class ActiveRowsKKT:
             lo: The lower bounds on q̈, Shape (nv,).
             hi: The upper bounds, Shape (nv,).
         """
+        try:
+            held, s, values = _certify(H, g, A, b, W, TA, Td, float(margin), lo, hi, rows.wcm, rows.lower, rows.upper)
+        except np.linalg.LinAlgError:  # exactly singular: dependent rows in the guess
+            return None
+        if not held:
+            return None
         n, e = self.nv, A.shape[0]
-        a, nl, nu = rows.wcm.shape[0], rows.lower.shape[0], rows.upper.shape[0]
-        m = e + a + nl + nu
-        K, rhs = self._buffer(n, m)
-        # K = [H Eᵀ; E 0], E = [A; W_a TA; unit rows of the bound joints]; rhs = [-g; b; bounds]
-        K[:n, :n] = H
-        E = K[n:, :n]
-        E[:e] = A
-        np.negative(g, out=rhs[:n])
-        rhs[n:n + e] = b
-        if a:
-            Wa = W[rows.wcm]
-            E[e:e + a] = Wa @ TA
-            np.subtract(margin, Wa @ Td, out=rhs[n + e:n + e + a])
-        if nl or nu:
-            joints = np.concatenate([rows.lower, rows.upper])
-            E[e + a:] = 0.0
-            E[e + a + np.arange(nl + nu), joints] = 1.0
-            rhs[n + e + a:n + e + a + nl] = lo[rows.lower]
-            rhs[n + e + a + nl:] = hi[rows.upper]
-        K[:n, n:] = E.T
-        _, _, s, info = lapack.dsysv(K, rhs, lwork=self._lwork)  # Bunch-Kaufman LDLᵀ: K is symmetric indefinite
-        if info != 0:
-            return None
-        r = K @ s
-        r -= rhs
-        if not np.abs(r).max() <= RESIDUAL_RTOL * (1.0 + np.abs(rhs).max()):  # singular: what rounding made of it (NaN fails too)
-            return None
-        x = s[:n]
-        z = s[n + e:]  # the binding rows' multipliers: WCM rows and lower joints <= 0, upper joints >= 0
-        if (a + nl and z[: a + nl].max() > DUAL_TOL) or (nu and z[a + nl:].min() < -DUAL_TOL):
-            return None
-        values = W @ (TA @ x + Td)
-        if not (values.min(initial=np.inf) >= margin - PRIMAL_TOL and (x - lo).min() >= -PRIMAL_TOL
-                and (hi - x).min() >= -PRIMAL_TOL):
-            return None
-        return CertifiedOptimum(x, s[n:n + e], z[:a], z[a:a + nl], z[a + nl:], values, rows)
+        a, nl = rows.wcm.shape[0], rows.lower.shape[0]
+        z = s[n + e:]
+        return CertifiedOptimum(s[:n], s[n:n + e], z[:a], z[a:a + nl], z[a + nl:], values, rows)
 
-    def _buffer(self, n: int, m: int) -> tuple[np.ndarray, np.ndarray]:
-        """The KKT matrix and right-hand side buffers for m rows (the lower-right block stays zero)."""
-        found = self._buffers.get(m)
-        if found is None:
-            found = self._buffers[m] = (np.zeros((n + m, n + m)), np.zeros(n + m))
-        return found
+
+@kernel(MATRIX, VECTOR, MATRIX, VECTOR, MATRIX, MATRIX, VECTOR, FLOAT, VECTOR, VECTOR, INDICES, INDICES, INDICES)
+def _certify(H, g, A, b, W, TA, Td, margin, lo, hi, wcm, lower, upper):
+    """(held, s = [x; y; z], values = W (TA x + Td)) for the guess (wcm, lower, upper): `certify`'s arithmetic.
+
+    K = [H Eᵀ; E 0], E = [A; W_a TA; unit rows of the bound joints]; rhs = [-g; b; bounds]. held
+    is False when the solve's residual shows a singular K, a multiplier pushes the wrong way, or
+    a row or bound is not met.
+    """
+    n, e = H.shape[0], A.shape[0]
+    a, nl, nu = wcm.shape[0], lower.shape[0], upper.shape[0]
+    m = e + a + nl + nu
+    K = np.zeros((n + m, n + m))
+    rhs = np.empty(n + m)
+    K[:n, :n] = H
+    rhs[:n] = -g
+    K[n:n + e, :n] = A
+    rhs[n:n + e] = b
+    for i in range(a):
+        row = W[wcm[i]]
+        K[n + e + i, :n] = row @ TA
+        rhs[n + e + i] = margin - row @ Td
+    for i in range(nl):
+        K[n + e + a + i, lower[i]] = 1.0
+        rhs[n + e + a + i] = lo[lower[i]]
+    for i in range(nu):
+        K[n + e + a + nl + i, upper[i]] = 1.0
+        rhs[n + e + a + nl + i] = hi[upper[i]]
+    K[:n, n:] = K[n:, :n].T
+    s = np.linalg.solve(K, rhs)
+    values = np.empty(0)
+    r = K @ s - rhs
+    if not np.abs(r).max() <= RESIDUAL_RTOL * (1.0 + np.abs(rhs).max()):  # singular: what rounding made of it (NaN fails too)
+        return False, s, values
+    z = s[n + e:]  # the binding rows' multipliers: WCM rows and lower joints <= 0, upper joints >= 0
+    for i in range(a + nl):
+        if z[i] > DUAL_TOL:
+            return False, s, values
+    for i in range(a + nl, a + nl + nu):
+        if z[i] < -DUAL_TOL:
+            return False, s, values
+    x = s[:n]
+    for i in range(n):
+        if x[i] - lo[i] < -PRIMAL_TOL or hi[i] - x[i] < -PRIMAL_TOL:
+            return False, s, values
+    values = W @ (TA @ x + Td)
+    for i in range(values.shape[0]):
+        if values[i] < margin - PRIMAL_TOL:
+            return False, s, values
+    return True, s, values

@@ -1,0 +1,36 @@
+"""The controller's compiled kernels: numba's nopython mode, typed up front, cached on disk.
+
+A control tick is some hundred small array operations; in numpy each costs a call's overhead
+(about a microsecond, twice that when the caches are cold between simulator steps) that dwarfs
+its arithmetic. The kernels made with `kernel` do a tick's fixed arithmetic (the KKT
+certification, the force split and its checks, the normal equations, the joint bounds, the PD
+feedback) in one call each.
+
+Each kernel is compiled for the argument types it is declared with, when its module is first
+imported, and cached next to its source: a process after the first loads it in milliseconds, and
+no tick ever compiles (a first call with other types raises TypeError rather than stopping the
+robot for a compilation). Matrices are C-contiguous float64 (the callers make them so); vectors
+and vectors are C-contiguous float64 (the callers make them so: a slice of a vector is one); inputs
+are declared read-only, which also accepts writable arrays.
+"""
+
+from __future__ import annotations
+
+import numba
+from numba import types
+
+#: float64 and int64 scalars.
+FLOAT, INT = types.float64, types.int64
+#: A vector the kernel reads, one it writes, a matrix it reads, and a vector of indices.
+VECTOR = types.Array(FLOAT, 1, "C", readonly=True)
+OUT_VECTOR = types.Array(FLOAT, 1, "C")
+MATRIX = types.Array(FLOAT, 2, "C", readonly=True)
+INDICES = types.Array(INT, 1, "C", readonly=True)
+
+
+def kernel(*argument_types):
+    """numba.njit for these argument types, the return type inferred: nopython, cached, no fastmath.
+
+    Without fastmath the kernels' floating-point results are IEEE's, as numpy's are.
+    """
+    return numba.njit(argument_types, cache=True, nogil=True)
