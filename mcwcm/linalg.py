@@ -26,8 +26,8 @@ def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     `np.cross` checks and broadcasts its arguments, which for two 3-vectors costs some ten times
     the arithmetic.
     """
-    a0, a1, a2 = a
-    b0, b1, b2 = b
+    a0, a1, a2 = a.tolist()  # Python floats: the same IEEE products, without numpy's per-scalar overhead
+    b0, b1, b2 = b.tolist()
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 

@@ -33,6 +33,7 @@ from mcwcm.exceptions import InvalidWrench
 from mcwcm.linalg import cross3, skew
 from mcwcm.validation import real_array
 
+from ..compiled import MATRIX, VECTOR, kernel
 from ..solvers import INFINITY, Problem, QuadprogForm
 
 #: ε of the edge-weight form's objective (quadprog's cold solve), relative to the force term.
@@ -171,15 +172,14 @@ class ForceDistributor:
     def distribute_checked(self, w: np.ndarray, point: np.ndarray) -> ForceDistribution:
         """`distribute` for arrays already known to be finite, Shape (6,) and (3,) (a control tick)."""
         d = point - self.point
+        if self._active is not None:
+            a = self._active
+            held, f, residual = _split(w, d, a.Y, a.forces_map, a.residual_map, a.inactive_map, a.descent_map)
+            if held:
+                return ForceDistribution(f.reshape(-1, 3), "ok", residual, self.contact_set)
         w0 = w.copy()  # the same wrench about self.point: M + (point - self.point) x F
         w0[3:] += cross3(d, w[:3])
-        tol = RESIDUAL_TOL * (1.0 + np.linalg.norm(w))
-        if self._active is not None:
-            found = self._active.forces(w0, tol)
-            if found is not None:
-                f, r0 = found
-                return ForceDistribution(f.reshape(-1, 3), "ok", _residual(r0, d), self.contact_set)
-        out = self._solve(w0, d, tol)
+        out = self._solve(w0, d, RESIDUAL_TOL * (1.0 + np.linalg.norm(w)))
         self._active = self._active_set(out.forces) if out.status == "ok" and self._full_rank else None
         return out
 
@@ -201,7 +201,7 @@ class ForceDistributor:
         except np.linalg.LinAlgError:
             return None
         descent = (self._E.T @ self._A.T)[unloaded[self._edge_owner]] if unloaded.any() else None
-        return _ActiveSet(cols, B, Y, self._faces[~active & loaded_faces], descent)
+        return _ActiveSet.of(cols, B, Y, self._faces[~active & loaded_faces], descent)
 
     def _solve(self, w0: np.ndarray, d: np.ndarray, tol: float) -> ForceDistribution:
         """The QP by quadprog on the edge weights α >= 0 (f = E α), or NNLS outside the cone.
@@ -233,21 +233,24 @@ class ForceDistributor:
 
 @dataclass(frozen=True, eq=False)
 class _ActiveSet:
-    """One active set of the distribution QP and the linear map it makes of the wrench.
+    """One active set of the distribution QP and the linear maps it makes of the wrench.
 
     With the loaded contacts' columns A_L of the equalities and their active faces F_a,
     B = [A_L; F_a], the KKT conditions on that set are f_L = Bᵀ y, B f_L = [w; 0], y = [λ; μ_a]:
     y = (B Bᵀ)⁻¹ [w; 0] = Y w (Y built once) and f_L = Bᵀ y. The answer is the optimum exactly when
     it solves that system (B may be near rank loss: then Y is not to be trusted), μ_a >= 0, every
     inactive face holds, and each unloaded contact i has no descent: A_iᵀ λ · e <= 0 for each edge
-    e of its pyramid.
+    e of its pyramid. Every one of these is linear in w, so each is one product with a map made
+    here once (`of`).
 
     Attributes:
-        cols: Shape (3n,) bool: the loaded contacts' force components.
-        B: Shape (6 + a, loaded): the system.
-        Y: Shape (6 + a, 6): wrench -> multipliers.
-        inactive: Shape (i, 3n): the loaded contacts' inactive faces.
-        descent: Shape (e, 6) or None: λ -> A_iᵀ λ · e for every edge of an unloaded contact.
+        Y: Shape (6 + a, 6): wrench -> multipliers y = [λ; μ_a].
+        forces_map: Shape (3n, 6): wrench -> the stacked forces (the unloaded contacts' rows zero).
+        residual_map: Shape (6 + a, 6): wrench -> B f_L - [w; 0], what rounding leaves of the system.
+        inactive_map: Shape (i, 6): wrench -> the loaded contacts' inactive face values.
+        descent_map: Shape (e, 6): wrench -> A_iᵀ λ · e for every edge of an unloaded contact (e = 0: none).
+
+    `_split` checks all of these for one wrench and gives its forces.
     """
 
     #: B's rows (and y's) are the six wrench equalities [F; M] (λ), then one per active face (μ_a):
@@ -255,33 +258,77 @@ class _ActiveSet:
     WRENCH_ROWS = slice(0, 6)
     FACE_ROWS = slice(WRENCH_ROWS.stop, None)
 
-    cols: np.ndarray
-    B: np.ndarray
     Y: np.ndarray
-    inactive: np.ndarray
-    descent: np.ndarray | None
+    forces_map: np.ndarray
+    residual_map: np.ndarray
+    inactive_map: np.ndarray
+    descent_map: np.ndarray
 
-    def forces(self, w: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray] | None:
-        """(f, A f - w) for `w` about the distributor's point, or None when this active set does not hold.
+    @classmethod
+    def of(cls, cols: np.ndarray, B: np.ndarray, Y: np.ndarray, inactive: np.ndarray, descent: np.ndarray | None) -> _ActiveSet:
+        """The maps of one active set.
 
-        f, Shape (3n,): the optimal stacked forces; A f - w, Shape (6,): their wrench residual.
+        Args:
+            cols: Shape (3n,) bool: the loaded contacts' force components.
+            B: As in the class docstring.
+            Y: As in the class docstring.
+            inactive: Shape (i, 3n): the loaded contacts' inactive faces.
+            descent: Shape (e, 6), or None: λ -> A_iᵀ λ · e for every edge of an unloaded contact.
         """
-        y = self.Y @ w
-        fl = self.B.T @ y
-        error = self.B @ fl
-        error[self.WRENCH_ROWS] -= w
-        if not np.linalg.norm(error) <= tol:
-            return None
-        scale = PYRAMID_FACE_TOL * (1.0 + np.abs(y).max())
-        if y[self.FACE_ROWS].min(initial=0.0) < -scale:
-            return None
-        f = np.zeros(self.cols.shape[0])
-        f[self.cols] = fl
-        if (self.inactive @ f).min(initial=0.0) < -PYRAMID_FACE_TOL * (1.0 + np.linalg.norm(f)):
-            return None
-        if self.descent is not None and (self.descent @ y[self.WRENCH_ROWS]).max() > scale:
-            return None
-        return f, error[self.WRENCH_ROWS]  # the unloaded contacts' columns carry nothing: A f - w is B's first six rows
+        forces_map = np.zeros((cols.shape[0], Y.shape[1]))
+        forces_map[cols] = B.T @ Y
+        residual_map = B @ forces_map[cols]
+        residual_map[cls.WRENCH_ROWS] -= np.eye(Y.shape[1])
+        descent_map = np.zeros((0, Y.shape[1])) if descent is None else descent @ Y[cls.WRENCH_ROWS]
+        maps = (Y, forces_map, residual_map, inactive @ forces_map, descent_map)
+        return cls(*(np.ascontiguousarray(m) for m in maps))  # the kernel's layout
+
+
+@kernel(VECTOR, VECTOR, MATRIX, MATRIX, MATRIX, MATRIX, MATRIX)
+def _split(w, d, Y, forces_map, residual_map, inactive_map, descent_map):
+    """The forces of one wrench on one `_ActiveSet`'s maps, and whether that set holds for it.
+
+    Args:
+        w: Shape (6,): the wrench, moments about the distributor's point + d.
+        d: Shape (3,), metres.
+        Y: The set's wrench -> multipliers map.
+        forces_map: Its wrench -> forces map.
+        residual_map: Its wrench -> system residual map.
+        inactive_map: Its wrench -> inactive face values map.
+        descent_map: Its wrench -> unloaded contacts' descent map.
+
+    Returns:
+        (held, f Shape (3n,), |A f - w| about the caller's point); held is False when the set's
+        system, a multiplier, a face or an unloaded contact's descent says it is not this wrench's.
+    """
+    w0 = w.copy()  # the same wrench about the distributor's point: M + d x F
+    w0[3] += d[1] * w[2] - d[2] * w[1]
+    w0[4] += d[2] * w[0] - d[0] * w[2]
+    w0[5] += d[0] * w[1] - d[1] * w[0]
+    f = forces_map @ w0
+    error = residual_map @ w0
+    if not np.sqrt(np.sum(error * error)) <= RESIDUAL_TOL * (1.0 + np.sqrt(np.sum(w * w))):
+        return False, f, 0.0
+    y = Y @ w0
+    scale = PYRAMID_FACE_TOL * (1.0 + np.abs(y).max())
+    for i in range(6, y.shape[0]):  # the active faces' multipliers
+        if y[i] < -scale:
+            return False, f, 0.0
+    face = PYRAMID_FACE_TOL * (1.0 + np.sqrt(np.sum(f * f)))
+    inactive = inactive_map @ w0
+    for i in range(inactive.shape[0]):
+        if inactive[i] < -face:
+            return False, f, 0.0
+    descent = descent_map @ w0
+    for i in range(descent.shape[0]):
+        if descent[i] > scale:
+            return False, f, 0.0
+    # the residual about the caller's point: [r_F; r_M - d x r_F] (the unloaded contacts carry nothing)
+    r0, r1, r2 = error[0], error[1], error[2]
+    m0 = error[3] - (d[1] * r2 - d[2] * r1)
+    m1 = error[4] - (d[2] * r0 - d[0] * r2)
+    m2 = error[5] - (d[0] * r1 - d[1] * r0)
+    return True, f, np.sqrt(r0 * r0 + r1 * r1 + r2 * r2 + m0 * m0 + m1 * m1 + m2 * m2)
 
 
 def _residual(r0: np.ndarray, d: np.ndarray) -> float:
