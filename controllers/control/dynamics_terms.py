@@ -29,6 +29,9 @@ class DynamicsTerms:
         placements: Frame name -> (rotation (3, 3), position (3,)).
         base_rotation: Shape (3, 3): the free-flyer's orientation.
         base_angular_velocity: Shape (3,), rad/s, in the base frame (v[3:6]).
+        world_jacobians: Frame name -> Shape (6, nv), in Pinocchio's WORLD convention (the velocity
+            of the body's point at the world origin, and ω): its transpose takes a wrench about
+            the world origin to generalized forces.
     """
 
     q: np.ndarray
@@ -43,6 +46,7 @@ class DynamicsTerms:
     placements: dict
     base_rotation: np.ndarray
     base_angular_velocity: np.ndarray
+    world_jacobians: dict | None = None
 
 
 def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms:
@@ -61,20 +65,21 @@ def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms
     # pass after it recomputes the placements and fills the joint Jacobians without touching data.a
     pin.forwardKinematics(model, data, q, v, _zero_acceleration(model.nv))
     pin.computeCentroidalMapTimeVariation(model, data, q, v)  # A_g, its derivative, h_g, the CoM, data.J
-    A_g = np.array(data.Ag)
+    A_g = np.ascontiguousarray(data.Ag)  # a copy (Pinocchio's is column-major), in the kernels' layout
     momentum = A_g @ v
     drift_g = np.array(data.dAg) @ v
     com = np.array(data.com[0])
-    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-    jacobians, drifts, placements = {}, {}, {}
+    world, origin = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, pin.ReferenceFrame.WORLD
+    jacobians, drifts, placements, world_jacobians = {}, {}, {}, {}
     for name in frames:
         fid = robot.frame_id(name)
         M = pin.updateFramePlacement(model, data, fid).homogeneous  # a fresh array: its views are this tick's own
         jacobians[name] = pin.getFrameJacobian(model, data, fid, world)
         drifts[name] = pin.getFrameClassicalAcceleration(model, data, fid, world).vector
         placements[name] = (M[:3, :3], M[:3, 3])
+        world_jacobians[name] = pin.getFrameJacobian(model, data, fid, origin)
     return DynamicsTerms(q, v, com, momentum[:3] / robot.mass, momentum, A_g, drift_g, jacobians, drifts, placements,
-                         data.oMi[1].rotation.copy(), np.array(v[3:6]))
+                         data.oMi[1].rotation.copy(), np.array(v[3:6]), world_jacobians)
 
 
 @functools.cache

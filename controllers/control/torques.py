@@ -69,6 +69,7 @@ class ContactPoints:
 
     Attributes:
         groups: (surface, Shape (c, 3) positions) per surface, in the contacts' order.
+        surfaces: The surfaces, in that order.
         wrench_map: Shape (6 g, 3 n): stacked forces -> each surface's [Σ f; Σ p x f] (moments
             about the world origin).
     """
@@ -84,6 +85,7 @@ class ContactPoints:
             else:
                 groups.append((surface, [c.position]))
         self.groups = [(s, np.array(p)) for s, p in groups]
+        self.surfaces = tuple(s for s, _ in groups)
         n = sum(p.shape[0] for _, p in self.groups)
         self.wrench_map = np.zeros((6 * len(self.groups), 3 * n))
         i = 0
@@ -120,17 +122,13 @@ def inverse_dynamics(robot, terms, qdd: np.ndarray, points: ContactPoints, force
     """Generalized forces, Shape (nv,): RNEA(q, v, q̈) less the contact forces' share.
 
     The fast form of `joint_torques` for a control tick: each surface's forces (Shape (n, 3),
-    world frame, in `points`' order) are summed into one wrench about its frame's origin o,
-    [Σ f; Σ p x f - o x Σ f], which its Jacobian (LOCAL_WORLD_ALIGNED) maps to joint space.
+    world frame, in `points`' order) are summed into one wrench about the world origin,
+    [Σ f; Σ p x f], which the transpose of its WORLD Jacobian (`DynamicsTerms.world_jacobians`)
+    maps to joint space.
     """
     import pinocchio as pin
 
     tau = np.array(pin.rnea(robot.model, robot.data, terms.q, terms.v, qdd))
-    w = (points.wrench_map @ np.ravel(forces)).reshape(-1, 6)  # per surface, moments about the origin
-    jacobians = []
-    for (s, _), ws in zip(points.groups, w, strict=True):
-        o = terms.placements[s][1]
-        F = ws[:3]
-        ws[3:] -= (o[1] * F[2] - o[2] * F[1], o[2] * F[0] - o[0] * F[2], o[0] * F[1] - o[1] * F[0])
-        jacobians.append(terms.jacobians[s])
-    return tau - np.vstack(jacobians).T @ w.ravel()
+    J = np.concatenate([terms.world_jacobians[s] for s in points.surfaces])
+    tau -= J.T @ (points.wrench_map @ np.ravel(forces))
+    return tau
