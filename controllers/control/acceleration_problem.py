@@ -7,13 +7,12 @@ failed tick commands instead (`fallback_acceleration`).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from mcwcm.robots.configuration import BASE_NV
 from mcwcm.wcm import GRAVITY
 
+from ..compiled import MATRIX, OUT_VECTOR, VECTOR, kernel
 from ..solvers.problem import INFINITY
 from .limits import JointLimits
 from .motion_reference import FrameReference
@@ -40,50 +39,48 @@ def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits:
         lower and upper bounds on q̈ (nv,) (the base unbounded).
     """
     nv = terms.v.shape[0]
-    eq_A = [terms.jacobians[s] for s in contacts]
-    if any(contact_gains):
-        eq_b = [terms.drifts[s] - contact_acceleration(terms, s, ref.anchors.get(s), contact_gains) for s in contacts]
-    else:  # held still: J q̈ + J̇ v = 0
-        eq_b = [terms.drifts[s] for s in contacts]  # each -b (b_eq is negated once, below)
-    # Σ w |A q̈ - b|² as ½ q̈ᵀ H q̈ + gᵀ q̈ (up to 2): the blocks on all of q̈ stacked, scaled by √w,
-    # into one D, d (H = DᵀD, g = -Dᵀd in one product each); the identity blocks on H's diagonal
+    # held still: J q̈ + J̇ v = 0 (J: the contacts' Jacobians stacked), or toward their anchors
+    J = np.concatenate([terms.jacobians[s] for s in contacts]) if contacts else np.zeros((0, nv))
+    drift = np.concatenate([terms.drifts[s] for s in contacts]) if contacts else np.zeros(0)
+    if any(contact_gains) and contacts:
+        drift -= np.concatenate([contact_acceleration(terms, s, ref.anchors.get(s), contact_gains) for s in contacts])
+    strict_A, strict_b = [], []
+    # Σ w |A q̈ - b|² as ½ q̈ᵀ H q̈ + gᵀ q̈ (up to 2): the blocks on all of q̈ stacked into one D, d
+    # with a weight per row (H = Dᵀ diag(w) D, g = -Dᵀ diag(w) d, `_normal_equations`); the
+    # identity blocks on H's diagonal
     diagonal = np.full(nv, regularization)
     g = np.zeros(nv)
-    dense, partial = [], []
+    dense_A, dense_b, row_weights, partial = [], [], [], []
     for task in tasks:
         w = task.weight
         for block in task.rows(terms, ref):
             if task.strict:
-                eq_A.append(block.matrix(nv))
-                eq_b.append(-block.b)
+                strict_A.append(block.matrix(nv))
+                strict_b.append(block.b)
             elif block.A is None:  # the identity on its columns
                 diagonal[block.cols] += w
                 g[block.cols] -= w * block.b
             elif block.cols.start == 0 and block.cols.stop == nv:
-                dense.append((math.sqrt(w), block))
+                dense_A.append(block.A)
+                dense_b.append(block.b)
+                row_weights += [w] * block.b.shape[0]
             else:
                 partial.append((w, block))
-    D = np.empty((sum(block.b.shape[0] for _, block in dense), nv))
-    d = np.empty(D.shape[0])
-    r = 0
-    for sw, block in dense:
-        r1 = r + block.b.shape[0]
-        np.multiply(block.A, sw, out=D[r:r1])
-        np.multiply(block.b, sw, out=d[r:r1])
-        r = r1
-    H = D.T @ D
-    g -= D.T @ d
-    H.reshape(-1)[:: nv + 1] += diagonal  # H's diagonal, as a view
+    if dense_A:
+        H = _normal_equations(np.concatenate(dense_A), np.concatenate(dense_b), np.array(row_weights), diagonal, g)
+    else:
+        H = np.diag(diagonal)
     for w, block in partial:
         c = block.cols
         H[c, c] += w * (block.A.T @ block.A)
         g[c] -= w * (block.A.T @ block.b)
-    lo, hi = limits.acceleration_bounds(terms.q, terms.v, dt)
     lower, upper = np.empty(nv), np.empty(nv)
     lower[:BASE_NV], upper[:BASE_NV] = -INFINITY, INFINITY  # the free-flyer: unbounded
-    lower[BASE_NV:], upper[BASE_NV:] = lo, hi
-    A_eq = np.vstack(eq_A) if eq_A else np.zeros((0, nv))
-    b_eq = -np.concatenate(eq_b) if eq_b else np.zeros(0)
+    lower[BASE_NV:], upper[BASE_NV:] = limits.acceleration_bounds(terms.q, terms.v, dt)
+    if strict_A:
+        A_eq, b_eq = np.vstack([J, *strict_A]), np.concatenate([-drift, *strict_b])
+    else:
+        A_eq, b_eq = J, -drift
     return H, g, A_eq, b_eq, lower, upper
 
 
@@ -131,3 +128,16 @@ def fallback_acceleration(terms, contacts) -> np.ndarray:
         return np.nan_to_num(target)
     # the nearest point of the affine set {J q̈ = -drift}: target + J⁺ r (J may be rank-deficient)
     return target + np.linalg.lstsq(J, r, rcond=None)[0]
+
+
+@kernel(MATRIX, VECTOR, VECTOR, VECTOR, OUT_VECTOR)
+def _normal_equations(D, d, w, diagonal, g):
+    """H = Dᵀ diag(w) D + diag(diagonal), Shape (nv, nv); g -= Dᵀ diag(w) d in place (D Shape (r, nv))."""
+    WD = np.empty_like(D)
+    for i in range(D.shape[0]):
+        WD[i] = D[i] * w[i]
+    H = D.T @ WD
+    for i in range(H.shape[0]):
+        H[i, i] += diagonal[i]
+    g -= WD.T @ d
+    return H

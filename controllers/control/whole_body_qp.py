@@ -35,6 +35,7 @@ import numpy as np
 from mcwcm.robots.configuration import joint_slice
 from mcwcm.wcm import GRAVITY, moment_transfer
 
+from ..compiled import MATRIX, VECTOR, kernel
 from ..solvers import INFINITY, DenseQP, Problem, Solution
 from ..solvers.equality_elimination import Eliminations, EqualityElimination
 from ..solvers.problem import DeferredSolution
@@ -114,10 +115,7 @@ class WholeBodyQP:
         # eq. 14 without renormalising: W T(Δ) acts on wrenches about the CoM, Δ = c - W's point,
         # and W T(Δ) w = W (T(Δ) w), so only the 6-row products T A_g and T (Ȧ_g v - [m g; 0])
         # are formed, never the k rows of W T(Δ)
-        T = moment_transfer(*(terms.com - wcm.point))
-        TA = T @ terms.centroidal_map
-        drift = terms.centroidal_drift - self._gravity  # the wrench about the CoM is A_g q̈ + drift
-        Td = T @ drift  # W (TA q̈ + Td) >= ROW_MARGIN
+        TA, Td, drift = _about_com(terms.centroidal_map, terms.centroidal_drift, self._gravity, terms.com - wcm.point)
         phase = ref.phase
         problem = self._problem(H, g, A, b, W, TA, Td, lo, hi)
         guess = self._binding.get(phase)
@@ -126,7 +124,7 @@ class WholeBodyQP:
             if optimum is not None:
                 return self._certified(phase, optimum, terms.centroidal_map, drift, CERTIFIED, 0, problem)
         self._binding[phase] = None
-        rows = self._rows(ref, W, T)
+        rows = self._rows(ref, W, terms.com - wcm.point)
         elimination = self._eliminations(A.shape)
         t1 = time.perf_counter()
         eliminated = elimination is not None and elimination.eliminate(A, b)
@@ -153,14 +151,14 @@ class WholeBodyQP:
         return QPStep(x, Ag @ x + drift, None, DeferredSolution(x, True, status, iterations, problem,
                                                                 lambda: optimum.multipliers(k)))
 
-    def _rows(self, ref, W, T) -> np.ndarray | None:
+    def _rows(self, ref, W, delta: np.ndarray) -> np.ndarray | None:
         """The WCM rows handed to proxsuite this tick (None: all): those nearest at the last answer."""
         if self.active_rows is None or W.shape[0] <= self.active_rows:
             return None
         values = self._last_values.get(ref.phase)  # W's rows at the last tick's wrench
         if values is None:  # at the planned one
             planned = np.concatenate([self.robot.mass * ref.com_acceleration, ref.angular_momentum_rate]) - self._gravity
-            values = W @ (T @ planned)
+            values = W @ (moment_transfer(*delta) @ planned)
         return np.argpartition(values, self.active_rows)[: self.active_rows]
 
     def _reduced(self, phase: int, elimination: EqualityElimination, H, g, W, rows, TA, Td, lo, hi):
@@ -254,3 +252,25 @@ class WholeBodyQP:
     def _solve(self, phase: int, H, g, A, b, C, l_in, lo, hi):
         """(solution, q̈, largest slack) with these rows: the joint bounds elastic if they must be (`ElasticQP`)."""
         return self._qp.solve(phase, H, g, A, b, C, l_in, np.full(C.shape[0], INFINITY), lo, hi)
+
+
+@kernel(MATRIX, VECTOR, VECTOR, VECTOR)
+def _about_com(Ag, drift_g, gravity, delta):
+    """(TA, Td, drift) for the WCM written about a point delta (Shape (3,), metres) from the CoM.
+
+    The contact wrench about the CoM is A_g q̈ + drift, drift = Ȧ_g v - [m g; 0]; the WCM's rows
+    act on it as W T(Δ) (eq. 14), and T(Δ) = [[I, 0], [[Δ]x, I]] adds [Δ]x F to the moment: TA =
+    T(Δ) A_g, Td = T(Δ) drift, formed row by row without the 6 x 6 product.
+    """
+    x, y, z = delta[0], delta[1], delta[2]
+    TA = Ag.copy()
+    for j in range(Ag.shape[1]):
+        TA[3, j] += y * Ag[2, j] - z * Ag[1, j]
+        TA[4, j] += z * Ag[0, j] - x * Ag[2, j]
+        TA[5, j] += x * Ag[1, j] - y * Ag[0, j]
+    drift = drift_g - gravity
+    Td = drift.copy()
+    Td[3] += y * drift[2] - z * drift[1]
+    Td[4] += z * drift[0] - x * drift[2]
+    Td[5] += x * drift[1] - y * drift[0]
+    return TA, Td, drift

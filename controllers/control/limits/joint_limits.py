@@ -7,6 +7,8 @@ import numpy as np
 from mcwcm.robots.configuration import joint_position_limits, joint_positions, joint_rows, joint_velocity_limits
 from mcwcm.robots.description import ACCELERATION_LIMIT  # the default of a robot's acceleration_limit
 
+from ...compiled import FLOAT, OUT_VECTOR, VECTOR, kernel
+
 __all__ = ["ACCELERATION_LIMIT", "POSITION_LIMIT_HORIZON", "VELOCITY_LIMIT_HORIZON", "JointLimits"]
 #: A joint brakes to its position limit within this horizon, seconds.
 POSITION_LIMIT_HORIZON = 0.05
@@ -38,16 +40,18 @@ class JointLimits:
         joint is already beyond what its bounds allow (lower > upper), the lower bound is lowered
         to the upper: braking wins, and the QP stays feasible.
         """
-        T, Tv = POSITION_LIMIT_HORIZON, max(dt, VELOCITY_LIMIT_HORIZON)
         qj, vj = joint_positions(q), joint_rows(v)
-        at_rest = vj * T
-        at_rest += qj  # where the joint is after T at its speed
-        upper = self.upper - at_rest
-        upper *= 2 / T**2
-        lower = self.lower - at_rest
-        lower *= 2 / T**2
-        np.minimum(upper, (self.velocity - vj) / Tv, out=upper)
-        np.maximum(lower, (self.velocity + vj) / -Tv, out=lower)
-        np.minimum(upper, self.acceleration, out=upper)
-        np.maximum(lower, -self.acceleration, out=lower)
-        return np.minimum(lower, upper, out=lower), upper
+        lower, upper = np.empty(qj.shape), np.empty(qj.shape)
+        _bounds(qj, vj, self.lower, self.upper, self.velocity, self.acceleration, POSITION_LIMIT_HORIZON,
+                max(dt, VELOCITY_LIMIT_HORIZON), lower, upper)
+        return lower, upper
+
+
+@kernel(VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, FLOAT, FLOAT, OUT_VECTOR, OUT_VECTOR)
+def _bounds(q, v, q_min, q_max, v_max, a_max, T, Tv, lower, upper) -> None:
+    """`JointLimits.acceleration_bounds`' arithmetic, joint by joint, into `lower` and `upper`."""
+    for i in range(q.shape[0]):
+        at_rest = v[i] * T + q[i]  # where the joint is after T at its speed
+        hi = min((q_max[i] - at_rest) * (2 / T**2), (v_max[i] - v[i]) / Tv, a_max[i])
+        lo = max((q_min[i] - at_rest) * (2 / T**2), (v_max[i] + v[i]) / -Tv, -a_max[i])
+        lower[i], upper[i] = min(lo, hi), hi

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .feedback import pd_acceleration
 from .task import TaskRows
 
 
@@ -26,6 +27,6 @@ class CoMTask:
     def rows(self, terms, ref) -> tuple[TaskRows, ...]:
         """Three rows on all of q̈."""
         kp, kd = self.gains
-        b = ref.com_acceleration + kp * (ref.com - terms.com) + kd * (ref.com_velocity - terms.com_velocity)
+        b = pd_acceleration(ref.com_acceleration, ref.com - terms.com, ref.com_velocity, terms.com_velocity, kp, kd)
         m = self.mass
         return (TaskRows(slice(0, terms.v.shape[0]), terms.centroidal_map[:3] / m, b - terms.centroidal_drift[:3] / m),)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..motion_reference import FrameReference
+from .feedback import pd_acceleration, rotation_error
 
 
 def orientation_feedback(fr: FrameReference, R: np.ndarray, omega: np.ndarray, gains: tuple[float, float]) -> np.ndarray:
@@ -19,7 +20,5 @@ def orientation_feedback(fr: FrameReference, R: np.ndarray, omega: np.ndarray, g
         omega: Shape (3,): its angular velocity, world axes, rad/s.
         gains: (Kp s⁻², Kd s⁻¹).
     """
-    import pinocchio as pin
-
     kp, kd = gains
-    return fr.acceleration[3:] + kp * (R @ pin.log3(R.T @ fr.rotation)) + kd * (fr.velocity[3:] - omega)
+    return pd_acceleration(fr.acceleration[3:], rotation_error(R, fr.rotation), fr.velocity[3:], omega, kp, kd)

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 from mcwcm.robots.configuration import joint_positions, joint_rows, joint_slice
 
+from .feedback import pd_acceleration
 from .task import TaskRows
 
 
@@ -27,5 +28,5 @@ class PostureTask:
         """One row per joint (nv - 6 of them), the identity on the joints' columns of q̈."""
         kp, kd = self.gains
         q, v = joint_positions(terms.q), joint_rows(terms.v)
-        b = ref.posture_acceleration + kp * (ref.posture - q) + kd * (ref.posture_velocity - v)
+        b = pd_acceleration(ref.posture_acceleration, ref.posture - q, ref.posture_velocity, v, kp, kd)
         return (TaskRows(joint_slice(terms.v.shape[0]), None, b),)

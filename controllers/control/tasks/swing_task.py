@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .orientation_feedback import orientation_feedback
+from .feedback import pd_acceleration, rotation_error
 from .task import TaskRows
 
 
@@ -35,8 +35,7 @@ class SwingTask:
         for name, fr in ref.swings.items():
             R, p = terms.placements[name]
             J = terms.jacobians[name]
-            velocity = J @ terms.v
-            linear = fr.acceleration[:3] + kp * (fr.position - p) + kd * (fr.velocity[:3] - velocity[:3])
-            angular = orientation_feedback(fr, R, velocity[3:], self.gains)
-            out.append(TaskRows(every, J, np.concatenate([linear, angular]) - terms.drifts[name]))
+            error = np.concatenate([fr.position - p, rotation_error(R, fr.rotation)])  # [linear; angular]
+            b = pd_acceleration(fr.acceleration, error, fr.velocity, J @ terms.v, kp, kd)
+            out.append(TaskRows(every, J, b - terms.drifts[name]))
         return tuple(out)
