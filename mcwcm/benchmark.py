@@ -5,14 +5,23 @@ around vertical, so that the paper's second case applies):
 
 * ``lp``: the exact first-case decision of `ContactSet.force_cone` (fresh set each run), and
   ``lp_linprog``: the paper's LP (eq. 5) through scipy's linprog/HiGHS, the baseline.
+* ``wcm`` and ``cdd``, the comparison: both start from the same input, the configuration's
+  prebuilt `Contact` objects (what a caller holds, and what cdd's generators are made from), and
+  each run builds a fresh `ContactSet` (a set remembers its force cone and its WCMs, so reusing one
+  would time a dictionary look-up). ``wcm`` is ``ContactSet(contacts).wcm(point)``: the set, the
+  force cone (the first case, which cdd does not decide), the rows, their check against every
+  generator and the shift to the point. ``cdd`` is ``ContactSet(contacts).wrench_generators(point)``
+  and pycddlib (double description, span to face, the paper's comparison) on them, to its rows as
+  an array. A `Contact` keeps only its own rotated pyramid, computed when it is made, so neither
+  side finds anything of the previous run. ``cdd_over_wcm`` is the ratio of medians.
 * ``contacts``: building the contacts from arrays (positions, normals, mu, sides) with
-  `point_contact`, every input check included.
-* ``wcm``: everything from those arrays to W: the contacts built and checked, the set, the force
-  cone and the rows (`ContactSet([point_contact(...) ...]).wcm(point)`); ``contacts_over_wcm`` is
-  the share of it that building the contacts takes.
+  `point_contact`, every input check included; ``wcm_from_arrays``: those arrays to W, the contacts
+  built and checked, then as ``wcm`` (``contacts_over_wcm`` is the contacts' share of it);
+  ``cdd_over_wcm_from_arrays`` is (contacts + cdd) / wcm_from_arrays, medians: cdd's generators
+  need the contacts' frames too. `pyramid_generators_local` caches a pyramid per (mu, sides), so
+  after the warm-up these builds find their pyramids in the cache, as a caller whose contacts
+  share friction and sides does.
 * ``shift``: one `WCM.shift`; ``contains``: one `WCM.contains`.
-* ``cdd``: pycddlib (double description, span to face) on the same generators, the paper's
-  comparison; ``cdd_over_wcm`` is the ratio of medians.
 * ``rows`` and ``cdd_rows``: the H-representation sizes.
 * ``shift_bare`` and ``contains_bare``: the bare products a shift and a query compute, W @ T (T
   built beforehand) and W @ w, on the same W in the same run; ``shift_over_bare`` and
@@ -229,7 +238,7 @@ _MICRO = ("shift", "contains", "shift_bare", "contains_bare")  # columns in micr
 def bench_size(n: int, m: int, configs: int, runs: int, seed: int, draw: Callable = random_configuration) -> dict:
     """Time every column on `configs` seeded configurations of one size, drawn by `draw(rng, n, m)`."""
     rng = np.random.default_rng(seed)
-    series: dict[str, list[float]] = {k: [] for k in ("lp", "lp_linprog", "contacts", "wcm", "cdd", *_MICRO)}
+    series: dict[str, list[float]] = {k: [] for k in ("lp", "lp_linprog", "contacts", "wcm", "wcm_from_arrays", "cdd", *_MICRO)}
     rows, cdd_rows, generators = [], [], []
     for _ in range(configs):
         contacts = draw(rng, n, m)
@@ -248,7 +257,8 @@ def bench_size(n: int, m: int, configs: int, runs: int, seed: int, draw: Callabl
         "configurations": configs,
         **{f"{k}_{'us' if k in _MICRO else 'ms'}": asdict(s) for k, s in stats.items()},
         "cdd_over_wcm": stats["cdd"].median / stats["wcm"].median,
-        "contacts_over_wcm": stats["contacts"].median / stats["wcm"].median,
+        "cdd_over_wcm_from_arrays": (stats["contacts"].median + stats["cdd"].median) / stats["wcm_from_arrays"].median,
+        "contacts_over_wcm": stats["contacts"].median / stats["wcm_from_arrays"].median,
         "linprog_over_lp": stats["lp_linprog"].median / stats["lp"].median,
         "shift_over_bare": stats["shift"].median / stats["shift_bare"].median,
         "contains_over_bare": stats["contains"].median / stats["contains_bare"].median,
@@ -280,21 +290,22 @@ def _bench_configuration(contacts: list, rng: np.random.Generator, runs: int) ->
     wcm = cs.wcm(point)
     delta = rng.normal(scale=0.05, size=3)
     wrench = WCM.centroidal_wrench(90.0, rng.normal(size=3))
-    G = cs.wrench_generators(point)
     W, T = wcm.W, moment_transfer(*delta.tolist())
-    one_cdd = time_call(lambda: cdd_span_to_face(G), 1, warmup=1)[0]
+    cdd_run = lambda: cdd_span_to_face(ContactSet(contacts).wrench_generators(point))  # noqa: E731
+    one_cdd = time_call(cdd_run, 1, warmup=1)[0]
     timings = {
         "lp": time_call(lambda: classify_force_cone(U, normals), runs),
         "lp_linprog": time_call(lambda: paper_lp(U), max(5, runs // 4)),
         "contacts": time_call(build, runs),
-        "wcm": time_call(lambda: ContactSet(build()).wcm(point), runs),
+        "wcm": time_call(lambda: ContactSet(contacts).wcm(point), runs),
+        "wcm_from_arrays": time_call(lambda: ContactSet(build()).wcm(point), runs),
         "shift": time_call(lambda: wcm.shift(delta), 10 * runs),
         "shift_bare": time_call(lambda: W @ T, 10 * runs),
         "contains": time_call(lambda: wcm.contains(wrench), 10 * runs),
         "contains_bare": time_call(lambda: W @ wrench, 10 * runs),
-        "cdd": time_call(lambda: cdd_span_to_face(G), 20 if one_cdd < 0.02 else 3, warmup=0),
+        "cdd": time_call(cdd_run, 20 if one_cdd < 0.02 else 3, warmup=0),
     }
-    return timings, wcm.k, cdd_span_to_face(G)
+    return timings, wcm.k, cdd_run()
 
 
 def _shift_row(k: int, rng: np.random.Generator, runs: int) -> dict:
@@ -398,13 +409,14 @@ def run(quick: bool = False, seed: int = 2026, progress=print) -> dict:
 
 def table(result: dict) -> str:
     """The benchmark as a Markdown table (medians)."""
-    head = ("| contacts x sides | LP ours [ms] | LP linprog [ms] | contacts to W [ms] | of which contacts | shift [us] "
-            "| contains [us] | cdd [ms] | cdd / WCM | rows (ours / cdd) |")
-    lines = [head, "|" + "---|" * 10]
+    head = ("| contacts x sides | LP ours [ms] | LP linprog [ms] | WCM [ms] | from arrays [ms] | of which contacts "
+            "| shift [us] | contains [us] | cdd [ms] | cdd / WCM | rows (ours / cdd) |")
+    lines = [head, "|" + "---|" * 11]
     for r in result["sizes"]:
         lines.append(
             f"| {r['contacts']} x {r['sides']} | {r['lp_ms']['median']:.3f} | {r['lp_linprog_ms']['median']:.2f} "
-            f"| {r['wcm_ms']['median']:.3f} | {r['contacts_over_wcm']:.0%} | {r['shift_us']['median']:.1f} "
+            f"| {r['wcm_ms']['median']:.3f} | {r['wcm_from_arrays_ms']['median']:.3f} | {r['contacts_over_wcm']:.0%} "
+            f"| {r['shift_us']['median']:.1f} "
             f"| {r['contains_us']['median']:.1f} "
             f"| {r['cdd_ms']['median']:.1f} | {r['cdd_over_wcm']:.1f}x | {_row_counts(r)} |"
         )
@@ -434,13 +446,14 @@ def _row_counts(r: dict) -> str:
 
 def family_table(result: dict) -> list[str]:
     """The random families as Markdown table lines (medians), one line per family and size."""
-    lines = ["| family | contacts x sides | contacts to W [ms] | cdd [ms] | cdd / WCM | shift [us] | shift / W @ T "
-             "| contains [us] | contains / W @ w | rows (ours / cdd) |", "|" + "---|" * 10]
+    lines = ["| family | contacts x sides | WCM [ms] | from arrays [ms] | cdd [ms] | cdd / WCM | shift [us] | shift / W @ T "
+             "| contains [us] | contains / W @ w | rows (ours / cdd) |", "|" + "---|" * 11]
     for fam in result["families"]:
         for r in fam["sizes"]:
             sides = r["sides"] if r["sides"] is not None else "{}-{}".format(*FAMILY_SIDES)
             lines.append(
-                f"| {fam['family']} | {r['contacts']} x {sides} | {r['wcm_ms']['median']:.3f} | {r['cdd_ms']['median']:.1f} "
+                f"| {fam['family']} | {r['contacts']} x {sides} | {r['wcm_ms']['median']:.3f} "
+                f"| {r['wcm_from_arrays_ms']['median']:.3f} | {r['cdd_ms']['median']:.1f} "
                 f"| {r['cdd_over_wcm']:.1f}x | {r['shift_us']['median']:.1f} | {r['shift_over_bare']:.1f}x "
                 f"| {r['contains_us']['median']:.1f} | {r['contains_over_bare']:.1f}x | {_row_counts(r)} |"
             )
