@@ -51,37 +51,58 @@ def nearest_point(H: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | 
     """
     Ht = np.ascontiguousarray(H.T)  # one point per row: x . h for all points is one product
     sq = np.einsum("ij,ij->i", Ht, Ht)
-    scale = float(sq.max())
-    support = [int(np.argmin(sq))]
+    stop = WOLFE_TOL * float(sq.max())
+    first = int(np.argmin(sq))
+    support = [first]
     weights = np.ones(1)
-    x = Ht[support[0]].copy()
+    x = Ht[first].copy()
+    xx = float(sq[first])
+    # each numpy call costs about a microsecond here, as much as the arithmetic of a corral of
+    # seven points in R^6: a step makes as few calls as it can (measured: 30 us a step before)
     for _ in range(WOLFE_MAX_STEPS):
-        values = Ht @ x
+        values = Ht.dot(x)  # ndarray.dot: half the call overhead of @ on these sizes, the same BLAS call
         j = int(values.argmin())
-        if float(x @ x) - float(values[j]) <= WOLFE_TOL * scale or j in support:
+        if xx - float(values[j]) <= stop or j in support:
             return x, np.array(support), weights
         support.append(j)
-        weights = np.append(weights, 0.0)
         while True:  # minor steps: the corral's affine nearest point, kept inside its hull
-            Q = Ht[support]
-            mu = _affine_nearest(Q)
-            if mu is None:
+            Q = Ht.take(support, 0)  # a third of Ht[support]'s cost on a short list
+            found = _affine_nearest(Q)
+            if found is None:
                 return None
-            if float(mu.min()) > _WEIGHT_FLOOR:
+            mu, smallest = found
+            if smallest > _WEIGHT_FLOOR:
                 weights = mu
                 break
+            if weights.shape[0] < mu.shape[0]:
+                weights = np.append(weights, 0.0)  # the point just added enters with weight zero
             out = mu <= _WEIGHT_FLOOR  # those that would leave the hull: stop where the first reaches zero
             theta = float(np.min(weights[out] / np.maximum(weights[out] - mu[out], _WEIGHT_FLOOR)))
             weights = weights + theta * (mu - weights)
             keep = weights > _WEIGHT_FLOOR
             support = [s for s, k in zip(support, keep.tolist(), strict=True) if k]
             weights = weights[keep] / weights[keep].sum()
-        x = weights @ Q
+        x = weights.dot(Q)
+        xx = float(x.dot(x))
     return None
 
 
-def _affine_nearest(Q: np.ndarray) -> np.ndarray | None:
-    """Weights mu (summing to one) of the point of aff(rows of Q) nearest the origin, or None.
+def _bordered(s: int) -> np.ndarray:
+    """[[0, 1], [1^T, 0]] of size s + 1: the optimality system's border, its Gram block left zero."""
+    K = np.ones((s + 1, s + 1))
+    K[:s, :s] = 0.0
+    K[s, s] = 0.0
+    return K
+
+
+#: The border of `_affine_nearest`'s system and its right-hand side e_s, per corral size s
+#: (at most d + 1 = 7 in R^6; larger corrals, in higher dimensions, are made when met).
+_BORDERS = {s: _bordered(s) for s in range(1, 9)}
+_RHS = {s: np.eye(s + 1)[s] for s in range(1, 9)}
+
+
+def _affine_nearest(Q: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """Weights mu (summing to one) of the point of aff(rows of Q) nearest the origin, and min(mu); or None.
 
     From the optimality system [[Q Q^T, 1], [1^T, 0]] [mu; nu] = [0; 1] (which also holds when
     the affine hull holds the origin: d + 1 points in R^d), solved by LAPACK's dgesv directly:
@@ -89,13 +110,14 @@ def _affine_nearest(Q: np.ndarray) -> np.ndarray | None:
     singular (affinely dependent rows, by rounding).
     """
     s = Q.shape[0]
-    K = np.ones((s + 1, s + 1))
-    K[:s, :s] = Q @ Q.T
-    K[s, s] = 0.0
-    rhs = np.zeros(s + 1)
-    rhs[s] = 1.0
-    _, _, sol, info = dgesv(K, rhs, overwrite_a=1, overwrite_b=1)
+    border = _BORDERS.get(s)
+    if border is None:
+        border = _BORDERS.setdefault(s, _bordered(s))
+        _RHS.setdefault(s, np.eye(s + 1)[s])
+    K = border.copy()
+    K[:s, :s] = Q.dot(Q.T)
+    _, _, sol, info = dgesv(K, _RHS[s], overwrite_a=1)
     mu = sol[:s]
     if info != 0 or not -_INF < float(mu.sum()) < _INF:
         return None
-    return mu
+    return mu, float(mu.min())
