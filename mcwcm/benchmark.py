@@ -23,9 +23,14 @@ around vertical, so that the paper's second case applies):
   share friction and sides does.
 * ``shift``: one `WCM.shift`; ``contains``: one `WCM.contains`.
 * ``rows`` and ``cdd_rows``: the H-representation sizes.
-* ``shift_bare`` and ``contains_bare``: the bare products a shift and a query compute, W @ T (T
-  built beforehand) and W @ w, on the same W in the same run; ``shift_over_bare`` and
-  ``contains_over_bare`` are the ratios of medians.
+* ``shift_bare`` and ``contains_bare``: the bare products a shift and a query compute, W T (T
+  built beforehand, by ``W.dot(T)``, the cheapest call numpy has for it and the one `WCM.shift`
+  makes) and W @ w, on the same W in the same run; ``shift_over_bare`` and ``contains_over_bare``
+  are the ratios of medians.
+* ``shift_floor``: the bare arithmetic of a shift that keeps unit rows, timed the same way: the
+  product, the row norms (``einsum``), their square roots and the division (`_unit_rows_of`);
+  ``floor_over_bare`` is its ratio to ``shift_bare``: where a shift with this arithmetic ends, with no
+  overhead at all.
 
 ``sizes`` holds the project's own configurations at every size; ``families`` holds random contact
 sets of the kinds users have (`FAMILIES`: normals anywhere in a hemisphere or in any direction,
@@ -232,7 +237,7 @@ def cdd_span_to_face(G: np.ndarray):
     return len(cdd.copy_inequalities(cdd.polyhedron_from_matrix(mat)).array)
 
 
-_MICRO = ("shift", "contains", "shift_bare", "contains_bare")  # columns in microseconds
+_MICRO = ("shift", "contains", "shift_bare", "shift_floor", "contains_bare")  # columns in microseconds
 
 
 def bench_size(n: int, m: int, configs: int, runs: int, seed: int, draw: Callable = random_configuration) -> dict:
@@ -261,6 +266,7 @@ def bench_size(n: int, m: int, configs: int, runs: int, seed: int, draw: Callabl
         "contacts_over_wcm": stats["contacts"].median / stats["wcm_from_arrays"].median,
         "linprog_over_lp": stats["lp_linprog"].median / stats["lp"].median,
         "shift_over_bare": stats["shift"].median / stats["shift_bare"].median,
+        "floor_over_bare": stats["shift_floor"].median / stats["shift_bare"].median,
         "contains_over_bare": stats["contains"].median / stats["contains_bare"].median,
         "rows": rows,
         "cdd_rows": cdd_rows,
@@ -300,12 +306,22 @@ def _bench_configuration(contacts: list, rng: np.random.Generator, runs: int) ->
         "wcm": time_call(lambda: ContactSet(contacts).wcm(point), runs),
         "wcm_from_arrays": time_call(lambda: ContactSet(build()).wcm(point), runs),
         "shift": time_call(lambda: wcm.shift(delta), 10 * runs),
-        "shift_bare": time_call(lambda: W @ T, 10 * runs),
+        "shift_bare": time_call(lambda: W.dot(T), 10 * runs),
+        "shift_floor": time_call(lambda: _unit_rows_of(W, T), 10 * runs),
         "contains": time_call(lambda: wcm.contains(wrench), 10 * runs),
         "contains_bare": time_call(lambda: W @ wrench, 10 * runs),
         "cdd": time_call(cdd_run, 20 if one_cdd < 0.02 else 3, warmup=0),
     }
     return timings, wcm.k, cdd_run()
+
+
+def _unit_rows_of(W: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """W T with its rows scaled to unit length, as `WCM.shift` computes it, with nothing else."""
+    shifted = W.dot(T)
+    norms = np.einsum("ij,ij->i", shifted, shifted)
+    np.sqrt(norms, out=norms)
+    shifted /= norms[:, None]
+    return shifted
 
 
 def _shift_row(k: int, rng: np.random.Generator, runs: int) -> dict:
@@ -316,12 +332,13 @@ def _shift_row(k: int, rng: np.random.Generator, runs: int) -> dict:
     wrench = rng.normal(size=6)
     W, T = wcm.W, moment_transfer(*delta.tolist())
     stats = {key: Stat.of(time_call(step, runs), 1e-6) for key, step in (
-        ("shift", lambda: wcm.shift(delta)), ("shift_bare", lambda: W @ T),
+        ("shift", lambda: wcm.shift(delta)), ("shift_bare", lambda: W.dot(T)), ("shift_floor", lambda: _unit_rows_of(W, T)),
         ("contains", lambda: wcm.contains(wrench)), ("contains_bare", lambda: W @ wrench))}
     return {
         "rows": k,
         **{f"{key}_us": asdict(s) for key, s in stats.items()},
         "shift_over_bare": stats["shift"].median / stats["shift_bare"].median,
+        "floor_over_bare": stats["shift_floor"].median / stats["shift_bare"].median,
         "contains_over_bare": stats["contains"].median / stats["contains_bare"].median,
     }
 
@@ -430,11 +447,13 @@ def table(result: dict) -> str:
         lines.append(f"| {r['contacts']} contacts, {r['generators']} generators | {r['lp_ms']['median']:.3f} "
                      f"| {r['lp_linprog_ms']['median']:.2f} | {r['linprog_over_lp']:.0f}x | {paper[r['contacts']]} |")
     lines.append("")
-    lines.append("| rows | shift [us] | W @ T [us] | shift / W @ T | contains [us] | W @ w [us] | contains / W @ w |")
-    lines.append("|---|---|---|---|---|---|---|")
+    lines.append("| rows | shift [us] | W T [us] | shift / W T | unit-row floor / W T | contains [us] | W @ w [us] "
+                 "| contains / W @ w |")
+    lines.append("|---|---|---|---|---|---|---|---|")
     for r in result["shift_by_rows"]:
         lines.append(f"| {r['rows']} | {r['shift_us']['median']:.1f} | {r['shift_bare_us']['median']:.1f} "
-                     f"| {r['shift_over_bare']:.1f}x | {r['contains_us']['median']:.1f} | {r['contains_bare_us']['median']:.1f} "
+                     f"| {r['shift_over_bare']:.1f}x | {r['floor_over_bare']:.1f}x | {r['contains_us']['median']:.1f} "
+                     f"| {r['contains_bare_us']['median']:.1f} "
                      f"| {r['contains_over_bare']:.1f}x |")
     return "\n".join(lines)
 
@@ -446,8 +465,8 @@ def _row_counts(r: dict) -> str:
 
 def family_table(result: dict) -> list[str]:
     """The random families as Markdown table lines (medians), one line per family and size."""
-    lines = ["| family | contacts x sides | WCM [ms] | from arrays [ms] | cdd [ms] | cdd / WCM | shift [us] | shift / W @ T "
-             "| contains [us] | contains / W @ w | rows (ours / cdd) |", "|" + "---|" * 11]
+    lines = ["| family | contacts x sides | WCM [ms] | from arrays [ms] | cdd [ms] | cdd / WCM | shift [us] | shift / W T "
+             "| unit-row floor / W T | contains [us] | contains / W @ w | rows (ours / cdd) |", "|" + "---|" * 12]
     for fam in result["families"]:
         for r in fam["sizes"]:
             sides = r["sides"] if r["sides"] is not None else "{}-{}".format(*FAMILY_SIDES)
@@ -455,6 +474,7 @@ def family_table(result: dict) -> list[str]:
                 f"| {fam['family']} | {r['contacts']} x {sides} | {r['wcm_ms']['median']:.3f} "
                 f"| {r['wcm_from_arrays_ms']['median']:.3f} | {r['cdd_ms']['median']:.1f} "
                 f"| {r['cdd_over_wcm']:.1f}x | {r['shift_us']['median']:.1f} | {r['shift_over_bare']:.1f}x "
+                f"| {r['floor_over_bare']:.1f}x "
                 f"| {r['contains_us']['median']:.1f} | {r['contains_over_bare']:.1f}x | {_row_counts(r)} |"
             )
     return lines

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +17,7 @@ GRAVITY = (0.0, 0.0, -9.81)
 _INF = float("inf")
 _FLOAT = np.dtype(np.float64)
 _IDENTITY6 = np.eye(6)
+_PACK_POINT = struct.Struct("=3d").pack  # three native doubles: a float64 array's buffer
 
 #: Equality pairs (e, -e) of a user-built W must cancel to this (unit rows): what rounding of a
 #: normalised row typed with 12 digits leaves, far below any real difference.
@@ -137,29 +139,33 @@ class WCM:
             InvalidWrench: delta is not finite, or moves the point outside ±MAX_COORDINATE
                 (`mcwcm.limits`), where the answers are no longer guaranteed.
         """
-        d = delta if type(delta) is np.ndarray and delta.dtype == _FLOAT and delta.shape == (3,) else cheap_array(
-            delta, (3,), "delta", InvalidWrench)
-        x, y, z = d.tolist()
+        if type(delta) is np.ndarray and delta.dtype == _FLOAT and delta.shape == (3,):
+            x, y, z = delta.tolist()
+        else:
+            x, y, z = cheap_array(delta, (3,), "delta", InvalidWrench).tolist()
         px, py, pz = self.point.tolist()
         px, py, pz = px + x, py + y, pz + z  # a NaN fails every comparison below
         L = MAX_COORDINATE
         if not (-L <= px <= L and -L <= py <= L and -L <= pz <= L):
-            self._refuse_shift(d)
+            self._refuse_shift(cheap_array(delta, (3,), "delta", InvalidWrench))
         # what the WCM already knows is not checked again: W is finite with unit rows, the point
-        # and delta are within bounds, so the shifted rows are finite and non-zero (T is invertible)
-        shifted = self.W @ moment_transfer(x, y, z)
-        if self.n_equalities:
-            shifted = _canonical_rows(shifted, self.n_equalities)
+        # and delta are within bounds, so the shifted rows are finite and non-zero (T is invertible).
+        # T is written here rather than by moment_transfer (a call and an unpacking less), and
+        # ndarray.dot is the product @ makes (the same BLAS call) for half its overhead on short W.
+        T = _IDENTITY6.copy()
+        T[3, 1], T[3, 2], T[4, 0], T[4, 2], T[5, 0], T[5, 1] = -z, y, z, -x, -y, x
+        shifted = self.W.dot(T)
+        n_eq = self.n_equalities
+        if n_eq:
+            shifted = _canonical_rows(shifted, n_eq)
         else:
             norms = np.einsum("ij,ij->i", shifted, shifted)
             np.sqrt(norms, out=norms)
             shifted /= norms[:, None]
-        shifted.flags.writeable = False
-        point = np.array((px, py, pz))
-        point.flags.writeable = False
+        shifted.setflags(write=False)  # half the cost of `flags.writeable = False`
+        point = np.frombuffer(_PACK_POINT(px, py, pz))  # read-only by construction, for less than np.array
         out = object.__new__(WCM)
-        out.__dict__.update(W=shifted, point=point, n_equalities=self.n_equalities, lineality=self.lineality,
-                            force_cone=self.force_cone)
+        out.__dict__.update(W=shifted, point=point, n_equalities=n_eq, lineality=self.lineality, force_cone=self.force_cone)
         return out
 
     def _refuse_shift(self, d: np.ndarray) -> None:
