@@ -120,3 +120,18 @@ def test_dependent_binding_rows_that_ask_two_values_are_refused():
     rows = _binding(exact)
     both = ActiveRows(rows.wcm, np.append(rows.lower, 6), np.append(rows.upper, 6))
     assert kkt.certify(both, *data) is None
+
+
+def test_the_kernel_is_warmed_on_a_problem_with_a_known_answer_and_takes_any_layout():
+    kkt = ActiveRowsKKT(3)
+    assert kkt.warm_up_error < 1e-12
+    rng = np.random.default_rng(7)
+    M = rng.normal(size=(5, 3))
+    H, g = M.T @ M + np.eye(3), rng.normal(size=3)
+    A = np.asfortranarray(rng.normal(size=(1, 3)))  # column-major, as a transpose is
+    W = np.zeros((0, 6))
+    found = kkt.certify(ActiveRows.none(), np.asfortranarray(H), g, A, np.zeros(1), W, np.zeros((6, 3)), np.zeros(6), 0.0,
+                        np.full(3, -1e3), np.full(3, 1e3))
+    K = np.block([[H, A.T], [A, np.zeros((1, 1))]])
+    expected = np.linalg.solve(K, np.concatenate([-g, [0.0]]))
+    assert found is not None and np.allclose(found.x, expected[:3], rtol=0.0, atol=1e-12)

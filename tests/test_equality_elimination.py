@@ -101,7 +101,7 @@ def test_the_warm_up_calls_every_routine_of_a_tick_and_gets_their_answers():
     from mcwcm.controllers.solvers.warm_up import warm_up
 
     errors = warm_up()
-    assert set(errors) == {"qr", "dsysv", "proxsuite"}
-    assert errors["qr"] < 1e-12 and errors["dsysv"] < 1e-12
+    assert set(errors) == {"qr", "proxsuite"}
+    assert errors["qr"] < 1e-12
     assert errors["proxsuite"] < 1e-5  # proxsuite's tolerance, 1e-6 on its scaled problem
     assert warm_up() is errors  # once per process

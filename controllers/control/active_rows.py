@@ -10,6 +10,7 @@ first: one KKT solve and these checks certify it, or send the tick to proxsuite.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -123,10 +124,16 @@ class CertifiedOptimum:
 
 
 class ActiveRowsKKT:
-    """`certify` for one robot (the KKT assembly, solve and checks compiled: `_certify`)."""
+    """`certify` for one robot (the KKT assembly, solve and checks compiled: `_certify`).
+
+    Made, it certifies a two-variable problem once (`warm_up_error`): the kernel's first call in a
+    process binds its LAPACK routine (half a millisecond), which a controller's first tick should
+    not pay.
+    """
 
     def __init__(self, nv: int) -> None:
         self.nv = nv
+        self.warm_up_error = _warm_up()
 
     def certify(self, rows: ActiveRows, H, g, A, b, W, TA, Td, margin: float, lo, hi) -> CertifiedOptimum | None:
         """The optimum if `rows` are the binding ones, else None (see the module docstring).
@@ -144,8 +151,10 @@ class ActiveRowsKKT:
             lo: The lower bounds on q̈, Shape (nv,).
             hi: The upper bounds, Shape (nv,).
         """
+        C = np.ascontiguousarray  # the kernel's layout (a tick's matrices already are: no copy)
         try:
-            held, s, values = _certify(H, g, A, b, W, TA, Td, float(margin), lo, hi, rows.wcm, rows.lower, rows.upper)
+            held, s, values = _certify(C(H), C(g), C(A), C(b), C(W), C(TA), C(Td), float(margin), C(lo), C(hi), rows.wcm,
+                                       rows.lower, rows.upper)
         except np.linalg.LinAlgError:  # exactly singular: dependent rows in the guess
             return None
         if not held:
@@ -205,3 +214,12 @@ def _certify(H, g, A, b, W, TA, Td, margin, lo, hi, wcm, lower, upper):
         if values[i] < margin - PRIMAL_TOL:
             return False, s, values
     return True, s, values
+
+
+@functools.cache
+def _warm_up() -> float:
+    """`_certify` on min ½|x|² + (1, -1)·x in a box of ±5 (x = (-1, 1), no row binding): its error."""
+    none = np.zeros(0, dtype=np.int64)
+    held, s, _ = _certify(np.eye(2), np.array([1.0, -1.0]), np.zeros((0, 2)), np.zeros(0), np.zeros((0, 6)), np.zeros((6, 2)),
+                          np.zeros(6), 0.0, np.full(2, -5.0), np.full(2, 5.0), none, none, none)
+    return float(np.abs(s - [-1.0, 1.0]).max()) if held else np.inf

@@ -35,9 +35,6 @@ def warm_up() -> dict:
     y, _ = lapack.dtrtrs(np.array(qr[:1, :1], order="F"), b, trans=1)
     lapack.dorgqr(q[:, :3], tau, lwork=192, overwrite_a=1)
     errors["qr"] = float(abs(A @ (q[:, :1] @ y) - b).max())  # the particular answer meets A x = b
-    K = np.array([[2.0, 1.0], [1.0, 0.0]])  # a KKT matrix: symmetric, indefinite
-    _, _, s, _ = lapack.dsysv(K, np.array([1.0, 2.0]), lwork=128)
-    errors["dsysv"] = float(abs(K @ s - [1.0, 2.0]).max())
     box = Problem(np.eye(3), np.array([-2.0, 0.5, 0.0]), C=np.ones((1, 3)), lower=np.array([-1.0]), upper=np.array([1.0]),
                   l_box=np.zeros(3), u_box=np.ones(3))
     exact = active_set_solve(box)
