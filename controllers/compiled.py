@@ -9,9 +9,10 @@ feedback) in one call each.
 Each kernel is compiled for the argument types it is declared with, when its module is first
 imported, and cached next to its source: a process after the first loads it in milliseconds, and
 no tick ever compiles (a first call with other types raises TypeError rather than stopping the
-robot for a compilation). Matrices are C-contiguous float64 (the callers make them so); vectors
-and vectors are C-contiguous float64 (the callers make them so: a slice of a vector is one); inputs
-are declared read-only, which also accepts writable arrays.
+robot for a compilation). Matrices and vectors are C-contiguous float64 (the callers make them so:
+a contiguous slice of a vector is one), except `ANY_MATRIX` for small blocks that are views (a
+frame's rotation in its placement); inputs are declared read-only, which also accepts writable
+arrays.
 """
 
 from __future__ import annotations
@@ -26,6 +27,10 @@ VECTOR = types.Array(FLOAT, 1, "C", readonly=True)
 OUT_VECTOR = types.Array(FLOAT, 1, "C")
 MATRIX = types.Array(FLOAT, 2, "C", readonly=True)
 INDICES = types.Array(INT, 1, "C", readonly=True)
+#: A matrix of any strides (a view), for small blocks where a copy would cost more than the strides.
+ANY_MATRIX = types.Array(FLOAT, 2, "A", readonly=True)
+#: A vector of any stride (a column of a placement's matrix).
+ANY_VECTOR = types.Array(FLOAT, 1, "A", readonly=True)
 
 
 def kernel(*argument_types):

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from conftest import assert_close
 
+from mcwcm.controllers.control.dynamics_terms import DynamicsTerms
 from mcwcm.controllers.control.acceleration_problem import cost_and_constraints
 from mcwcm.controllers.control.motion_reference import FrameReference
 from mcwcm.controllers.control.tasks import (
@@ -40,7 +41,7 @@ def _terms(rng, **changes):
               "placements": {"hand": (np.eye(3), np.array([0.5, 0.2, 1.0]))}, "base_rotation": np.eye(3),
               "base_angular_velocity": np.zeros(3)}
     fields.update(changes)
-    return SimpleNamespace(**fields)
+    return DynamicsTerms(**fields)
 
 
 def _still(position=None, rotation=None):

@@ -40,10 +40,9 @@ def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits:
     """
     nv = terms.v.shape[0]
     # held still: J q̈ + J̇ v = 0 (J: the contacts' Jacobians stacked), or toward their anchors
-    J = np.concatenate([terms.jacobians[s] for s in contacts]) if contacts else np.zeros((0, nv))
-    drift = np.concatenate([terms.drifts[s] for s in contacts]) if contacts else np.zeros(0)
+    J, drift = terms.rows_of(contacts)
     if any(contact_gains) and contacts:
-        drift -= np.concatenate([contact_acceleration(terms, s, ref.anchors.get(s), contact_gains) for s in contacts])
+        drift = drift - np.concatenate([contact_acceleration(terms, s, ref.anchors.get(s), contact_gains) for s in contacts])
     strict_A, strict_b = [], []
     # Σ w |A q̈ - b|² as ½ q̈ᵀ H q̈ + gᵀ q̈ (up to 2): the blocks on all of q̈ stacked into one D, d
     # with a weight per row (H = Dᵀ diag(w) D, g = -Dᵀ diag(w) d, `_normal_equations`); the
@@ -122,8 +121,8 @@ def fallback_acceleration(terms, contacts) -> np.ndarray:
     target = -FALLBACK_DAMPING * terms.v
     if not contacts:
         return target
-    J = np.vstack([terms.jacobians[s] for s in contacts])
-    r = -np.concatenate([terms.drifts[s] for s in contacts]) - J @ target
+    J, drift = terms.rows_of(contacts)
+    r = -drift - J @ target
     if not (np.all(np.isfinite(J)) and np.all(np.isfinite(r))):  # a state gone bad: brake only
         return np.nan_to_num(target)
     # the nearest point of the affine set {J q̈ = -drift}: target + J⁺ r (J may be rank-deficient)

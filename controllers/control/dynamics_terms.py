@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..compiled import VECTOR, kernel
+
 
 @dataclass(frozen=True, eq=False)
 class DynamicsTerms:
@@ -29,9 +31,10 @@ class DynamicsTerms:
         placements: Frame name -> (rotation (3, 3), position (3,)).
         base_rotation: Shape (3, 3): the free-flyer's orientation.
         base_angular_velocity: Shape (3,), rad/s, in the base frame (v[3:6]).
-        world_jacobians: Frame name -> Shape (6, nv), in Pinocchio's WORLD convention (the velocity
-            of the body's point at the world origin, and ω): its transpose takes a wrench about
-            the world origin to generalized forces.
+        frames: The frames of `jacobians`, in the order they were asked for (None: unknown).
+        stacked_jacobians: Shape (6 n, nv): their Jacobians stacked in that order (each of
+            `jacobians` is a view of its block), or None.
+        stacked_drifts: Shape (6 n,): their drifts, likewise (`drifts` views it), or None.
     """
 
     q: np.ndarray
@@ -46,7 +49,23 @@ class DynamicsTerms:
     placements: dict
     base_rotation: np.ndarray
     base_angular_velocity: np.ndarray
-    world_jacobians: dict | None = None
+    frames: tuple | None = None
+    stacked_jacobians: np.ndarray | None = None
+    stacked_drifts: np.ndarray | None = None
+
+    def rows_of(self, names) -> tuple[np.ndarray, np.ndarray]:
+        """(J, drift) of these frames stacked, Shapes (6 n, nv) and (6 n,).
+
+        Views of this tick's stacks when the names are its first frames (a tick's contacts are:
+        `controller.phase_terms` asks for them first), copies otherwise.
+        """
+        names = tuple(names)
+        n = len(names)
+        if self.frames is not None and self.frames[:n] == names:
+            return self.stacked_jacobians[:6 * n], self.stacked_drifts[:6 * n]
+        if not n:
+            return np.zeros((0, self.v.shape[0])), np.zeros(0)
+        return np.concatenate([self.jacobians[s] for s in names]), np.concatenate([self.drifts[s] for s in names])
 
 
 def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms:
@@ -69,17 +88,37 @@ def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms
     momentum = A_g @ v
     drift_g = np.array(data.dAg) @ v
     com = np.array(data.com[0])
-    world, origin = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, pin.ReferenceFrame.WORLD
-    jacobians, drifts, placements, world_jacobians = {}, {}, {}, {}
-    for name in frames:
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    frames = tuple(frames)
+    J, drift = np.empty((6 * len(frames), model.nv)), np.empty(6 * len(frames))
+    jacobians, drifts, placements = {}, {}, {}
+    for i, name in enumerate(frames):
         fid = robot.frame_id(name)
         M = pin.updateFramePlacement(model, data, fid).homogeneous  # a fresh array: its views are this tick's own
-        jacobians[name] = pin.getFrameJacobian(model, data, fid, world)
-        drifts[name] = pin.getFrameClassicalAcceleration(model, data, fid, world).vector
-        placements[name] = (M[:3, :3], M[:3, 3])
-        world_jacobians[name] = pin.getFrameJacobian(model, data, fid, origin)
+        rows = slice(6 * i, 6 * i + 6)
+        J[rows] = pin.getFrameJacobian(model, data, fid, world)
+        drift[rows] = pin.getFrameClassicalAcceleration(model, data, fid, world).vector
+        jacobians[name], drifts[name], placements[name] = J[rows], drift[rows], (M[:3, :3], M[:3, 3])
     return DynamicsTerms(q, v, com, momentum[:3] / robot.mass, momentum, A_g, drift_g, jacobians, drifts, placements,
-                         data.oMi[1].rotation.copy(), np.array(v[3:6]), world_jacobians)
+                         quaternion_rotation(q[3:7]), v[3:6].copy(), frames, J, drift)
+
+
+@kernel(VECTOR)
+def quaternion_rotation(xyzw):
+    """The rotation matrix, Shape (3, 3), of a unit quaternion (x, y, z, w): Pinocchio's free-flyer q[3:7].
+
+    The same products as Eigen's (what Pinocchio's forward kinematics gives the base), in one call.
+    """
+    x, y, z, w = xyzw[0], xyzw[1], xyzw[2], xyzw[3]
+    tx, ty, tz = 2.0 * x, 2.0 * y, 2.0 * z
+    twx, twy, twz = tx * w, ty * w, tz * w
+    txx, txy, txz = tx * x, ty * x, tz * x
+    tyy, tyz, tzz = ty * y, tz * y, tz * z
+    R = np.empty((3, 3))
+    R[0, 0], R[0, 1], R[0, 2] = 1.0 - (tyy + tzz), txy - twz, txz + twy
+    R[1, 0], R[1, 1], R[1, 2] = txy + twz, 1.0 - (txx + tzz), tyz - twx
+    R[2, 0], R[2, 1], R[2, 2] = txz - twy, tyz + twx, 1.0 - (txx + tyy)
+    return R
 
 
 @functools.cache

@@ -15,6 +15,8 @@ from mcwcm.exceptions import InvalidContact
 from mcwcm.linalg import skew
 from mcwcm.robots.configuration import joint_effort_limits, joint_rows
 
+from ..compiled import MATRIX, VECTOR, kernel
+
 
 def torque_limits(robot) -> np.ndarray:
     """Shape (nv - 6,): each actuated joint's effort limit from the URDF, N m (or N)."""
@@ -122,13 +124,30 @@ def inverse_dynamics(robot, terms, qdd: np.ndarray, points: ContactPoints, force
     """Generalized forces, Shape (nv,): RNEA(q, v, q̈) less the contact forces' share.
 
     The fast form of `joint_torques` for a control tick: each surface's forces (Shape (n, 3),
-    world frame, in `points`' order) are summed into one wrench about the world origin,
-    [Σ f; Σ p x f], which the transpose of its WORLD Jacobian (`DynamicsTerms.world_jacobians`)
-    maps to joint space.
+    world frame, in `points`' order) are summed into one wrench [Σ f; Σ (p - o) x f] about its
+    frame's origin o, which the transpose of its Jacobian (`DynamicsTerms.jacobians`, whose
+    linear rows are o's velocity) maps to joint space.
     """
     import pinocchio as pin
 
     tau = np.array(pin.rnea(robot.model, robot.data, terms.q, terms.v, qdd))
-    J = np.concatenate([terms.world_jacobians[s] for s in points.surfaces])
-    tau -= J.T @ (points.wrench_map @ np.ravel(forces))
+    J, _ = terms.rows_of(points.surfaces)
+    origins = np.concatenate([terms.placements[s][1] for s in points.surfaces])
+    tau -= _generalized_force(J, points.wrench_map @ np.ravel(forces), origins)
     return tau
+
+
+@kernel(MATRIX, VECTOR, VECTOR)
+def _generalized_force(J, wrenches, origins):
+    """Jᵀ w, Shape (nv,), for wrenches about the world origin, Shape (6 g,), moved to each frame's origin (3 g,).
+
+    J Shape (6 g, nv) stacks the frames' Jacobians; a wrench [F; M] about the world origin is
+    [F; M - o x F] about o.
+    """
+    w = wrenches.copy()
+    for i in range(origins.shape[0] // 3):
+        o, F = origins[3 * i:3 * i + 3], wrenches[6 * i:6 * i + 3]
+        w[6 * i + 3] -= o[1] * F[2] - o[2] * F[1]
+        w[6 * i + 4] -= o[2] * F[0] - o[0] * F[2]
+        w[6 * i + 5] -= o[0] * F[1] - o[1] * F[0]
+    return J.T @ w

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from .feedback import pd_acceleration, rotation_error
+from .feedback import frame_feedback
 from .task import TaskRows
 
 
@@ -35,7 +33,6 @@ class SwingTask:
         for name, fr in ref.swings.items():
             R, p = terms.placements[name]
             J = terms.jacobians[name]
-            error = np.concatenate([fr.position - p, rotation_error(R, fr.rotation)])  # [linear; angular]
-            b = pd_acceleration(fr.acceleration, error, fr.velocity, J @ terms.v, kp, kd)
-            out.append(TaskRows(every, J, b - terms.drifts[name]))
+            out.append(TaskRows(every, J, frame_feedback(R, p, fr.rotation, fr.position, fr.velocity, fr.acceleration, J,
+                                                         terms.v, terms.drifts[name], kp, kd)))
         return tuple(out)
