@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from conftest import assert_close
 
-from mcwcm.controllers.control.dynamics_terms import DynamicsTerms
 from mcwcm.controllers.control.acceleration_problem import cost_and_constraints
+from mcwcm.controllers.control.dynamics_terms import DynamicsTerms
 from mcwcm.controllers.control.motion_reference import FrameReference
 from mcwcm.controllers.control.tasks import (
     TASKS,
