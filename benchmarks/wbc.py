@@ -1,7 +1,8 @@
 """Benchmark the whole-body controllers: the WCM QP, the force-variable QP, and TSID itself.
 
 Each scenario is planned once; then each controller runs the same plan in closed loop (1 kHz,
-Pinocchio constraint dynamics), `--runs` times. Per controller: the tick's median and 90th
+Pinocchio constraint dynamics), `--runs` times, the controllers in turn within each round (a
+machine's slow minutes then fall on all of them, not on one). Per controller: the tick's median and 90th
 percentile, its parts, the CoM tracking error, the worst contact-cone margin, and the largest
 distance between its CoM path and the WCM controller's. Then the force-variable controller with
 torque limits: how far it gets, and its largest torque ratio.
@@ -84,14 +85,14 @@ def bench(robot: str, name: str, runs: int, limits: bool, with_tsid: bool) -> di
     plan = prepared.plan
     out = {"robot": robot, "scenario": short_name(name), "source": name, "phases": len(prepared.problem.phases),
            "mass_kg": prepared.problem.robot.mass, "duration_s": float(plan.durations.sum())}
-    motions = {}
-    for label, controller in CONTROLLERS.items():
-        if isinstance(controller, TSIDPeer) and not with_tsid:
-            continue
-        experiment = dataclasses.replace(base, controller=controller)
-        done = [experiment.run(prepared).run for _ in range(runs)]
-        out[label] = _summary(done)
-        motions[label] = done[0]
+    chosen = {label: dataclasses.replace(base, controller=controller) for label, controller in CONTROLLERS.items()
+              if with_tsid or not isinstance(controller, TSIDPeer)}
+    done: dict = {label: [] for label in chosen}
+    for _ in range(runs):  # interleaved, so that a slow spell of the machine falls on every controller alike
+        for label, experiment in chosen.items():
+            done[label].append(experiment.run(prepared).run)
+    motions = {label: runs_[0] for label, runs_ in done.items()}
+    out.update({label: _summary(runs_) for label, runs_ in done.items()})
     if with_tsid:
         out["tsid"]["version"] = motions["tsid"].controller.version
     w, f = out["wcm"], out["forces"]

@@ -54,8 +54,20 @@ def log3(E):
 
 @kernel(ANY_MATRIX, ANY_MATRIX)
 def rotation_error(R, R_ref):
-    """R log₃(Rᵀ R*), Shape (3,), rad, world axes: the turn that takes a frame at R (Shape (3, 3)) to R*."""
-    return R @ log3(R.T @ R_ref)
+    """R log₃(Rᵀ R*), Shape (3,), rad, world axes: the turn that takes a frame at R (Shape (3, 3)) to R*.
+
+    The 3 x 3 products are written out: R is a view of a placement (any strides), where `@` would
+    take numba's slower general path.
+    """
+    E = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            E[i, j] = R[0, i] * R_ref[0, j] + R[1, i] * R_ref[1, j] + R[2, i] * R_ref[2, j]
+    w = log3(E)
+    out = np.empty(3)
+    for i in range(3):
+        out[i] = R[i, 0] * w[0] + R[i, 1] * w[1] + R[i, 2] * w[2]
+    return out
 
 
 @kernel(ANY_MATRIX, ANY_VECTOR, ANY_MATRIX, VECTOR, VECTOR, VECTOR, MATRIX, VECTOR, VECTOR, FLOAT, FLOAT)
