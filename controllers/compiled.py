@@ -17,6 +17,10 @@ arrays.
 
 from __future__ import annotations
 
+import functools
+import os
+import sys
+
 import numba
 from numba import types
 
@@ -36,6 +40,35 @@ ANY_VECTOR = types.Array(FLOAT, 1, "A", readonly=True)
 def kernel(*argument_types):
     """numba.njit for these argument types, the return type inferred: nopython, cached, no fastmath.
 
-    Without fastmath the kernels' floating-point results are IEEE's, as numpy's are.
+    Without fastmath the kernels' floating-point results are IEEE's, as numpy's are. As with
+    numba.njit(signatures): compiled (or loaded from the cache) now, and a call with other types
+    raises TypeError. A process that finds a kernel not yet cached says once, on stderr, that it
+    compiles them (`COMPILING`): a first run's pause then has a reason.
     """
-    return numba.njit(argument_types, cache=True, nogil=True)
+
+    def compiled(function):
+        dispatcher = numba.njit(cache=True, nogil=True)(function)
+        if not _in_cache(dispatcher):
+            _announce()
+        dispatcher.compile(argument_types)
+        dispatcher.disable_compile()
+        return dispatcher
+
+    return compiled
+
+
+#: What a process says before it compiles the kernels (once per installation, or after a change).
+COMPILING = "mcwcm: compiling the control tick's kernels with numba (once per installation; about half a minute)"
+
+
+def _in_cache(dispatcher) -> bool:
+    """Whether numba has an index for this kernel on disk (numba's own layout; True when it cannot tell)."""
+    try:
+        return os.path.exists(dispatcher._cache._cache_file._index_path)
+    except AttributeError:  # pragma: no cover - another numba's private layout: say nothing
+        return True
+
+
+@functools.cache
+def _announce() -> None:
+    print(COMPILING, file=sys.stderr, flush=True)
