@@ -21,6 +21,8 @@ import numpy as np
 from mcwcm.exceptions import McwcmError
 from mcwcm.robots.configuration import joint_positions
 
+from .dynamics_terms import quaternion_rotation
+
 #: Peak lift of a swing along the normals it leaves and meets, metres: clears the wall-top edge
 #: and the incline's lip with a margin for tracking error.
 SWING_HEIGHT = 0.05
@@ -175,9 +177,7 @@ class MotionReference:
 
 def base_rotation(q: np.ndarray) -> np.ndarray:
     """The free-flyer's rotation, Shape (3, 3), from q (Pinocchio's quaternion x y z w at q[3:7])."""
-    import pinocchio as pin
-
-    return pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
+    return quaternion_rotation(np.ascontiguousarray(q[3:7], dtype=np.float64))
 
 
 def _slerp(pin, R0, w, axis, sig, dsig, ddsig) -> FrameReference:

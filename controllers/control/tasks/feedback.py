@@ -81,4 +81,4 @@ def frame_feedback(R, p, R_ref, p_ref, velocity, acceleration, J, v, drift, kp, 
     error = np.empty(6)
     error[:3] = p_ref - p
     error[3:] = rotation_error(R, R_ref)
-    return acceleration + kp * error + kd * (velocity - J @ v) - drift
+    return pd_acceleration(acceleration, error, velocity, J @ v, kp, kd) - drift
