@@ -7,6 +7,7 @@ is the feedback law computed by hand, independent of Pinocchio's kinematics.
 
 from __future__ import annotations
 
+import dataclasses
 from types import SimpleNamespace
 
 import numpy as np
@@ -24,8 +25,10 @@ from mcwcm.controllers.control.tasks import (
     PostureTask,
     SwingTask,
     Task,
+    TaskRows,
     TaskSettings,
 )
+from mcwcm.controllers.control.tasks.task_cost import TaskCost
 from mcwcm.controllers.solvers.qp_solver import INFINITY
 from mcwcm.exceptions import InvalidArgument
 
@@ -216,3 +219,73 @@ def test_contact_feedback_pulls_a_contact_back_to_its_anchor():
     assert_close(b0[:6], -terms.drifts["hand"], what="J q̈ = -J̇ v")
     with pytest.raises(InvalidArgument, match="contact_gains Kp must be >= 0"):
         TaskSettings(contact_gains=(-1.0, 20.0))
+
+
+class _ElbowTask:
+    """A caller's task on two columns of q̈ (the `Task` Protocol, none of the built-in classes)."""
+
+    name, weight, strict = "elbow", 3.0, False
+
+    def rows(self, terms, ref):
+        return (TaskRows(slice(7, 9), np.array([[1.0, -1.0]]), np.array([0.5])),)
+
+
+def _random_tick(rng):
+    """Terms and a reference with every field the fixed tasks read away from zero, and a swing."""
+    import pinocchio as pin
+
+    terms = _terms(rng, com_velocity=rng.normal(size=3), momentum=rng.normal(size=6), base_rotation=pin.exp3(rng.normal(size=3)),
+                   base_angular_velocity=rng.normal(size=3))
+    base = FrameReference(pin.exp3(rng.normal(size=3)), np.zeros(3), rng.normal(size=6), rng.normal(size=6))
+    ref = _reference(com=rng.normal(size=3), com_velocity=rng.normal(size=3), com_acceleration=rng.normal(size=3),
+                     angular_momentum_rate=rng.normal(size=3), posture=rng.normal(size=NV - 6),
+                     posture_velocity=rng.normal(size=NV - 6), posture_acceleration=rng.normal(size=NV - 6), base=base,
+                     swings={"hand": FrameReference(pin.exp3(rng.normal(size=3)), rng.normal(size=3), rng.normal(size=6),
+                                                    rng.normal(size=6))})
+    return terms, ref
+
+
+@pytest.mark.parametrize("case", ["defaults", "random gains and weights", "a strict task", "a subset", "a caller's task"])
+def test_the_compiled_cost_is_the_sum_of_the_tasks_rows(case):
+    """`TaskCost` computes the fixed-shape tasks in one kernel: its H, g and strict rows are those of every task's rows."""
+    rng = np.random.default_rng(["defaults", "random gains and weights", "a strict task", "a subset", "a caller's task"].index(case))
+    settings = TaskSettings()
+    if case == "random gains and weights":
+        pair = lambda: (float(rng.uniform(1, 500)), float(rng.uniform(1, 50)))  # noqa: E731
+        settings = TaskSettings(com_gains=pair(), posture_gains=pair(), base_gains=pair(), swing_gains=pair(),
+                                angular_momentum_gain=float(rng.uniform(0, 20)),
+                                weights=tuple((t, float(rng.uniform(0, 100))) for t in TASKS), regularization=1e-3)
+    if case == "a strict task":
+        settings = TaskSettings(strict=("base",))
+    tasks = settings.tasks(MASS)
+    if case == "a subset":
+        tasks = tuple(t for t in tasks if t.name in ("com", "base", "swing"))
+    if case == "a caller's task":
+        tasks = (*tasks, _ElbowTask())
+    compiled, rows = TaskCost(tasks), TaskCost(tasks, compiled=False)
+    expected_rows = {"defaults": ("swing",), "random gains and weights": ("swing",), "a strict task": ("base", "swing"),
+                     "a subset": ("swing",), "a caller's task": ("swing", "elbow")}[case]
+    assert tuple(t.name for t in compiled.rows_tasks) == expected_rows
+    assert rows.rows_tasks == tasks
+    for _ in range(20):
+        terms, ref = _random_tick(rng)
+        H, g, strict_A, strict_b = compiled(terms, ref, settings.regularization)
+        H0, g0, strict_A0, strict_b0 = rows(terms, ref, settings.regularization)
+        assert_close(H, H0, rtol=1e-13, atol=1e-13 * np.abs(H0).max(), what="H")
+        assert_close(g, g0, rtol=1e-13, atol=1e-13 * np.abs(g0).max(), what="g")
+        assert len(strict_A) == len(strict_A0) == (case == "a strict task")
+        for a, a0, b, b0 in zip(strict_A, strict_A0, strict_b, strict_b0, strict=True):
+            assert_close(a, a0, what="strict rows")
+            assert_close(b, b0, rtol=1e-13, atol=1e-13, what="strict right-hand side")
+
+
+def test_the_compiled_cost_takes_arrays_of_any_layout():
+    """A caller's terms in column-major order (the kernel's types are row-major): the rows' sum, not a TypeError."""
+    rng = np.random.default_rng(9)
+    terms, ref = _random_tick(rng)
+    tasks = TaskSettings().tasks(MASS)
+    H0, g0, *_ = TaskCost(tasks, compiled=False)(terms, ref, 1e-6)
+    terms = dataclasses.replace(terms, centroidal_map=np.asfortranarray(terms.centroidal_map), base_rotation=terms.base_rotation.T.copy().T)
+    H, g, *_ = TaskCost(tasks)(terms, ref, 1e-6)
+    assert_close(H, H0, rtol=1e-13, atol=1e-13 * np.abs(H0).max(), what="H")
+    assert_close(g, g0, rtol=1e-13, atol=1e-13 * np.abs(g0).max(), what="g")

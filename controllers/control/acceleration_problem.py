@@ -12,20 +12,21 @@ import numpy as np
 from mcwcm.robots.configuration import BASE_NV
 from mcwcm.wcm import GRAVITY
 
-from ..compiled import MATRIX, OUT_VECTOR, VECTOR, kernel
 from ..solvers.problem import INFINITY
 from .limits import JointLimits
 from .motion_reference import FrameReference
 from .tasks import Task
 from .tasks.orientation_feedback import orientation_feedback
+from .tasks.task_cost import TaskCost
 
 
-def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits: JointLimits, terms, contacts, ref,
+def cost_and_constraints(tasks: tuple[Task, ...] | TaskCost, regularization: float, limits: JointLimits, terms, contacts, ref,
                          dt: float, contact_gains: tuple[float, float] = (0.0, 0.0)):
     """The parts both controllers share, for q̈ alone.
 
     Args:
-        tasks: The QP's tasks (`TaskSettings.tasks`), summed in this order.
+        tasks: The QP's tasks (`TaskSettings.tasks`), summed in this order, or their `TaskCost`
+            (made once by a controller: the tasks' split between the kernel and their rows).
         regularization: ε, the weight of |q̈|².
         limits: The joints' bounds.
         terms: This tick's `DynamicsTerms`.
@@ -43,36 +44,7 @@ def cost_and_constraints(tasks: tuple[Task, ...], regularization: float, limits:
     J, drift = terms.rows_of(contacts)
     if any(contact_gains) and contacts:
         drift = drift - np.concatenate([contact_acceleration(terms, s, ref.anchors.get(s), contact_gains) for s in contacts])
-    strict_A, strict_b = [], []
-    # Σ w |A q̈ - b|² as ½ q̈ᵀ H q̈ + gᵀ q̈ (up to 2): the blocks on all of q̈ stacked into one D, d
-    # with a weight per row (H = Dᵀ diag(w) D, g = -Dᵀ diag(w) d, `_normal_equations`); the
-    # identity blocks on H's diagonal
-    diagonal = np.full(nv, regularization)
-    g = np.zeros(nv)
-    dense_A, dense_b, row_weights, partial = [], [], [], []
-    for task in tasks:
-        w = task.weight
-        for block in task.rows(terms, ref):
-            if task.strict:
-                strict_A.append(block.matrix(nv))
-                strict_b.append(block.b)
-            elif block.A is None:  # the identity on its columns
-                diagonal[block.cols] += w
-                g[block.cols] -= w * block.b
-            elif block.cols.start == 0 and block.cols.stop == nv:
-                dense_A.append(block.A)
-                dense_b.append(block.b)
-                row_weights += [w] * block.b.shape[0]
-            else:
-                partial.append((w, block))
-    if dense_A:
-        H = _normal_equations(np.concatenate(dense_A), np.concatenate(dense_b), np.array(row_weights), diagonal, g)
-    else:
-        H = np.diag(diagonal)
-    for w, block in partial:
-        c = block.cols
-        H[c, c] += w * (block.A.T @ block.A)
-        g[c] -= w * (block.A.T @ block.b)
+    H, g, strict_A, strict_b = (tasks if isinstance(tasks, TaskCost) else TaskCost(tasks))(terms, ref, regularization)
     lower, upper = np.empty(nv), np.empty(nv)
     lower[:BASE_NV], upper[:BASE_NV] = -INFINITY, INFINITY  # the free-flyer: unbounded
     lower[BASE_NV:], upper[BASE_NV:] = limits.acceleration_bounds(terms.q, terms.v, dt)
@@ -127,16 +99,3 @@ def fallback_acceleration(terms, contacts) -> np.ndarray:
         return np.nan_to_num(target)
     # the nearest point of the affine set {J q̈ = -drift}: target + J⁺ r (J may be rank-deficient)
     return target + np.linalg.lstsq(J, r, rcond=None)[0]
-
-
-@kernel(MATRIX, VECTOR, VECTOR, VECTOR, OUT_VECTOR)
-def _normal_equations(D, d, w, diagonal, g):
-    """H = Dᵀ diag(w) D + diag(diagonal), Shape (nv, nv); g -= Dᵀ diag(w) d in place (D Shape (r, nv))."""
-    WD = np.empty_like(D)
-    for i in range(D.shape[0]):
-        WD[i] = D[i] * w[i]
-    H = D.T @ WD
-    for i in range(H.shape[0]):
-        H[i, i] += diagonal[i]
-    g -= WD.T @ d
-    return H

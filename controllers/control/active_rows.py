@@ -169,35 +169,66 @@ class ActiveRowsKKT:
 def _certify(H, g, A, b, W, TA, Td, margin, lo, hi, wcm, lower, upper):
     """(held, s = [x; y; z], values = W (TA x + Td)) for the guess (wcm, lower, upper): `certify`'s arithmetic.
 
-    K = [H Eᵀ; E 0], E = [A; W_a TA; unit rows of the bound joints]; rhs = [-g; b; bounds]. held
-    is False when the solve's residual shows a singular K, a multiplier pushes the wrong way, or
-    a row or bound is not met.
+    The KKT system is K = [H Eᵀ; E 0], E = [A; W_a TA; unit rows of the bound joints], rhs = [-g;
+    b; bounds]. A bound joint's q̈ is its bound, so it is solved with those joints' columns moved
+    to the right-hand side (a system smaller by two rows and columns per bound joint: an LU's cost
+    grows with the cube), and each bound joint's multiplier is what its row of H x + g + Eᵀ μ = 0
+    leaves. held is False when a joint is bound twice, the solve's residual shows a singular
+    system, a multiplier pushes the wrong way, or a row or bound is not met.
     """
     n, e = H.shape[0], A.shape[0]
     a, nl, nu = wcm.shape[0], lower.shape[0], upper.shape[0]
     m = e + a + nl + nu
-    K = np.zeros((n + m, n + m))
-    rhs = np.empty(n + m)
-    K[:n, :n] = H
-    rhs[:n] = -g
-    K[n:n + e, :n] = A
-    rhs[n:n + e] = b
+    s = np.zeros(n + m)
+    values = np.empty(0)
+    x = s[:n]
+    bound = np.zeros(n, dtype=np.bool_)
+    for i in range(nl):
+        bound[lower[i]] = True
+        x[lower[i]] = lo[lower[i]]
+    for i in range(nu):
+        if bound[upper[i]]:  # a joint at both bounds, or twice at one: dependent rows
+            return False, s, values
+        bound[upper[i]] = True
+        x[upper[i]] = hi[upper[i]]
+    free = np.flatnonzero(~bound)
+    if free.shape[0] != n - nl - nu:  # a joint twice at its lower bound
+        return False, s, values
+    nf, ne = free.shape[0], e + a
+    E = np.empty((ne, n))  # the equalities' rows on all of q̈: A, then the binding WCM rows
+    E[:e] = A
+    rhs_e = np.empty(ne)
+    rhs_e[:e] = b
     for i in range(a):
         row = W[wcm[i]]
-        K[n + e + i, :n] = row @ TA
-        rhs[n + e + i] = margin - row @ Td
-    for i in range(nl):
-        K[n + e + a + i, lower[i]] = 1.0
-        rhs[n + e + a + i] = lo[lower[i]]
-    for i in range(nu):
-        K[n + e + a + nl + i, upper[i]] = 1.0
-        rhs[n + e + a + nl + i] = hi[upper[i]]
-    K[:n, n:] = K[n:, :n].T
-    s = np.linalg.solve(K, rhs)
-    values = np.empty(0)
-    r = K @ s - rhs
+        E[e + i] = row @ TA
+        rhs_e[e + i] = margin - row @ Td
+    Hx = H @ x  # the bound joints' share (x is zero on the free ones)
+    rhs_e -= E @ x
+    K = np.zeros((nf + ne, nf + ne))
+    rhs = np.empty(nf + ne)
+    for i in range(nf):
+        fi = free[i]
+        for j in range(nf):
+            K[i, j] = H[fi, free[j]]
+        rhs[i] = -g[fi] - Hx[fi]
+        for j in range(ne):
+            K[i, nf + j] = E[j, fi]
+            K[nf + j, i] = E[j, fi]
+    rhs[nf:] = rhs_e
+    reduced = np.linalg.solve(K, rhs)
+    r = K @ reduced - rhs
     if not np.abs(r).max() <= RESIDUAL_RTOL * (1.0 + np.abs(rhs).max()):  # singular: what rounding made of it (NaN fails too)
         return False, s, values
+    for i in range(nf):
+        x[free[i]] = reduced[i]
+    s[n:n + ne] = reduced[nf:]
+    # the bound joints' multipliers: H x + g + Eᵀ μ_E + z = 0 on their rows
+    stationarity = H @ x + g + E.T @ reduced[nf:]
+    for i in range(nl):
+        s[n + ne + i] = -stationarity[lower[i]]
+    for i in range(nu):
+        s[n + ne + nl + i] = -stationarity[upper[i]]
     z = s[n + e:]  # the binding rows' multipliers: WCM rows and lower joints <= 0, upper joints >= 0
     for i in range(a + nl):
         if z[i] > DUAL_TOL:
@@ -205,7 +236,6 @@ def _certify(H, g, A, b, W, TA, Td, margin, lo, hi, wcm, lower, upper):
     for i in range(a + nl, a + nl + nu):
         if z[i] < -DUAL_TOL:
             return False, s, values
-    x = s[:n]
     for i in range(n):
         if x[i] - lo[i] < -PRIMAL_TOL or hi[i] - x[i] < -PRIMAL_TOL:
             return False, s, values

@@ -34,6 +34,7 @@ from .limits import JointLimits
 from .limits.elastic_bounds import ElasticQP
 from .qp_step import QPStep
 from .tasks import TaskSettings
+from .tasks.task_cost import TaskCost
 from .torques import ContactPoints, point_jacobians
 from .torques import torque_limits as effort_limits
 
@@ -58,6 +59,7 @@ class ForceQP:
         self.robot, self.contact_sets = robot, list(contact_sets)
         self.settings = settings or TaskSettings()
         self.tasks = self.settings.tasks(robot.mass)
+        self._cost = TaskCost(self.tasks)  # the fixed-shape tasks in one kernel, the rest from their rows
         self.dt, self.torque_limits = dt, torque_limits
         self.weight = robot.weight
         self._points = [ContactPoints(cs) for cs in self.contact_sets]
@@ -79,7 +81,7 @@ class ForceQP:
         h = np.asarray(pin.nonLinearEffects(model, data, terms.q, terms.v))
         Jc = point_jacobians(terms, self._points[ref.phase])  # Shape (3n, nv)
         nv, nf = terms.v.shape[0], Jc.shape[0]
-        Hq, gq, Aq, bq, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
+        Hq, gq, Aq, bq, lo, hi = cost_and_constraints(self._cost, self.settings.regularization, self.limits, terms, ref.contacts,
                                                   ref, self.dt, self.settings.contact_gains)
         JcT = self.weight * Jc.T  # generalized force per unit of φ
         faces = self._faces[ref.phase]

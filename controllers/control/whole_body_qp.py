@@ -46,6 +46,7 @@ from .limits import JointLimits
 from .limits.elastic_bounds import ELASTIC, ElasticQP
 from .qp_step import QPStep
 from .tasks import TaskSettings
+from .tasks.task_cost import TaskCost
 
 #: Rows of the shifted WCM handed to proxsuite in a tick: those with the smallest values at the
 #: last tick's wrench. Solving with a subset of the rows is a relaxation, so an answer that meets
@@ -90,6 +91,7 @@ class WholeBodyQP:
         self.robot, self.wcms = robot, list(wcms)
         self.settings = settings or TaskSettings()
         self.tasks = self.settings.tasks(robot.mass)
+        self._cost = TaskCost(self.tasks)  # the fixed-shape tasks in one kernel, the rest from their rows
         self.dt, self.active_rows = dt, active_rows
         self.full_solves = 0
         self.timing: dict = {}
@@ -107,7 +109,7 @@ class WholeBodyQP:
     def solve(self, terms, ref) -> QPStep:
         """This tick's q̈ for the measured `terms` and the `Reference`."""
         t0 = time.perf_counter()
-        H, g, A, b, lo, hi = cost_and_constraints(self.tasks, self.settings.regularization, self.limits, terms, ref.contacts,
+        H, g, A, b, lo, hi = cost_and_constraints(self._cost, self.settings.regularization, self.limits, terms, ref.contacts,
                                                   ref, self.dt, self.settings.contact_gains)
         timing = self.timing = {"cost": time.perf_counter() - t0, "null_space": 0.0}
         wcm = self.wcms[ref.phase]

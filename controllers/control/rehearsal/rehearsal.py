@@ -44,6 +44,7 @@ from ..dynamics_terms import dynamics_terms
 from ..limits import BrakingLimits
 from ..motion_reference import FrameReference, MotionReference, Reference
 from ..tasks import TaskSettings
+from ..tasks.task_cost import TaskCost
 from .knot_postures import KnotPostures
 from .scene_clearance import SceneClearance
 from .swing_path import SwingPath
@@ -151,7 +152,7 @@ def rehearse(robot, scene, stances, plan, postures: KnotPostures, settings: Rehe
     guide = MotionReference(robot, stances, plan)  # the phases' contacts, swings and normals
     clearance = SceneClearance(robot, scene, cfg.clearance, cfg.band, cfg.clearance_gains)
     limits = BrakingLimits(robot, cfg.acceleration_limit)
-    tasks, landing_tasks = cfg.tasks().tasks(robot.mass), cfg.tasks(landing=True).tasks(robot.mass)
+    tasks, landing_tasks = TaskCost(cfg.tasks().tasks(robot.mass)), TaskCost(cfg.tasks(landing=True).tasks(robot.mass))
     carriers = {s: int(model.frames[robot.frame_id(s)].parentJoint) for s in robot.surfaces}
     starts = guide.starts
     n = round(guide.duration / cfg.dt)
