@@ -1,8 +1,10 @@
 """The compiled feedback and kinematics kernels against their definitions and Pinocchio.
 
 log₃ is checked against the rotation vector that made the rotation (exp₃ of a known θ a), where
-Pinocchio's own log₃ (through acos) loses up to 4e-11 near π; the base rotation against
-Pinocchio's forward kinematics bit for bit; the stacked frame rows against the per-frame ones.
+Pinocchio's own log₃ (through acos) loses up to 4e-11 near π; our exp₃ against Pinocchio's and
+against Rodrigues' formula in its series form at small angles; the base rotation against
+Pinocchio's forward kinematics bit for bit; the stacked frame rows, origins and centroidal terms
+against the per-frame and per-call ones.
 """
 
 from __future__ import annotations
@@ -14,7 +16,8 @@ import pinocchio as pin
 import pytest
 
 from mcwcm.controllers.control.dynamics_terms import dynamics_terms, quaternion_rotation
-from mcwcm.controllers.control.tasks.feedback import NEAR_PI_COS, frame_feedback, log3, rotation_error
+from mcwcm.controllers.control.rotations import NEAR_PI_COS, SMALL_ANGLE, exp3, log3
+from mcwcm.controllers.control.tasks.feedback import frame_feedback, rotation_error
 
 
 def _axis(rng) -> np.ndarray:
@@ -38,6 +41,25 @@ def test_log3_of_the_identity_and_of_half_turns():
     for a in np.eye(3):
         w = log3(pin.exp3(np.pi * a))  # ±π a: the same rotation
         np.testing.assert_allclose(np.abs(w), np.pi * a, atol=1e-15)
+
+
+@pytest.mark.parametrize("angles", ["uniform", "tiny", "around the series' switch", "near pi"])
+def test_exp3_is_pinocchios_to_rounding_and_a_rotation(angles):
+    rng = np.random.default_rng(6)
+    draw = {"uniform": lambda: rng.uniform(0.0, np.pi), "tiny": lambda: 10.0 ** rng.uniform(-16, -5),
+            "around the series' switch": lambda: SMALL_ANGLE * (1.0 + rng.uniform(-1e-3, 1e-3)),
+            "near pi": lambda: np.pi - 10.0 ** rng.uniform(-9, -1)}
+    for _ in range(2000):
+        w = draw[angles]() * _axis(rng)
+        R = exp3(w)
+        np.testing.assert_allclose(R, pin.exp3(w), rtol=0.0, atol=2e-15)
+        np.testing.assert_allclose(R @ R.T, np.eye(3), rtol=0.0, atol=4e-15)
+        assert np.linalg.det(R) > 0.0
+    w = np.array([3e-5, -2e-5, 1e-5])  # in the series branch: exp's own series to K⁵ (the rest is below 1e-28)
+    K = np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+    series = np.eye(3) + sum(np.linalg.matrix_power(K, n) / np.prod(np.arange(1.0, n + 1)) for n in range(1, 6))
+    np.testing.assert_allclose(exp3(w), series, rtol=0.0, atol=4e-16)
+    assert np.array_equal(exp3(np.zeros(3)), np.eye(3))
 
 
 def test_rotation_error_and_frame_feedback_are_their_formulas():
@@ -78,6 +100,15 @@ def test_base_rotation_is_pinocchios_bit_for_bit_and_frame_rows_stack_in_order()
             fid = robot.frame_id(name)
             np.testing.assert_array_equal(terms.jacobians[name],
                                           pin.getFrameJacobian(robot.model, robot.data, fid, pin.LOCAL_WORLD_ALIGNED))
+        Ag = pin.computeCentroidalMap(robot.model, robot.data, q)
+        np.testing.assert_array_equal(terms.centroidal_map, Ag)
+        np.testing.assert_allclose(terms.momentum, Ag @ v, rtol=1e-13, atol=1e-13)
+        pin.computeCentroidalMapTimeVariation(robot.model, robot.data, q, v)
+        np.testing.assert_allclose(terms.centroidal_drift, robot.data.dAg @ v, rtol=1e-13, atol=1e-12)
+        origins = terms.origins_of(frames[:2])
+        assert np.shares_memory(origins, terms.stacked_placements)
+        np.testing.assert_array_equal(origins, [terms.placements[s][1] for s in frames[:2]])
+        np.testing.assert_array_equal(terms.origins_of(frames[::-1]), [terms.placements[s][1] for s in frames[::-1]])
         J, drift = terms.rows_of(frames[:2])
         assert np.shares_memory(J, terms.stacked_jacobians)  # the leading frames: views
         np.testing.assert_array_equal(J, np.concatenate([terms.jacobians[s] for s in frames[:2]]))

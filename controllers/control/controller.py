@@ -24,7 +24,7 @@ from mcwcm.robots.configuration import joint_rows
 
 from ..planning.contact_model import WCM_ROWS, ContactModel
 from ..planning.receding_horizon import MPCOptions, mpc_for
-from .dynamics_terms import DynamicsTerms, dynamics_terms
+from .dynamics_terms import DynamicsTerms, all_finite, dynamics_terms
 from .force_distribution import ForceDistributor
 from .integral_action import IntegralAction
 from .model_qp import whole_body_qp
@@ -126,12 +126,12 @@ def phase_terms(robot, reference: MotionReference, t: float, q: np.ndarray, v: n
         InvalidConfiguration: q or v has the wrong shape or is not finite (a bad state gets an
             error, not a command computed from NaN).
     """
-    finite = bool(np.isfinite(q).all() and np.isfinite(v).all())
+    finite = all_finite(q, v) if q.dtype == v.dtype == np.float64 else bool(np.isfinite(q).all() and np.isfinite(v).all())
     if q.shape != (robot.nq,) or v.shape != (robot.nv,) or not finite:
         raise InvalidConfiguration(f"q and v must be finite arrays of shape ({robot.nq},) and ({robot.nv},), "
                                    f"got shapes {q.shape}, {v.shape}" + ("" if finite else " with non-finite entries"))
     k = reference.phase_at(t)
-    terms = dynamics_terms(robot, q, v, reference.contacts[k] + reference.swing_surfaces(k))
+    terms = dynamics_terms(robot, q, v, reference.tick_frames(k))
     if k != started:
         reference.start_phase(k, terms.placements)
     return k, terms

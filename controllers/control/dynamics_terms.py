@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..compiled import VECTOR, kernel
+from ..compiled import ANY_MATRIX, ANY_VECTOR, VECTOR, kernel
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,6 +35,8 @@ class DynamicsTerms:
         stacked_jacobians: Shape (6 n, nv): their Jacobians stacked in that order (each of
             `jacobians` is a view of its block), or None.
         stacked_drifts: Shape (6 n,): their drifts, likewise (`drifts` views it), or None.
+        stacked_placements: Shape (n, 4, 4): their homogeneous placements (`placements` views
+            it), or None.
     """
 
     q: np.ndarray
@@ -52,6 +54,7 @@ class DynamicsTerms:
     frames: tuple | None = None
     stacked_jacobians: np.ndarray | None = None
     stacked_drifts: np.ndarray | None = None
+    stacked_placements: np.ndarray | None = None
 
     def rows_of(self, names) -> tuple[np.ndarray, np.ndarray]:
         """(J, drift) of these frames stacked, Shapes (6 n, nv) and (6 n,).
@@ -66,6 +69,13 @@ class DynamicsTerms:
         if not n:
             return np.zeros((0, self.v.shape[0])), np.zeros(0)
         return np.concatenate([self.jacobians[s] for s in names]), np.concatenate([self.drifts[s] for s in names])
+
+    def origins_of(self, names) -> np.ndarray:
+        """These frames' origins, Shape (n, 3), world frame, m: a view when they are this tick's first frames."""
+        names = tuple(names)
+        if self.frames is not None and self.frames[:len(names)] == names:
+            return self.stacked_placements[:len(names), :3, 3]
+        return np.array([self.placements[s][1] for s in names], dtype=float).reshape(len(names), 3)
 
 
 def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms:
@@ -84,23 +94,44 @@ def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms
     # pass after it recomputes the placements and fills the joint Jacobians without touching data.a
     pin.forwardKinematics(model, data, q, v, _zero_acceleration(model.nv))
     pin.computeCentroidalMapTimeVariation(model, data, q, v)  # A_g, its derivative, h_g, the CoM, data.J
-    A_g = np.ascontiguousarray(data.Ag)  # a copy (Pinocchio's is column-major), in the kernels' layout
-    momentum = A_g @ v
-    drift_g = np.array(data.dAg) @ v
-    com = np.array(data.com[0])
+    A_g, momentum, drift_g, com = _centroidal(data.Ag, data.dAg, data.com[0], v)
     world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     frames = tuple(frames)
-    J, drift = np.empty((6 * len(frames), model.nv)), np.empty(6 * len(frames))
+    J, drift, placed = np.empty((6 * len(frames), model.nv)), np.empty(6 * len(frames)), np.empty((len(frames), 4, 4))
     jacobians, drifts, placements = {}, {}, {}
     for i, name in enumerate(frames):
         fid = robot.frame_id(name)
-        M = pin.updateFramePlacement(model, data, fid).homogeneous  # a fresh array: its views are this tick's own
+        M = placed[i]
+        M[:] = pin.updateFramePlacement(model, data, fid).homogeneous
         rows = slice(6 * i, 6 * i + 6)
         J[rows] = pin.getFrameJacobian(model, data, fid, world)
         drift[rows] = pin.getFrameClassicalAcceleration(model, data, fid, world).vector
         jacobians[name], drifts[name], placements[name] = J[rows], drift[rows], (M[:3, :3], M[:3, 3])
     return DynamicsTerms(q, v, com, momentum[:3] / robot.mass, momentum, A_g, drift_g, jacobians, drifts, placements,
-                         quaternion_rotation(q[3:7]), v[3:6].copy(), frames, J, drift)
+                         quaternion_rotation(q[3:7]), v[3:6].copy(), frames, J, drift, placed)
+
+
+@kernel(ANY_MATRIX, ANY_MATRIX, ANY_VECTOR, VECTOR)
+def _centroidal(Ag, dAg, com, v):
+    """(A_g, A_g v, Ȧ_g v, c), Shapes (6, nv), (6,), (6,), (3,): the tick's centroidal terms in one call.
+
+    Pinocchio's A_g (column-major, any layout) copied row-major for the kernels, the momentum and
+    its rate at q̈ = 0, and a copy of the CoM.
+    """
+    A = np.empty(Ag.shape)
+    momentum, drift = np.zeros(6), np.zeros(6)
+    for i in range(6):
+        for j in range(v.shape[0]):
+            A[i, j] = Ag[i, j]
+            momentum[i] += Ag[i, j] * v[j]
+            drift[i] += dAg[i, j] * v[j]
+    return A, momentum, drift, com.copy()
+
+
+@kernel(VECTOR, VECTOR)
+def all_finite(q, v):
+    """Whether every entry of q and v is finite (no NaN, no infinity)."""
+    return np.isfinite(q).all() and np.isfinite(v).all()
 
 
 @kernel(VECTOR)

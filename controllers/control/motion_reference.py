@@ -21,7 +21,9 @@ import numpy as np
 from mcwcm.exceptions import McwcmError
 from mcwcm.robots.configuration import joint_positions
 
+from ..compiled import FLOAT, MATRIX, VECTOR, kernel
 from .dynamics_terms import quaternion_rotation
+from .rotations import exp3
 
 #: Peak lift of a swing along the normals it leaves and meets, metres: clears the wall-top edge
 #: and the incline's lip with a margin for tracking error.
@@ -75,16 +77,41 @@ class Reference:
 
 def minimum_jerk(s: float, duration: float) -> tuple[float, float, float]:
     """σ, dσ/dt, d²σ/dt² of 10 s³ - 15 s⁴ + 6 s⁵, s clipped to [0, 1], over `duration` seconds."""
+    return _minimum_jerk(float(s), float(duration))
+
+
+@kernel(FLOAT, FLOAT)
+def _minimum_jerk(s, duration):
+    """`minimum_jerk` (compiled: the ticks' `_phase_targets` calls it too)."""
     s = min(max(s, 0.0), 1.0)
     return (s**3 * (10 - 15 * s + 6 * s**2), 30 * s**2 * (1 - s) ** 2 / duration,
             60 * s * (1 - s) * (1 - 2 * s) / duration**2)
 
 
-def _bump(s: float, duration: float) -> tuple[float, float, float]:
+@kernel(FLOAT, FLOAT)
+def _bump(s, duration):
     """β = 64 s³ (1 - s)³ and its time derivatives."""
     s = min(max(s, 0.0), 1.0)
     return (64 * s**3 * (1 - s) ** 3, 192 * s**2 * (1 - s) ** 2 * (1 - 2 * s) / duration,
             192 * s * (1 - s) * (2 - 10 * s + 10 * s**2) / duration**2)
+
+
+@kernel(FLOAT, FLOAT, VECTOR, VECTOR, MATRIX, VECTOR)
+def _phase_targets(s, duration, q0, dq, B0, w):
+    """What a tick's targets share, at s (the phase's share gone) of a phase `duration` seconds long.
+
+    Returns (profile Shape (6,): σ, σ', σ'' of `minimum_jerk` and β, β', β'' of `_bump`;
+    posture Shape (3, nq - 7): q0 + σ dq, σ' dq, σ'' dq; the base's rotation B0 Exp(σ w), Shape (3, 3)).
+    """
+    profile = np.empty(6)
+    profile[0], profile[1], profile[2] = _minimum_jerk(s, duration)
+    profile[3], profile[4], profile[5] = _bump(s, duration)
+    posture = np.empty((3, dq.shape[0]))
+    for j in range(dq.shape[0]):
+        posture[0, j] = profile[0] * dq[j] + q0[j]
+        posture[1, j] = profile[1] * dq[j]
+        posture[2, j] = profile[2] * dq[j]
+    return profile, posture, B0 @ exp3(profile[0] * w)
 
 
 class MotionReference:
@@ -107,6 +134,7 @@ class MotionReference:
         self.starts = np.concatenate([[0.0], plan.phase_ends])
         self._swings: dict = {}
         self._phase = -1
+        self._tick_frames: dict = {}
 
     @property
     def duration(self) -> float:
@@ -122,6 +150,17 @@ class MotionReference:
         if k + 1 >= len(self.stances):
             return ()
         return tuple(s for s in self.contacts[k + 1] if s not in self.contacts[k])
+
+    def tick_frames(self, k: int) -> tuple:
+        """The frames a tick of phase k reads, made once per phase.
+
+        Its contacts first (`DynamicsTerms.rows_of` then gives their rows as views), then the
+        surfaces that swing in it.
+        """
+        found = self._tick_frames.get(k)
+        if found is None:
+            found = self._tick_frames[k] = self.contacts[k] + self.swing_surfaces(k)
+        return found
 
     def start_phase(self, k: int, placements: dict) -> None:
         """Latch where each contact is and each swinging surface starts: `placements[name]` = (rotation, position)."""
@@ -161,30 +200,21 @@ class MotionReference:
         c, cd, cdd, ld = self.plan.sample(t)
         start, T, q0, dq = self._timing
         s = (t - start) / T
-        sig, dsig, ddsig = minimum_jerk(s, T)
-        posture = np.multiply.outer((sig, dsig, ddsig), dq)  # rows: q* - q0, q̇*, q̈*
-        posture[0] += q0
-        base = _slerp(self._pin, *self._base, sig, dsig, ddsig)
+        B0, _w, base_axis = self._base
+        profile, posture, base_R = _phase_targets(s, T, q0, dq, B0, _w)
+        sig, dsig, ddsig, beta, dbeta, ddbeta = profile
+        base_velocity, base_acceleration = np.zeros(6), np.zeros(6)
+        base_velocity[3:], base_acceleration[3:] = base_axis * dsig, base_axis * ddsig
+        base = FrameReference(base_R, np.zeros(3), base_velocity, base_acceleration)
         swings = {}
-        beta = _bump(s, T)
         for name, (R0, p0, dp, lift, w, axis) in self._swings.items():
             velocity, acceleration = np.empty(6), np.empty(6)
-            velocity[:3], velocity[3:] = dp * dsig + beta[1] * lift, axis * dsig
-            acceleration[:3], acceleration[3:] = dp * ddsig + beta[2] * lift, axis * ddsig
-            swings[name] = FrameReference(R0 @ self._pin.exp3(sig * w), p0 + dp * sig + beta[0] * lift, velocity, acceleration)
+            velocity[:3], velocity[3:] = dp * dsig + dbeta * lift, axis * dsig
+            acceleration[:3], acceleration[3:] = dp * ddsig + ddbeta * lift, axis * ddsig
+            swings[name] = FrameReference(R0 @ exp3(sig * w), p0 + dp * sig + beta * lift, velocity, acceleration)
         return Reference(k, c, cd, cdd, ld, posture[0], posture[1], posture[2], base, swings, self.contacts[k], self._anchors)
 
 
 def base_rotation(q: np.ndarray) -> np.ndarray:
     """The free-flyer's rotation, Shape (3, 3), from q (Pinocchio's quaternion x y z w at q[3:7])."""
     return quaternion_rotation(np.ascontiguousarray(q[3:7], dtype=np.float64))
-
-
-def _slerp(pin, R0, w, axis, sig, dsig, ddsig) -> FrameReference:
-    """R0 Exp(σ w) with its world angular velocity and acceleration (no position).
-
-    w = log(R0ᵀ R1) and axis = R0 w are the phase's constants.
-    """
-    velocity, acceleration = np.zeros(6), np.zeros(6)
-    velocity[3:], acceleration[3:] = axis * dsig, axis * ddsig
-    return FrameReference(R0 @ pin.exp3(sig * w), np.zeros(3), velocity, acceleration)

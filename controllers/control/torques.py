@@ -15,7 +15,7 @@ from mcwcm.exceptions import InvalidContact
 from mcwcm.linalg import skew
 from mcwcm.robots.configuration import joint_effort_limits, joint_rows
 
-from ..compiled import MATRIX, VECTOR, kernel
+from ..compiled import ANY_MATRIX, MATRIX, VECTOR, kernel
 
 
 def torque_limits(robot) -> np.ndarray:
@@ -132,22 +132,24 @@ def inverse_dynamics(robot, terms, qdd: np.ndarray, points: ContactPoints, force
 
     tau = np.array(pin.rnea(robot.model, robot.data, terms.q, terms.v, qdd))
     J, _ = terms.rows_of(points.surfaces)
-    origins = np.concatenate([terms.placements[s][1] for s in points.surfaces])
-    tau -= _generalized_force(J, points.wrench_map @ np.ravel(forces), origins)
+    tau -= _generalized_force(J, points.wrench_map, np.ascontiguousarray(forces, dtype=float).reshape(-1),
+                              terms.origins_of(points.surfaces))
     return tau
 
 
-@kernel(MATRIX, VECTOR, VECTOR)
-def _generalized_force(J, wrenches, origins):
-    """Jᵀ w, Shape (nv,), for wrenches about the world origin, Shape (6 g,), moved to each frame's origin (3 g,).
+@kernel(MATRIX, MATRIX, VECTOR, ANY_MATRIX)
+def _generalized_force(J, wrench_map, forces, origins):
+    """Jᵀ w, Shape (nv,): the contact forces' generalized force.
 
-    J Shape (6 g, nv) stacks the frames' Jacobians; a wrench [F; M] about the world origin is
-    [F; M - o x F] about o.
+    forces Shape (3 n,) stacked; `ContactPoints.wrench_map` Shape (6 g, 3 n) sums them into each
+    surface's wrench about the world origin, [F; M], which is [F; M - o x F] about the surface's
+    origin o (origins Shape (g, 3)); J Shape (6 g, nv) stacks the surfaces' Jacobians.
     """
-    w = wrenches.copy()
-    for i in range(origins.shape[0] // 3):
-        o, F = origins[3 * i:3 * i + 3], wrenches[6 * i:6 * i + 3]
-        w[6 * i + 3] -= o[1] * F[2] - o[2] * F[1]
-        w[6 * i + 4] -= o[2] * F[0] - o[0] * F[2]
-        w[6 * i + 5] -= o[0] * F[1] - o[1] * F[0]
+    w = wrench_map @ forces
+    for i in range(origins.shape[0]):
+        o0, o1, o2 = origins[i, 0], origins[i, 1], origins[i, 2]
+        F0, F1, F2 = w[6 * i], w[6 * i + 1], w[6 * i + 2]
+        w[6 * i + 3] -= o1 * F2 - o2 * F1
+        w[6 * i + 4] -= o2 * F0 - o0 * F2
+        w[6 * i + 5] -= o0 * F1 - o1 * F0
     return J.T @ w

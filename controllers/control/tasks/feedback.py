@@ -1,55 +1,17 @@
-"""PD feedback toward a reference, the form every tracking task shares, and a frame's rotation error."""
+"""PD feedback toward a reference, the form every tracking task shares, and a frame's rotation error (`rotations.log3`)."""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
 from ...compiled import ANY_MATRIX, ANY_VECTOR, FLOAT, MATRIX, VECTOR, kernel
-
-#: Below this sin θ (θ in radians, the same to 1e-15) the rotation's log uses θ / (2 sin θ) ≈ 1/2 +
-#: θ²/12, whose next term (7 θ⁴ / 720) is then below 1e-21: the division would lose digits.
-SMALL_ANGLE_SIN = 1e-5
-#: Beyond this cos θ toward -1 (θ > 2.69 rad) the axis comes from R's symmetric part, not from
-#: R - Rᵀ (whose size 2 sin θ vanishes at π and takes the axis's digits with it).
-NEAR_PI_COS = -0.9
+from ..rotations import log3
 
 
 @kernel(VECTOR, VECTOR, VECTOR, VECTOR, FLOAT, FLOAT)
 def pd_acceleration(acceleration, error, velocity, measured_velocity, kp, kd):
     """a* + Kp e + Kd (v* - v), elementwise (arrays of one shape; Kp s⁻², Kd s⁻¹): the acceleration asked."""
     return acceleration + kp * error + kd * (velocity - measured_velocity)
-
-
-@kernel(MATRIX)
-def log3(E):
-    """log₃ of a rotation E, Shape (3, 3): the rotation vector θ a, Shape (3,), rad, θ in [0, π].
-
-    θ = atan2(|vee(E - Eᵀ)| / 2, (tr E - 1) / 2), accurate everywhere (acos is not near 0 and π);
-    a = vee(E - Eᵀ) / (2 sin θ), or near π the largest column of (E + Eᵀ)/2 - cos θ I = (1 - cos θ)
-    a aᵀ, signed by vee (at θ = π exactly both signs are the same rotation: +).
-    """
-    wx, wy, wz = E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]  # 2 sin θ a
-    s = 0.5 * math.sqrt(wx * wx + wy * wy + wz * wz)
-    c = min(max(0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0), -1.0), 1.0)
-    theta = math.atan2(s, c)
-    out = np.empty(3)
-    if c >= NEAR_PI_COS:
-        t = 0.5 + theta * theta / 12.0 if s < SMALL_ANGLE_SIN else 0.5 * theta / s
-        out[0], out[1], out[2] = t * wx, t * wy, t * wz
-        return out
-    i = 0
-    for k in range(1, 3):
-        if E[k, k] > E[i, i]:
-            i = k
-    one_minus_c = 1.0 - c
-    ai = math.sqrt(max((E[i, i] - c) / one_minus_c, 0.0))
-    for k in range(3):
-        out[k] = ai if k == i else 0.5 * (E[i, k] + E[k, i]) / (one_minus_c * ai)
-    if out[0] * wx + out[1] * wy + out[2] * wz < 0.0:
-        out *= -1.0
-    return theta * out
 
 
 @kernel(ANY_MATRIX, ANY_MATRIX)
