@@ -90,11 +90,14 @@ def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms
     import pinocchio as pin
 
     model, data = robot.model, robot.data
-    # one kinematic pass with q̈ = 0 leaves each body's drift acceleration in data.a; the centroidal
-    # pass after it recomputes the placements and fills the joint Jacobians without touching data.a
+    # one kinematic pass with q̈ = 0 leaves each body's drift acceleration in data.a, from which the
+    # centroidal momentum's rate at q̈ = 0 (Ȧ_g v) follows with no pass of its own; the centroidal
+    # map's pass after it recomputes the placements and fills the joint Jacobians without touching
+    # data.a (computeCentroidalMapTimeVariation would redo the velocities to give Ȧ_g itself)
     pin.forwardKinematics(model, data, q, v, _zero_acceleration(model.nv))
-    pin.computeCentroidalMapTimeVariation(model, data, q, v)  # A_g, its derivative, h_g, the CoM, data.J
-    A_g, momentum, drift_g, com = _centroidal(data.Ag, data.dAg, data.com[0], v)
+    drift_g = pin.computeCentroidalMomentumTimeVariation(model, data).vector  # [linear; angular], a fresh array
+    pin.computeCentroidalMap(model, data, q)  # A_g, the CoM, data.J
+    A_g, momentum, com = _centroidal(data.Ag, data.com[0], v)
     world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     frames = tuple(frames)
     J, drift, placed = np.empty((6 * len(frames), model.nv)), np.empty(6 * len(frames)), np.empty((len(frames), 4, 4))
@@ -111,21 +114,20 @@ def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms
                          quaternion_rotation(q[3:7]), v[3:6].copy(), frames, J, drift, placed)
 
 
-@kernel(ANY_MATRIX, ANY_MATRIX, ANY_VECTOR, VECTOR)
-def _centroidal(Ag, dAg, com, v):
-    """(A_g, A_g v, Ȧ_g v, c), Shapes (6, nv), (6,), (6,), (3,): the tick's centroidal terms in one call.
+@kernel(ANY_MATRIX, ANY_VECTOR, VECTOR)
+def _centroidal(Ag, com, v):
+    """(A_g, A_g v, c), Shapes (6, nv), (6,), (3,): the tick's centroidal terms in one call.
 
-    Pinocchio's A_g (column-major, any layout) copied row-major for the kernels, the momentum and
-    its rate at q̈ = 0, and a copy of the CoM.
+    Pinocchio's A_g (column-major, any layout) copied row-major for the kernels, the momentum, and
+    a copy of the CoM.
     """
     A = np.empty(Ag.shape)
-    momentum, drift = np.zeros(6), np.zeros(6)
+    momentum = np.zeros(6)
     for i in range(6):
         for j in range(v.shape[0]):
             A[i, j] = Ag[i, j]
             momentum[i] += Ag[i, j] * v[j]
-            drift[i] += dAg[i, j] * v[j]
-    return A, momentum, drift, com.copy()
+    return A, momentum, com.copy()
 
 
 @kernel(VECTOR, VECTOR)

@@ -96,12 +96,14 @@ def _bump(s, duration):
             192 * s * (1 - s) * (2 - 10 * s + 10 * s**2) / duration**2)
 
 
-@kernel(FLOAT, FLOAT, VECTOR, VECTOR, MATRIX, VECTOR)
-def _phase_targets(s, duration, q0, dq, B0, w):
+@kernel(FLOAT, FLOAT, VECTOR, VECTOR, MATRIX, VECTOR, VECTOR)
+def _phase_targets(s, duration, q0, dq, B0, w, axis):
     """What a tick's targets share, at s (the phase's share gone) of a phase `duration` seconds long.
 
     Returns (profile Shape (6,): σ, σ', σ'' of `minimum_jerk` and β, β', β'' of `_bump`;
-    posture Shape (3, nq - 7): q0 + σ dq, σ' dq, σ'' dq; the base's rotation B0 Exp(σ w), Shape (3, 3)).
+    posture Shape (3, nq - 7): q0 + σ dq, σ' dq, σ'' dq; the base's rotation B0 Exp(σ w), Shape
+    (3, 3), and its velocity and acceleration, Shape (6,) each, [0; axis σ'] and [0; axis σ'']
+    (axis = B0 w, world axes)).
     """
     profile = np.empty(6)
     profile[0], profile[1], profile[2] = _minimum_jerk(s, duration)
@@ -111,7 +113,10 @@ def _phase_targets(s, duration, q0, dq, B0, w):
         posture[0, j] = profile[0] * dq[j] + q0[j]
         posture[1, j] = profile[1] * dq[j]
         posture[2, j] = profile[2] * dq[j]
-    return profile, posture, B0 @ exp3(profile[0] * w)
+    velocity, acceleration = np.zeros(6), np.zeros(6)
+    for i in range(3):
+        velocity[3 + i], acceleration[3 + i] = axis[i] * profile[1], axis[i] * profile[2]
+    return profile, posture, B0 @ exp3(profile[0] * w), velocity, acceleration
 
 
 class MotionReference:
@@ -200,13 +205,10 @@ class MotionReference:
         c, cd, cdd, ld = self.plan.sample(t)
         start, T, q0, dq = self._timing
         s = (t - start) / T
-        B0, _w, base_axis = self._base
-        profile, posture, base_R = _phase_targets(s, T, q0, dq, B0, _w)
-        sig, dsig, ddsig, beta, dbeta, ddbeta = profile
-        base_velocity, base_acceleration = np.zeros(6), np.zeros(6)
-        base_velocity[3:], base_acceleration[3:] = base_axis * dsig, base_axis * ddsig
+        profile, posture, base_R, base_velocity, base_acceleration = _phase_targets(s, T, q0, dq, *self._base)
         base = FrameReference(base_R, np.zeros(3), base_velocity, base_acceleration)
         swings = {}
+        sig, dsig, ddsig, beta, dbeta, ddbeta = profile.tolist()
         for name, (R0, p0, dp, lift, w, axis) in self._swings.items():
             velocity, acceleration = np.empty(6), np.empty(6)
             velocity[:3], velocity[3:] = dp * dsig + dbeta * lift, axis * dsig

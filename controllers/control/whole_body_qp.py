@@ -117,7 +117,7 @@ class WholeBodyQP:
         # eq. 14 without renormalising: W T(Δ) acts on wrenches about the CoM, Δ = c - W's point,
         # and W T(Δ) w = W (T(Δ) w), so only the 6-row products T A_g and T (Ȧ_g v - [m g; 0])
         # are formed, never the k rows of W T(Δ)
-        TA, Td, drift = _about_com(terms.centroidal_map, terms.centroidal_drift, self._gravity, terms.com - wcm.point)
+        TA, Td, drift = _about_com(terms.centroidal_map, terms.centroidal_drift, self._gravity, terms.com, wcm.point)
         phase = ref.phase
         problem = self._problem(H, g, A, b, W, TA, Td, lo, hi)
         guess = self._binding.get(phase)
@@ -256,15 +256,15 @@ class WholeBodyQP:
         return self._qp.solve(phase, H, g, A, b, C, l_in, np.full(C.shape[0], INFINITY), lo, hi)
 
 
-@kernel(MATRIX, VECTOR, VECTOR, VECTOR)
-def _about_com(Ag, drift_g, gravity, delta):
-    """(TA, Td, drift) for the WCM written about a point delta (Shape (3,), metres) from the CoM.
+@kernel(MATRIX, VECTOR, VECTOR, VECTOR, VECTOR)
+def _about_com(Ag, drift_g, gravity, com, point):
+    """(TA, Td, drift) for the WCM written about `point`, delta = com - point (Shapes (3,), metres).
 
     The contact wrench about the CoM is A_g q̈ + drift, drift = Ȧ_g v - [m g; 0]; the WCM's rows
     act on it as W T(Δ) (eq. 14), and T(Δ) = [[I, 0], [[Δ]x, I]] adds [Δ]x F to the moment: TA =
     T(Δ) A_g, Td = T(Δ) drift, formed row by row without the 6 x 6 product.
     """
-    x, y, z = delta[0], delta[1], delta[2]
+    x, y, z = com[0] - point[0], com[1] - point[1], com[2] - point[2]
     TA = Ag.copy()
     for j in range(Ag.shape[1]):
         TA[3, j] += y * Ag[2, j] - z * Ag[1, j]
