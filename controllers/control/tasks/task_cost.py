@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.robots.configuration import BASE_NV, joint_positions, joint_rows
+
 from ...compiled import ANY_MATRIX, MATRIX, OUT_VECTOR, VECTOR, kernel
 from .angular_momentum_task import AngularMomentumTask
 from .base_orientation_task import BaseOrientationTask
@@ -25,6 +27,8 @@ from .feedback import pd_acceleration, rotation_error
 from .posture_task import PostureTask
 from .task import Task
 
+#: The rows of A_g: the momentum's linear (3) and angular (3) parts, the CoM and angular momentum tasks' rows.
+CENTROIDAL_ROWS = 6
 #: The tasks `_fixed_tasks` computes, in the order of its parameters.
 FIXED_TASKS = (CoMTask, AngularMomentumTask, PostureTask, BaseOrientationTask)
 
@@ -96,8 +100,9 @@ class TaskCost:
     def _fixed(self, terms, ref, D, d, w, diagonal, g) -> np.ndarray:
         """`_fixed_tasks` on this tick (raises TypeError, having changed nothing, for arrays it is not typed for)."""
         return _fixed_tasks(self._parameters, terms.centroidal_map, terms.centroidal_drift, terms.momentum, terms.com,
-                            terms.com_velocity, terms.q, terms.v, ref.com, ref.com_velocity, ref.com_acceleration,
-                            ref.angular_momentum_rate, ref.posture, ref.posture_velocity, ref.posture_acceleration,
+                            terms.com_velocity, joint_positions(terms.q), terms.v, joint_rows(terms.v), ref.com,
+                            ref.com_velocity, ref.com_acceleration, ref.angular_momentum_rate, ref.posture,
+                            ref.posture_velocity, ref.posture_acceleration,
                             terms.base_rotation, terms.base_angular_velocity, ref.base.rotation, ref.base.velocity,
                             ref.base.acceleration, D, d, w, diagonal, g)
 
@@ -133,8 +138,8 @@ def normal_equations(D, d, w, diagonal, g):
 
 
 @kernel(VECTOR, MATRIX, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR, VECTOR,
-        VECTOR, ANY_MATRIX, VECTOR, ANY_MATRIX, VECTOR, VECTOR, MATRIX, VECTOR, VECTOR, OUT_VECTOR, OUT_VECTOR)
-def _fixed_tasks(p, Ag, drift_g, momentum, com, com_velocity, q, v, com_ref, com_velocity_ref, com_acceleration_ref,
+        VECTOR, VECTOR, ANY_MATRIX, VECTOR, ANY_MATRIX, VECTOR, VECTOR, MATRIX, VECTOR, VECTOR, OUT_VECTOR, OUT_VECTOR)
+def _fixed_tasks(p, Ag, drift_g, momentum, com, com_velocity, q_joints, v, v_joints, com_ref, com_velocity_ref, com_acceleration_ref,
                  momentum_rate_ref, posture, posture_velocity, posture_acceleration, R, omega_base, R_ref, base_velocity,
                  base_acceleration, D, d, w, diagonal, g):
     """H, with g and the diagonal updated in place, for the fixed-shape tasks plus the dense rows (D, d, w).
@@ -148,10 +153,10 @@ def _fixed_tasks(p, Ag, drift_g, momentum, com, com_velocity, q, v, com_ref, com
     nv = v.shape[0]
     w_posture, w_base = p[6], p[9]
     if w_posture != 0.0:  # posture: the identity on the joints, the PD law of each joint
-        b = pd_acceleration(posture_acceleration, posture - q[7:], posture_velocity, v[6:], p[7], p[8])
-        for j in range(nv - 6):
-            diagonal[6 + j] += w_posture
-            g[6 + j] -= w_posture * b[j]
+        b = pd_acceleration(posture_acceleration, posture - q_joints, posture_velocity, v_joints, p[7], p[8])
+        for j in range(nv - BASE_NV):
+            diagonal[BASE_NV + j] += w_posture
+            g[BASE_NV + j] -= w_posture * b[j]
     if w_base != 0.0:  # the base: the identity on q̈[3:6], Rᵀ times the world PD law of its turn
         omega = np.empty(3)  # R ω_b, the base's angular velocity in world axes (3 x 3 products written out:
         for i in range(3):  # R may be a view)
@@ -160,18 +165,18 @@ def _fixed_tasks(p, Ag, drift_g, momentum, com, com_velocity, q, v, com_ref, com
         for j in range(3):
             diagonal[3 + j] += w_base
             g[3 + j] -= w_base * (R[0, j] * b[0] + R[1, j] * b[1] + R[2, j] * b[2])  # (Rᵀ b)_j
-    r = D.shape[0]
-    all_D = np.empty((6 + r, nv))
-    all_d = np.empty(6 + r)
-    all_w = np.empty(6 + r)
-    for i in range(6):
+    r, c = D.shape[0], CENTROIDAL_ROWS
+    all_D = np.empty((c + r, nv))
+    all_d = np.empty(c + r)
+    all_w = np.empty(c + r)
+    for i in range(c):
         all_D[i] = Ag[i] / m
     com_b = pd_acceleration(com_acceleration_ref, com_ref - com, com_velocity_ref, com_velocity, p[2], p[3])
     for i in range(3):
         all_d[i] = com_b[i] - drift_g[i] / m
         all_d[3 + i] = (momentum_rate_ref[i] - p[5] * momentum[3 + i] - drift_g[3 + i]) / m
         all_w[i], all_w[3 + i] = p[1], p[4]
-    all_D[6:] = D
-    all_d[6:] = d
-    all_w[6:] = w
+    all_D[c:] = D
+    all_d[c:] = d
+    all_w[c:] = w
     return normal_equations(all_D, all_d, all_w, diagonal, g)
