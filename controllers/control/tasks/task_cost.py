@@ -7,8 +7,8 @@ one D, d with a weight per row, the identity blocks on H's diagonal.
 The CoM, angular momentum, posture and base tasks have the same shapes every tick (the rows of
 A_g / m, the identity on the joints, the identity on q̈[3:6]), so `TaskCost` computes their
 feedback laws and their share of H and g in one kernel call, from the tick's `DynamicsTerms` and
-`Reference` (`_fixed_tasks`: the same arithmetic as their `rows`, in the same order, so H and g
-are the ones the generic sum gives). Every other task (the swing task, whose rows come and go
+`Reference` (`_fixed_tasks`: the same arithmetic as their `rows`, so H and g are the generic
+sum's to rounding; tests/test_tasks.py holds them to 1e-13). Every other task (the swing task, whose rows come and go
 with the phase, and any task of a caller's) is summed from its `rows` (`Task` Protocol): its
 dense blocks join D, its identity blocks the diagonal. A strict task's rows are equalities.
 """
@@ -31,7 +31,6 @@ from .task import Task
 CENTROIDAL_ROWS = 6
 #: The tasks `_fixed_tasks` computes, in the order of its parameters.
 FIXED_TASKS = (CoMTask, AngularMomentumTask, PostureTask, BaseOrientationTask)
-
 
 
 class TaskCost:
