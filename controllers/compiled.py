@@ -72,3 +72,9 @@ def _in_cache(dispatcher) -> bool:
 @functools.cache
 def _announce() -> None:
     print(COMPILING, file=sys.stderr, flush=True)
+
+
+@kernel(FLOAT, FLOAT, FLOAT, FLOAT, FLOAT, FLOAT)
+def cross(ax, ay, az, bx, by, bz):
+    """The cross product a x b of two 3-vectors from their components: the kernels' moment transfers ([Δ]x F) in one place."""
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx

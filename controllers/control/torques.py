@@ -15,7 +15,7 @@ from mcwcm.exceptions import InvalidContact
 from mcwcm.linalg import skew
 from mcwcm.robots.configuration import joint_effort_limits, joint_rows
 
-from ..compiled import ANY_MATRIX, MATRIX, VECTOR, kernel
+from ..compiled import ANY_MATRIX, MATRIX, VECTOR, cross, kernel
 
 
 def torque_limits(robot) -> np.ndarray:
@@ -147,9 +147,8 @@ def _generalized_force(J, wrench_map, forces, origins):
     """
     w = wrench_map @ forces
     for i in range(origins.shape[0]):
-        o0, o1, o2 = origins[i, 0], origins[i, 1], origins[i, 2]
-        F0, F1, F2 = w[6 * i], w[6 * i + 1], w[6 * i + 2]
-        w[6 * i + 3] -= o1 * F2 - o2 * F1
-        w[6 * i + 4] -= o2 * F0 - o0 * F2
-        w[6 * i + 5] -= o0 * F1 - o1 * F0
+        m0, m1, m2 = cross(origins[i, 0], origins[i, 1], origins[i, 2], w[6 * i], w[6 * i + 1], w[6 * i + 2])
+        w[6 * i + 3] -= m0
+        w[6 * i + 4] -= m1
+        w[6 * i + 5] -= m2
     return J.T @ w

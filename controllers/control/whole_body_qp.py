@@ -35,7 +35,7 @@ import numpy as np
 from mcwcm.robots.configuration import joint_slice
 from mcwcm.wcm import GRAVITY, moment_transfer
 
-from ..compiled import MATRIX, VECTOR, kernel
+from ..compiled import MATRIX, VECTOR, cross, kernel
 from ..solvers import INFINITY, DenseQP, Problem, Solution
 from ..solvers.equality_elimination import Eliminations, EqualityElimination
 from ..solvers.problem import DeferredSolution
@@ -267,12 +267,14 @@ def _about_com(Ag, drift_g, gravity, com, point):
     x, y, z = com[0] - point[0], com[1] - point[1], com[2] - point[2]
     TA = Ag.copy()
     for j in range(Ag.shape[1]):
-        TA[3, j] += y * Ag[2, j] - z * Ag[1, j]
-        TA[4, j] += z * Ag[0, j] - x * Ag[2, j]
-        TA[5, j] += x * Ag[1, j] - y * Ag[0, j]
+        m0, m1, m2 = cross(x, y, z, Ag[0, j], Ag[1, j], Ag[2, j])
+        TA[3, j] += m0
+        TA[4, j] += m1
+        TA[5, j] += m2
     drift = drift_g - gravity
     Td = drift.copy()
-    Td[3] += y * drift[2] - z * drift[1]
-    Td[4] += z * drift[0] - x * drift[2]
-    Td[5] += x * drift[1] - y * drift[0]
+    m0, m1, m2 = cross(x, y, z, drift[0], drift[1], drift[2])
+    Td[3] += m0
+    Td[4] += m1
+    Td[5] += m2
     return TA, Td, drift
