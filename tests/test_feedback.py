@@ -115,3 +115,24 @@ def test_base_rotation_is_pinocchios_bit_for_bit_and_frame_rows_stack_in_order()
         J, drift = terms.rows_of(frames[::-1])  # another order: stacked anew
         np.testing.assert_array_equal(drift, np.concatenate([terms.drifts[s] for s in frames[::-1]]))
         assert terms.rows_of(())[0].shape == (0, robot.model.nv)
+
+
+def test_the_terms_take_a_state_of_any_stride():
+    """q and v as views with a stride (a caller's columns of its own log): the same terms, not a TypeError."""
+    from mcwcm.controllers.control.dynamics_terms import all_finite
+
+    robot = _humanoid()
+    rng = np.random.default_rng(7)
+    q = pin.randomConfiguration(robot.model)
+    v = rng.normal(size=robot.model.nv)
+    qs, vs = np.repeat(q, 2)[::2], np.repeat(v, 2)[::2]
+    assert not vs.flags.c_contiguous and all_finite(qs, vs)
+    vs_bad = vs.copy()[::1]
+    vs_bad[3] = np.nan
+    assert not all_finite(qs, np.repeat(vs_bad, 2)[::2])
+    frames = ("lleg6_body", "rarm6_body")
+    terms = dynamics_terms(robot, q, v, frames)
+    strided = dynamics_terms(robot, qs, vs, frames)
+    np.testing.assert_array_equal(strided.momentum, terms.momentum)
+    np.testing.assert_array_equal(strided.base_rotation, terms.base_rotation)
+    np.testing.assert_array_equal(strided.centroidal_map, terms.centroidal_map)

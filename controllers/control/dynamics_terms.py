@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..compiled import ANY_MATRIX, ANY_VECTOR, VECTOR, kernel
+from ..compiled import ANY_MATRIX, ANY_VECTOR, kernel
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,7 +64,7 @@ class DynamicsTerms:
         """
         names = tuple(names)
         n = len(names)
-        if self.frames is not None and self.frames[:n] == names:
+        if self._leading(names):
             return self.stacked_jacobians[:6 * n], self.stacked_drifts[:6 * n]
         if not n:
             return np.zeros((0, self.v.shape[0])), np.zeros(0)
@@ -73,9 +73,13 @@ class DynamicsTerms:
     def origins_of(self, names) -> np.ndarray:
         """These frames' origins, Shape (n, 3), world frame, m: a view when they are this tick's first frames."""
         names = tuple(names)
-        if self.frames is not None and self.frames[:len(names)] == names:
+        if self._leading(names):
             return self.stacked_placements[:len(names), :3, 3]
         return np.array([self.placements[s][1] for s in names], dtype=float).reshape(len(names), 3)
+
+    def _leading(self, names: tuple) -> bool:
+        """Whether `names` are this tick's first frames, in order (their stacked rows are then views)."""
+        return self.frames is not None and self.frames[:len(names)] == names
 
 
 def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms:
@@ -114,7 +118,7 @@ def dynamics_terms(robot, q: np.ndarray, v: np.ndarray, frames) -> DynamicsTerms
                          quaternion_rotation(q[3:7]), v[3:6].copy(), frames, J, drift, placed)
 
 
-@kernel(ANY_MATRIX, ANY_VECTOR, VECTOR)
+@kernel(ANY_MATRIX, ANY_VECTOR, ANY_VECTOR)
 def _centroidal(Ag, com, v):
     """(A_g, A_g v, c), Shapes (6, nv), (6,), (3,): the tick's centroidal terms in one call.
 
@@ -130,13 +134,13 @@ def _centroidal(Ag, com, v):
     return A, momentum, com.copy()
 
 
-@kernel(VECTOR, VECTOR)
+@kernel(ANY_VECTOR, ANY_VECTOR)
 def all_finite(q, v):
-    """Whether every entry of q and v is finite (no NaN, no infinity)."""
+    """Whether every entry of q and v (float64, any stride: a caller's view of its own state) is finite."""
     return np.isfinite(q).all() and np.isfinite(v).all()
 
 
-@kernel(VECTOR)
+@kernel(ANY_VECTOR)
 def quaternion_rotation(xyzw):
     """The rotation matrix, Shape (3, 3), of a unit quaternion (x, y, z, w): Pinocchio's free-flyer q[3:7].
 
