@@ -31,6 +31,21 @@ def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
+def cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row by row cross products a x b, bit for bit `np.cross`'s, at a fraction of its overhead.
+
+    Args:
+        a: Shape (n, 3) or (3,) (a (3,) one is crossed with every row of `b`).
+        b: Shape (n, 3) or (3,).
+
+    Returns:
+        Shape (n, 3), or (3,) if both are.
+    """
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def span_and_complement(A: np.ndarray, rtol: float = RANK_RTOL) -> tuple[np.ndarray, np.ndarray]:
     """Orthonormal bases of the column space of A and of its orthogonal complement.
 

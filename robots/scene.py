@@ -61,12 +61,10 @@ class Block:
         """
         local = (points - self.center) @ self.rotation
         gap = self.size / 2.0 - np.abs(local)
-        axis = np.argmin(gap, axis=1)
-        depth = gap[np.arange(len(points)), axis]
-        sign = np.sign(local[np.arange(len(points)), axis])
-        sign[sign == 0] = 1.0
-        out = self.rotation[:, axis].T * sign[:, None]
-        return depth, out
+        axis = np.argmin(gap, axis=1)[:, None]
+        depth = np.take_along_axis(gap, axis, axis=1)[:, 0]
+        sign = np.where(np.take_along_axis(local, axis, axis=1)[:, 0] < 0.0, -1.0, 1.0)  # on the mid-plane: +
+        return depth, self.rotation.T[axis[:, 0]] * sign[:, None]
 
 
 @dataclass(frozen=True, eq=False)
@@ -171,8 +169,8 @@ class Scene:
         out = np.zeros((len(points), 3))
         for block in self.blocks:
             reach = np.abs(block.rotation) @ (block.size / 2.0 + band)  # half extents of the grown box, world axes
-            inside = np.all(np.abs(points - block.center) <= reach, axis=1)
-            idx = np.flatnonzero(inside)
+            d = np.abs(points - block.center)
+            idx = np.flatnonzero((d[:, 0] <= reach[0]) & (d[:, 1] <= reach[1]) & (d[:, 2] <= reach[2]))  # np.all(axis=1) is 3x slower
             if idx.size == 0:
                 continue
             d, o = block.depth(points[idx])

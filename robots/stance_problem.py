@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mcwcm.exceptions import InvalidArgument, InvalidContact
+from mcwcm.linalg import cross_rows
 
 from .configuration import joint_position_limits, joint_positions, joint_rows, set_joint_positions
 from .ik_step import prioritised_step
@@ -70,7 +71,8 @@ class Clearance:
     """The robot's mesh vertices against the scene at one iterate (world frame).
 
     Attributes:
-        points: Shape (p, 3): every vertex. owner: Shape (p,): the joint of each.
+        points: Shape (p, 3): the vertices that may be within `DEPTH_BAND` of the scene
+            (`MeshVertices.near`; the others are farther out). owner: Shape (p,): the joint of each.
         depth: Shape (p,): depth in the scene, metres (< 0: outside). out: Shape (p, 3): the way
             out of the scene.
         limit: Shape (p,): the deepest allowed (`PUSH_DEPTH` next to a contact, -`CLEARANCE`
@@ -181,11 +183,11 @@ class StanceProblem:
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         rows, errors, pos_res, rot_res = _contact_rows(pin, model, data, self.frames, self.targets)
-        points, owner = self.vertices.world(data)
-        depth, out = self.scene.depth_within(points, DEPTH_BAND)
-        clearance = Clearance(points, owner, depth, out, self._limit, self._checked)
+        found = self.vertices.near(data, self.scene, DEPTH_BAND)
+        i = found.index  # every other vertex is DEPTH_BAND or more outside: no row, no violation
+        clearance = Clearance(found.points, self.vertices.owner[i], found.depth, found.out, self._limit[i], self._checked[i])
         e = np.concatenate(errors)
-        return Iterate(q, np.vstack(rows), e, pos_res, rot_res, float(depth.max()), clearance,
+        return Iterate(q, np.vstack(rows), e, pos_res, rot_res, float(found.depth.max(initial=-DEPTH_BAND)), clearance,
                        float(np.linalg.norm(e)) + VIOLATION_WEIGHT * clearance.violation)
 
     def trial(self, s: Iterate, radius: float) -> Iterate:
@@ -302,7 +304,7 @@ def _clearance_rows(pin, model, data, s: Clearance):
         Jj = pin.getJointJacobian(model, data, int(j), pin.LOCAL_WORLD_ALIGNED)
         r = s.points[mine] - data.oMi[int(j)].translation
         out = s.out[mine]
-        rows.append(out @ Jj[:3] + np.cross(r, out) @ Jj[3:])
+        rows.append(out @ Jj[:3] + cross_rows(r, out) @ Jj[3:])
         bounds.append(s.depth[mine] - s.limit[mine] - VIOLATION_SLACK)
     return np.vstack(rows), np.concatenate(bounds)
 

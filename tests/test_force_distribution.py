@@ -99,3 +99,4 @@ def test_cross3_is_the_cross_product(rng):
     for _ in range(20):
         u, v = rng.normal(size=3), rng.normal(size=3)
         np.testing.assert_allclose(cross3(u, v), np.cross(u, v), rtol=1e-14, atol=1e-14)
+

@@ -45,3 +45,11 @@ def test_frames_from_directions_are_orthonormal_and_exact():
         B = complement_of_direction(np.concatenate([y, [0.0, 0.0]]))
         assert B.shape == (5, 4) and np.abs(B.T @ np.concatenate([y, [0.0, 0.0]])).max() < 1e-12
         assert_close(B.T @ B, np.eye(4), atol=1e-12)
+
+
+def test_cross_rows_is_np_cross_bit_for_bit(rng):
+    from mcwcm.linalg import cross_rows
+
+    a, b = rng.normal(size=(50, 3)), rng.normal(size=(50, 3)) * 1e3
+    for x, y in ((a, b), (a[0], b), (a, b[0]), (a[0], b[0])):
+        assert np.array_equal(cross_rows(x, y), np.cross(x, y))

@@ -223,3 +223,34 @@ def test_a_description_the_urdf_contradicts_is_refused_naming_the_field(change, 
     assert str(caught.value).startswith(g1.path) and "\n" not in str(caught.value)
     with pytest.raises(ConfigError, match=r"reference\.joints: g1 has no revolute joint 'elbow'"):
         build_robot(replace(g1, joints=(("elbow", 0.1),)))
+
+
+@pytest.mark.parametrize("name", ["talos", "g1"])
+def test_the_vertices_near_the_scene_are_exactly_those_the_full_depth_needs(name):
+    """`MeshVertices.near` skips meshes by their bounding spheres: on random poses in and around a
+    scene with rotated blocks, the vertices it lists get `depth_within`'s depths bit for bit, and
+    every vertex it leaves out has depth -band there (and some are left out, some listed)."""
+    from mcwcm.robots.scene import Block, Scene, rotation_about_y, wall_top_scene
+
+    robot = load_robot(name)
+    vertices = mesh_vertices(robot)
+    wall = wall_top_scene(wall_x=0.3)
+    tilted = Block("tilted", [0.2, -0.3, 0.6], rotation_about_y(0.7) @ pin.rpy.rpyToMatrix(0.3, 0.0, 0.5), [0.3, 0.1, 0.5])
+    scene = Scene("test", [*wall.blocks, tilted], list(wall.surfaces.values()))
+    rng = np.random.default_rng(11)
+    listed = skipped = 0
+    for _ in range(12):
+        q = pin.randomConfiguration(robot.model)
+        q[:3] = rng.uniform([-0.2, -0.4, 0.3], [0.4, 0.4, 1.0])
+        pin.forwardKinematics(robot.model, robot.data, q)
+        points, _ = vertices.world(robot.data)
+        for band in (0.005, 0.05, 0.3):
+            depth, out = scene.depth_within(points, band)
+            found = vertices.near(robot.data, scene, band)
+            assert np.all(np.diff(found.index) > 0)
+            assert np.array_equal(found.points, points[found.index])
+            assert np.array_equal(found.depth, depth[found.index]) and np.array_equal(found.out, out[found.index])
+            left = np.setdiff1d(np.arange(len(points)), found.index)
+            assert np.all(depth[left] == -band) and np.all(out[left] == 0.0)
+            listed, skipped = listed + len(found.index), skipped + len(left)
+    assert listed > 0 and skipped > 0
