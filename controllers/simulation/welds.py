@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mcwcm.linalg import cross3
+
 #: Baumgarte gains of the simulated contacts (s⁻², s⁻¹): pull drift of a welded surface back.
 CONTACT_KP, CONTACT_KD = 100.0, 20.0
 
@@ -82,6 +84,6 @@ class ContactWelds:
                 R, p = cd.oMc1.rotation, cd.oMc1.translation
                 f, m = R @ cd.contact_force.linear, R @ cd.contact_force.angular
                 w[:3] += f
-                w[3:] += m + np.cross(p - origin, f)
+                w[3:] += m + cross3(p - origin, f)
             wrenches[name] = w
         return np.array(a), wrenches
