@@ -1,77 +1,16 @@
-"""The controller's compiled kernels: numba's nopython mode, typed up front, cached on disk.
+"""The controller's compiled kernels: `mcwcm.compiled`'s `kernel` and types, and the kernels' shared pieces.
 
-A control tick is some hundred small array operations; in numpy each costs a call's overhead
-(about a microsecond, twice that when the caches are cold between simulator steps) that dwarfs
-its arithmetic. The kernels made with `kernel` do a tick's fixed arithmetic (the KKT
-certification, the force split and its checks, the normal equations, the joint bounds, the PD
-feedback) in one call each.
-
-Each kernel is compiled for the argument types it is declared with, when its module is first
-imported, and cached next to its source: a process after the first loads it in milliseconds, and
-no tick ever compiles (a first call with other types raises TypeError rather than stopping the
-robot for a compilation). Matrices and vectors are C-contiguous float64 (the callers make them so:
-a contiguous slice of a vector is one), except `ANY_MATRIX` for small blocks that are views (a
-frame's rotation in its placement); inputs are declared read-only, which also accepts writable
-arrays.
+A control tick is some hundred small array operations; the kernels made with `kernel` do a tick's
+fixed arithmetic (the KKT certification, the force split and its checks, the normal equations, the
+joint bounds, the PD feedback) in one call each. How they are compiled and cached, and what their
+argument types mean: `mcwcm.compiled`.
 """
 
 from __future__ import annotations
 
-import functools
-import os
-import sys
+from mcwcm.compiled import ANY_MATRIX, ANY_VECTOR, COMPILING, FLOAT, INDICES, INT, MATRIX, OUT_VECTOR, VECTOR, kernel
 
-import numba
-from numba import types
-
-#: float64 and int64 scalars.
-FLOAT, INT = types.float64, types.int64
-#: A vector the kernel reads, one it writes, a matrix it reads, and a vector of indices.
-VECTOR = types.Array(FLOAT, 1, "C", readonly=True)
-OUT_VECTOR = types.Array(FLOAT, 1, "C")
-MATRIX = types.Array(FLOAT, 2, "C", readonly=True)
-INDICES = types.Array(INT, 1, "C", readonly=True)
-#: A matrix of any strides (a view), for small blocks where a copy would cost more than the strides.
-ANY_MATRIX = types.Array(FLOAT, 2, "A", readonly=True)
-#: A vector of any stride (a column of a placement's matrix).
-ANY_VECTOR = types.Array(FLOAT, 1, "A", readonly=True)
-
-
-def kernel(*argument_types):
-    """numba.njit for these argument types, the return type inferred: nopython, cached, no fastmath.
-
-    Without fastmath the kernels' floating-point results are IEEE's, as numpy's are. As with
-    numba.njit(signatures): compiled (or loaded from the cache) now, and a call with other types
-    raises TypeError. A process that finds a kernel not yet cached says once, on stderr, that it
-    compiles them (`COMPILING`): a first run's pause then has a reason.
-    """
-
-    def compiled(function):
-        dispatcher = numba.njit(cache=True, nogil=True)(function)
-        if not _in_cache(dispatcher):
-            _announce()
-        dispatcher.compile(argument_types)
-        dispatcher.disable_compile()
-        return dispatcher
-
-    return compiled
-
-
-#: What a process says before it compiles the kernels (once per installation, or after a change).
-COMPILING = "mcwcm: compiling the control tick's kernels with numba (once per installation; about half a minute)"
-
-
-def _in_cache(dispatcher) -> bool:
-    """Whether numba has an index for this kernel on disk (numba's own layout; True when it cannot tell)."""
-    try:
-        return os.path.exists(dispatcher._cache._cache_file._index_path)
-    except AttributeError:  # pragma: no cover - another numba's private layout: say nothing
-        return True
-
-
-@functools.cache
-def _announce() -> None:
-    print(COMPILING, file=sys.stderr, flush=True)
+__all__ = ["ANY_MATRIX", "ANY_VECTOR", "COMPILING", "FLOAT", "INDICES", "INT", "MATRIX", "OUT_VECTOR", "VECTOR", "cross", "kernel"]
 
 
 @kernel(FLOAT, FLOAT, FLOAT, FLOAT, FLOAT, FLOAT)

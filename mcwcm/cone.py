@@ -36,7 +36,6 @@ from .exceptions import SolverError
 from .hull import hull_facets, origin_hull
 from .linalg import complement_of_direction, positive_combination_depth, span_and_complement
 from .lp import centred_direction, max_support_direction
-from .min_norm import nearest_point
 from .tolerances import CLEAR_RANK_RTOL, GENERATOR_CHECK_TOL, ORIGIN_FACET_TOL, RANK_RTOL, WELL_CENTRED_MARGIN
 
 
@@ -170,6 +169,8 @@ def _centred_facets(H: np.ndarray, y: np.ndarray, frame: np.ndarray | None) -> t
             return _pointed_facets(H, y, frame), 0
         except SolverError:
             pass
+    from .min_norm import nearest_point  # compiled: numba is imported only when a cone needs it
+
     nearest = nearest_point(H)
     if nearest is not None:
         x = nearest[0]

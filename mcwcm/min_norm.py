@@ -18,20 +18,19 @@ a 7 x 7 solve.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg.lapack import dgesv
+
+from .compiled import FLOAT, INT, MATRIX, helper, kernel
 
 #: Wolfe's stopping rule: x is the nearest point when x . x - min_j x . h_j is at most this times
 #: max_j |h_j|^2. Rounding of x . h on unit points is about 1e-16; 1e-12 stops at the optimum to
-#: far better than the direction needs (it is only used when its margin is checked to be >= 1e-2).
+#: far better than the direction needs (its margin is always checked by the caller).
 WOLFE_TOL = 1e-12
 
-#: Major steps before giving up (the caller then takes the LP). Wolfe's algorithm needs a few
-#: more steps than the corral size on the cones met here (measured: 2-21 corral solves on 50 sets
-#: of the benchmark's random families, 12 x 4 and 32 x 8, in R^3 and R^6); cycling by rounding is
-#: what the cap guards against.
+#: Major steps before giving up (the caller then takes another method). Wolfe's algorithm needs a
+#: few more steps than the corral size on the cones met here (measured: 2-21 corral solves on 50
+#: sets of the benchmark's random families, 12 x 4 and 32 x 8, in R^3 and R^6); cycling by
+#: rounding is what the cap guards against.
 WOLFE_MAX_STEPS = 200
-
-_INF = float("inf")
 
 #: A corral weight at or below this is zero: the point leaves the corral (weights sum to one).
 _WEIGHT_FLOOR = 1e-14
@@ -49,75 +48,120 @@ def nearest_point(H: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | 
         the steps ran out or a corral's linear system was singular (rounding); the caller then
         uses another method.
     """
-    Ht = np.ascontiguousarray(H.T)  # one point per row: x . h for all points is one product
-    sq = np.einsum("ij,ij->i", Ht, Ht)
-    stop = WOLFE_TOL * float(sq.max())
-    first = int(np.argmin(sq))
-    support = [first]
-    weights = np.ones(1)
-    x = Ht[first].copy()
-    xx = float(sq[first])
-    # each numpy call costs about a microsecond here, as much as the arithmetic of a corral of
-    # seven points in R^6: a step makes as few calls as it can (measured: 30 us a step before)
-    for _ in range(WOLFE_MAX_STEPS):
-        values = Ht.dot(x)  # ndarray.dot: half the call overhead of @ on these sizes, the same BLAS call
-        j = int(values.argmin())
-        if xx - float(values[j]) <= stop or j in support:
-            return x, np.array(support), weights
-        support.append(j)
-        while True:  # minor steps: the corral's affine nearest point, kept inside its hull
-            Q = Ht.take(support, 0)  # a third of Ht[support]'s cost on a short list
-            found = _affine_nearest(Q)
-            if found is None:
-                return None
-            mu, smallest = found
-            if smallest > _WEIGHT_FLOOR:
-                weights = mu
-                break
-            if weights.shape[0] < mu.shape[0]:
-                weights = np.append(weights, 0.0)  # the point just added enters with weight zero
-            out = mu <= _WEIGHT_FLOOR  # those that would leave the hull: stop where the first reaches zero
-            theta = float(np.min(weights[out] / np.maximum(weights[out] - mu[out], _WEIGHT_FLOOR)))
-            weights = weights + theta * (mu - weights)
-            keep = weights > _WEIGHT_FLOOR
-            support = [s for s, k in zip(support, keep.tolist(), strict=True) if k]
-            weights = weights[keep] / weights[keep].sum()
-        x = weights.dot(Q)
-        xx = float(x.dot(x))
-    return None
+    x, support, weights = _wolfe(np.ascontiguousarray(H.T, dtype=float), WOLFE_TOL, WOLFE_MAX_STEPS)
+    return None if support.shape[0] == 0 else (x, support, weights)
 
 
-def _bordered(s: int) -> np.ndarray:
-    """[[0, 1], [1^T, 0]] of size s + 1: the optimality system's border, its Gram block left zero."""
-    K = np.ones((s + 1, s + 1))
-    K[:s, :s] = 0.0
-    K[s, s] = 0.0
-    return K
+@helper
+def _dot(a, b):
+    """The dot product a . b, summed in order: numpy's @ on short vectors calls BLAS, whose call costs more than the sum."""
+    total = 0.0
+    for i in range(a.shape[0]):
+        total += a[i] * b[i]
+    return total
 
 
-#: The border of `_affine_nearest`'s system and its right-hand side e_s, per corral size s
-#: (at most d + 1 = 7 in R^6; larger corrals, in higher dimensions, are made when met).
-_BORDERS = {s: _bordered(s) for s in range(1, 9)}
-_RHS = {s: np.eye(s + 1)[s] for s in range(1, 9)}
+@helper
+def _affine_nearest(Ht, support, s, mu):
+    """Weights mu[:s] (summing to one) of the point of aff(Ht[support[:s]]) nearest the origin; False if singular.
 
-
-def _affine_nearest(Q: np.ndarray) -> tuple[np.ndarray, float] | None:
-    """Weights mu (summing to one) of the point of aff(rows of Q) nearest the origin, and min(mu); or None.
-
-    From the optimality system [[Q Q^T, 1], [1^T, 0]] [mu; nu] = [0; 1] (which also holds when
-    the affine hull holds the origin: d + 1 points in R^d), solved by LAPACK's dgesv directly:
-    numpy's solve costs ten times more on a 7 x 7 system, in its checks. None when the system is
-    singular (affinely dependent rows, by rounding).
+    The optimality system [[Q Q^T, 1], [1^T, 0]] [mu; nu] = [0; 1] with Q = Ht[support[:s]] (it
+    also holds when the affine hull holds the origin: d + 1 points in R^d), by Gaussian elimination
+    with partial pivoting, as LAPACK's dgesv does. False when a pivot is zero or the weights are
+    not finite (affinely dependent points, by rounding).
     """
-    s = Q.shape[0]
-    border = _BORDERS.get(s)
-    if border is None:
-        border = _BORDERS.setdefault(s, _bordered(s))
-        _RHS.setdefault(s, np.eye(s + 1)[s])
-    K = border.copy()
-    K[:s, :s] = Q.dot(Q.T)
-    _, _, sol, info = dgesv(K, _RHS[s], overwrite_a=1)
-    mu = sol[:s]
-    if info != 0 or not -_INF < float(mu.sum()) < _INF:
-        return None
-    return mu, float(mu.min())
+    m = s + 1
+    K = np.zeros((m, m))
+    b = np.zeros(m)
+    for a in range(s):
+        for c in range(a, s):
+            K[a, c] = K[c, a] = _dot(Ht[support[a]], Ht[support[c]])
+        K[a, s] = K[s, a] = 1.0
+    b[s] = 1.0
+    for col in range(m):
+        pivot = col
+        for r in range(col + 1, m):
+            if abs(K[r, col]) > abs(K[pivot, col]):
+                pivot = r
+        if K[pivot, col] == 0.0:
+            return False
+        if pivot != col:
+            for c in range(m):
+                K[col, c], K[pivot, c] = K[pivot, c], K[col, c]
+            b[col], b[pivot] = b[pivot], b[col]
+        for r in range(col + 1, m):
+            f = K[r, col] / K[col, col]
+            for c in range(col, m):
+                K[r, c] -= f * K[col, c]
+            b[r] -= f * b[col]
+    for r in range(m - 1, -1, -1):
+        total = b[r]
+        for c in range(r + 1, m):
+            total -= K[r, c] * b[c]
+        b[r] = total / K[r, r]
+    total = 0.0
+    for a in range(s):
+        mu[a] = b[a]
+        total += b[a]
+    return np.isfinite(total)
+
+
+@kernel(MATRIX, FLOAT, INT)
+def _wolfe(Ht, tol, max_steps):
+    """Wolfe's steps on the points Ht (Shape (N, d), one per row): (x, support, weights), an empty support on failure."""
+    n, d = Ht.shape
+    cap = d + 2  # a corral holds at most d + 1 points, and one more while it takes in a new one
+    support = np.empty(cap, dtype=np.int64)
+    weights = np.empty(cap)
+    mu = np.empty(cap)
+    failed = (np.zeros(d), np.empty(0, dtype=np.int64), np.empty(0))
+    sq = np.empty(n)
+    for i in range(n):
+        sq[i] = _dot(Ht[i], Ht[i])
+    stop = tol * sq.max()
+    first = int(np.argmin(sq))
+    s = 1
+    support[0], weights[0] = first, 1.0
+    x = Ht[first].copy()
+    xx = sq[first]
+    for _ in range(max_steps):
+        j, lowest = 0, np.inf
+        for i in range(n):  # the major step: the point that most reduces x . h
+            value = _dot(Ht[i], x)
+            if value < lowest:
+                j, lowest = i, value
+        known = False
+        for k in range(s):
+            known = known or support[k] == j
+        if xx - lowest <= stop or known:
+            return x, support[:s].copy(), weights[:s].copy()
+        if s == cap:
+            return failed
+        support[s], weights[s] = j, 0.0  # the new point enters with weight zero
+        s += 1
+        while True:  # minor steps: the corral's affine nearest point, kept inside its hull
+            if not _affine_nearest(Ht, support, s, mu):
+                return failed
+            smallest = mu[:s].min()
+            if smallest > _WEIGHT_FLOOR:
+                weights[:s] = mu[:s]
+                break
+            theta = np.inf  # move towards mu until the first weight that would turn negative reaches zero
+            for k in range(s):
+                if mu[k] <= _WEIGHT_FLOOR:
+                    theta = min(theta, weights[k] / max(weights[k] - mu[k], _WEIGHT_FLOOR))
+            kept, total = 0, 0.0
+            for k in range(s):
+                w = weights[k] + theta * (mu[k] - weights[k])
+                if w > _WEIGHT_FLOOR:
+                    support[kept], weights[kept] = support[k], w
+                    kept += 1
+                    total += w
+            s = kept
+            weights[:s] /= total
+        x = np.zeros(d)
+        for k in range(s):
+            for c in range(d):
+                x[c] += weights[k] * Ht[support[k], c]
+        xx = _dot(x, x)
+    return failed

@@ -28,7 +28,11 @@ LAYERS = ["mcwcm", "mcwcm.controllers.solvers", "mcwcm.robots", "mcwcm.controlle
 #: Modules whose layer is not the one their name's prefix gives.
 OWN_LAYER = {"mcwcm.__main__": "mcwcm.cli", "mcwcm.controllers": "mcwcm.controllers.pipeline"}
 FOLDERS = {"mcwcm": ROOT / "mcwcm", "mcwcm.robots": ROOT / "robots", "mcwcm.controllers": ROOT / "controllers"}
-HEAVY = {"pinocchio", "casadi", "proxsuite", "mujoco", "dask", "distributed", "meshcat", "matplotlib", "quadprog"}
+HEAVY = {"pinocchio", "casadi", "proxsuite", "mujoco", "dask", "distributed", "meshcat", "matplotlib", "quadprog", "numba"}
+#: The compiled modules in the core's layer (the controllers' `compiled` has no layer of its own):
+#: they import numba at module level, and every other core module imports them inside the
+#: function that needs them (`mcwcm.compiled`).
+CORE_KERNEL_MODULES = {"mcwcm.compiled", "mcwcm.min_norm", "mcwcm.shift_rows", "mcwcm.controllers.compiled"}
 #: The one module that calls quadprog (docs/solvers.md).
 QUADPROG_MODULE = "mcwcm.controllers.solvers.active_set"
 
@@ -102,10 +106,18 @@ def test_the_controllers_package_imports_no_module_of_the_project_at_module_leve
     assert not found, f"mcwcm.controllers imports {found} at module level"
 
 
-@pytest.mark.parametrize("module", sorted(m for m in MODULES if _layer(m) in (0, len(LAYERS) - 1)))
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if _layer(m) in (0, len(LAYERS) - 1) and m not in CORE_KERNEL_MODULES))
 def test_the_core_and_the_cli_import_nothing_heavy_at_module_level(module):
     for target, line in _imports(module, top_level_only=True):
         assert target.split(".")[0] not in HEAVY, f"{module} (line {line}) imports {target} at module level"
+        assert target not in CORE_KERNEL_MODULES, f"{module} (line {line}) imports {target} (numba) at module level"
+
+
+def test_importing_mcwcm_and_its_cli_loads_no_numba():
+    """numba costs about a second to import: the core loads it at its first kernel, not at `import mcwcm`."""
+    code = "import sys, mcwcm, mcwcm.cli; print(sorted(m for m in ('numba', 'pinocchio', 'casadi') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
+    assert out.stdout.strip() == "[]", out.stdout
 
 
 @pytest.mark.parametrize("package", ["mcwcm.robots", "mcwcm.controllers", *LAYERS[1:]])
