@@ -12,7 +12,10 @@ The decision is exact and needs no LP solver:
 3. A strictly positive combination of the unit generators that sums to zero (the all-ones vector
    projected onto their null space) certifies "arbitrary" when the depth it proves,
    min(alpha) sigma_min / (2 sum(alpha)), exceeds FORCE_SPAN_TOL (see `mcwcm.linalg.positive_combination_depth`).
-4. Otherwise the 3-D convex hull (Qhull) of the unit generators together with the origin decides:
+4. Wolfe's nearest point of the unit generators' hull (`mcwcm.min_norm`): a nonzero one whose
+   direction v makes v . u_j > FORCE_SPAN_TOL with every unit generator certifies "not arbitrary",
+   and v is the best-centred direction there is.
+5. Otherwise the 3-D convex hull (Qhull) of the unit generators together with the origin decides:
    the origin is deep inside it (inradius > FORCE_SPAN_TOL) exactly when the generators positively
    span R^3; else the hull's facets through the origin are the facets of the force cone, and the
    sum of their inward normals is a v when the dual cone has an interior.
@@ -42,9 +45,9 @@ class ForceCone:
             one).
         margin: For arbitrary cones, minus the inradius (< 0) of the hull of the unit generators
             about the origin; otherwise min_j v . u_j / |u_j| (> 0 when v exists, 0 when it does not).
-        method: ``"parallel normals"``, ``"central direction"``, ``"positive combination"`` or
-            ``"hull"``: what decided it. With ``"positive combination"`` the margin is minus a
-            lower bound of the inradius.
+        method: ``"parallel normals"``, ``"central direction"``, ``"positive combination"``,
+            ``"nearest point"`` or ``"hull"``: what decided it. With ``"positive combination"``
+            the margin is minus a lower bound of the inradius.
     """
 
     arbitrary: bool
@@ -93,12 +96,37 @@ def classify_force_cone(U: np.ndarray, normals: np.ndarray | None = None) -> For
     depth = positive_combination_depth(Uh)
     if depth > FORCE_SPAN_TOL:
         return ForceCone(True, None, -depth, "positive combination")
+    nearest = _nearest_direction(Uh)
+    if nearest is not None:
+        return nearest
     hull_cone = _classify_by_hull(Uh)
     # the central direction only where it beats the hull's v by the hull's own standard: a margin of
     # rounding size (seen: 1e-17 on a force cone that is a half-space) is not a dual vector
     if not hull_cone.arbitrary and central_margin > max(hull_cone.margin, FORCE_SPAN_TOL):
         return ForceCone(False, mean / norm, central_margin, "central direction")
     return hull_cone
+
+
+def _nearest_direction(Uh: np.ndarray) -> ForceCone | None:
+    """"Not arbitrary" and the best-centred v, from Wolfe's nearest point of the unit generators' hull; or None.
+
+    x, the point of conv(u_j) nearest the origin, gives v = x / |x| with the largest min_j v . u_j
+    (`mcwcm.min_norm`). A margin above FORCE_SPAN_TOL, evaluated on the generators themselves,
+    proves what the hull would decide (no positive spanning, and a dual vector at least as good
+    as its v); anything less (the origin within rounding of the hull, or Wolfe out of steps)
+    leaves the decision to the hull.
+    """
+    from .min_norm import nearest_point  # compiled: numba is imported only when a cone needs it
+
+    found = nearest_point(Uh)
+    if found is None:
+        return None
+    reach = float(np.sqrt(found[0] @ found[0]))
+    if not reach > FORCE_SPAN_TOL:
+        return None
+    v = found[0] / reach
+    margin = float(np.min(v @ Uh))
+    return ForceCone(False, v, margin, "nearest point") if margin > FORCE_SPAN_TOL else None
 
 
 def _classify_by_hull(Uh: np.ndarray) -> ForceCone:

@@ -136,3 +136,28 @@ def test_positive_combination_depth_is_a_lower_bound_of_the_hull_inradius():
         if exact.arbitrary and bound > mcwcm.tolerances.FORCE_SPAN_TOL:
             assert cs.force_cone().method == "positive combination"
     assert certified > 30
+
+
+def test_the_nearest_point_decides_as_the_hull_and_its_v_is_at_least_as_centred():
+    """Where Wolfe's nearest point decides (method "nearest point"), the exact 3-D hull says "not
+    arbitrary" too, and the hull's own v (if any) is no better centred; across the benchmark's
+    families (up to the edge of the second case) and the tests' random ones."""
+    from mcwcm.benchmark import FAMILIES as BENCH_FAMILIES
+    from mcwcm.force_cone import _classify_by_hull
+
+    rng = np.random.default_rng(2027)
+    decided = 0
+    sets = [mcwcm.ContactSet(f.draw(rng, n, m)) for f in BENCH_FAMILIES for n, m in ((4, 4), (12, 4), (32, 8)) for _ in range(8)]
+    sets += [random_contact_set(rng, random_contact_count(rng), f) for f in FAMILIES for _ in range(30)]
+    for cs in sets:
+        U = cs.wrench_generators(np.zeros(3))[:3]
+        Uh = U / np.linalg.norm(U, axis=0)
+        fc = classify_force_cone(U, cs.normals)
+        if fc.method != "nearest point":
+            continue
+        decided += 1
+        hull = _classify_by_hull(Uh)
+        assert not fc.arbitrary and not hull.arbitrary
+        assert fc.margin == float(np.min(fc.v @ Uh)) > 1e-9 and abs(np.linalg.norm(fc.v) - 1.0) < 1e-15
+        assert hull.v is None or float(np.min(hull.v @ Uh)) <= fc.margin + 1e-12
+    assert decided >= 100, decided
