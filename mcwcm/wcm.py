@@ -41,6 +41,19 @@ def moment_transfer(x: float, y: float, z: float) -> np.ndarray:
     return T
 
 
+#: `mcwcm.shift_rows.unit_shifted_rows` once a shift has loaded it (it imports numba).
+_unit_shifted_rows = None
+
+
+def _shift_kernel():
+    """Load the shift's compiled rows (the first shift in a process): `import mcwcm` stays without numba."""
+    global _unit_shifted_rows
+    from .shift_rows import unit_shifted_rows
+
+    _unit_shifted_rows = unit_shifted_rows
+    return unit_shifted_rows
+
+
 def _canonical_rows(W: np.ndarray, n_equalities: int) -> np.ndarray:
     """[A; E; -E] of a lower-dimensional cone with E orthonormal and A's unit rows orthogonal to E.
 
@@ -103,6 +116,7 @@ class WCM:
     def _trusted(cls, W: np.ndarray, point: np.ndarray, n_equalities: int, lineality: int, force_cone: ForceCone | None) -> WCM:
         """Build without re-validating arrays this module produced itself (the shift's hot path)."""
         out = object.__new__(cls)
+        W = np.ascontiguousarray(W)  # the shift's kernel takes C order (no copy when it is already)
         W.flags.writeable = False
         point.flags.writeable = False
         # what the frozen dataclass's __init__ would set, without its per-field overhead
@@ -130,7 +144,8 @@ class WCM:
         Nothing is recomputed from the contacts: [F; M_A] = T [F; M_B] with T as above, so
         W T [F; M_B] >= 0 is the same cone written with moments about B = A + delta. The new row
         norms are taken from the shifted rows themselves (a polynomial in delta would cancel
-        catastrophically far away).
+        catastrophically far away). The rows are computed in one compiled pass
+        (`mcwcm.shift_rows`), which the first shift in a process loads, with numba.
 
         Args:
             delta: Shape (3,), world frame, metres.
@@ -149,19 +164,12 @@ class WCM:
         if not (-L <= px <= L and -L <= py <= L and -L <= pz <= L):
             self._refuse_shift(cheap_array(delta, (3,), "delta", InvalidWrench))
         # what the WCM already knows is not checked again: W is finite with unit rows, the point
-        # and delta are within bounds, so the shifted rows are finite and non-zero (T is invertible).
-        # T is written here rather than by moment_transfer (a call and an unpacking less), and
-        # ndarray.dot is the product @ makes (the same BLAS call) for half its overhead on short W.
-        T = _IDENTITY6.copy()
-        T[3, 1], T[3, 2], T[4, 0], T[4, 2], T[5, 0], T[5, 1] = -z, y, z, -x, -y, x
-        shifted = self.W.dot(T)
+        # and delta are within bounds, so the shifted rows are finite and non-zero (T is invertible)
         n_eq = self.n_equalities
         if n_eq:
-            shifted = _canonical_rows(shifted, n_eq)
+            shifted = _canonical_rows(self.W.dot(moment_transfer(x, y, z)), n_eq)
         else:
-            norms = np.einsum("ij,ij->i", shifted, shifted)
-            np.sqrt(norms, out=norms)
-            shifted /= norms[:, None]
+            shifted = (_unit_shifted_rows or _shift_kernel())(self.W, x, y, z)
         shifted.setflags(write=False)  # half the cost of `flags.writeable = False`
         point = np.frombuffer(_PACK_POINT(px, py, pz))  # read-only by construction, for less than np.array
         out = object.__new__(WCM)
