@@ -231,3 +231,17 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.path.name not in SPREAD_FILES:
             item.add_marker(pytest.mark.xdist_group(item.path.name))
+
+
+def pytest_configure(config):
+    """Compile (or load) the core's kernels before any test starts a subprocess.
+
+    On a fresh checkout the first process to need them compiles them and says so on stderr
+    (`mcwcm.compiled.COMPILING`); the command-line tests that hold a bad input to one line of
+    stderr must not be that process. Under xdist this runs first in the controlling process, so
+    the workers and their subprocesses find the cache.
+    """
+    import importlib
+
+    for module in ("mcwcm.min_norm", "mcwcm.shift_rows"):
+        importlib.import_module(module)
