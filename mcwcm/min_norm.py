@@ -157,6 +157,8 @@ def _wolfe(Ht, tol, max_steps):
                     support[kept], weights[kept] = support[k], w
                     kept += 1
                     total += w
+            if kept == 0:  # rounding took every weight to zero: no corral is left to continue from
+                return failed
             s = kept
             weights[:s] /= total
         x = np.zeros(d)

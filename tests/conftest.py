@@ -223,8 +223,11 @@ def wall_top_run(wall_top_problem):
 #: once: xdist may spread their tests over the workers (the ground truth's 20 batches of 100
 #: random cones take 20 s each). Every other file's tests stay together on one worker, so that
 #: their module fixtures (a scenario's stances, plan and rehearsal: up to two minutes) are
-#: computed once.
-SPREAD_FILES = {"test_wcm_ground_truth.py", "test_wcm_cdd.py", "test_examples.py", "test_cli.py", "test_fuzz_cli.py"}
+#: computed once. The scenes' files (test_new_scenes, test_reach, test_check) prepare each scene in
+#: its own test: kept together, test_new_scenes' four scenes alone held one worker for nine
+#: minutes (G1's step-up four of them), however the rest was balanced.
+SPREAD_FILES = {"test_wcm_ground_truth.py", "test_wcm_cdd.py", "test_examples.py", "test_cli.py", "test_fuzz_cli.py",
+                "test_new_scenes.py", "test_reach.py", "test_check.py"}
 
 
 def pytest_collection_modifyitems(config, items):
