@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mcwcm.linalg import cross_rows
+from mcwcm.linalg import cross3, cross_rows
 from mcwcm.robots.mesh_vertices import mesh_vertices
 from mcwcm.robots.stance_problem import PUSH_DEPTH, neighbourhood
 
@@ -112,7 +112,7 @@ class SceneClearance:
         limit = self._limit[index]
         near = np.flatnonzero((found.depth > limit - self.band) & checked[index])  # into `found`'s arrays
         owner = self.vertices.owner[index]
-        vertex, delta, C, drift, rate = [], [], [np.zeros((0, model.nv))], [], []
+        picked, C, drift, rate = [], [np.zeros((0, model.nv))], [], []  # picked: positions in `found`'s arrays
         for j in np.unique(owner[near]):
             mine = near[owner[near] == j]
             j = int(j)
@@ -120,15 +120,14 @@ class SceneClearance:
             R, origin = data.oMi[j].rotation, data.oMi[j].translation
             v_local, a_local = data.v[j], data.a[j]
             omega, alpha = R @ v_local.angular, R @ a_local.angular
-            a_origin = R @ (a_local.linear + cross_rows(v_local.angular, v_local.linear))  # classical
+            a_origin = R @ (a_local.linear + cross3(v_local.angular, v_local.linear))  # classical
             r = points[mine] - origin
             u = out[mine]
-            vertex.append(index[mine])
-            delta.append(limit[mine] - found.depth[mine])
+            picked.append(mine)
             C.append(u @ J[:3] + cross_rows(r, u) @ J[3:])
             rate.append(np.einsum("ij,ij->i", u, R @ v_local.linear + cross_rows(omega, r)))
             drift.append(np.einsum("ij,ij->i", u, a_origin + cross_rows(alpha, r) + cross_rows(omega, cross_rows(omega, r))))
-        vertex = np.concatenate(vertex) if vertex else np.zeros(0, dtype=int)
-        return Approach(vertex, self._limit[vertex], np.concatenate(delta) if delta else np.zeros(0),
+        picked = np.concatenate(picked) if picked else np.zeros(0, dtype=int)
+        return Approach(index[picked], limit[picked], limit[picked] - found.depth[picked],
                         np.concatenate(rate) if rate else np.zeros(0), np.vstack(C),
                         np.concatenate(drift) if drift else np.zeros(0))
